@@ -1,0 +1,5 @@
+//! Geometry: collision primitives, sphere hierarchies and distance queries.
+
+pub mod shape;
+
+pub use shape::Shape;

@@ -1,0 +1,282 @@
+//! Small fixed-size linear algebra: 3-vectors, 3x3 matrices and rigid poses.
+//! Hand-written so that the hot loops (FK, inertia, distances) never allocate.
+
+/// A 3-vector [x, y, z].
+pub type Vec3 = [f64; 3];
+/// A 3x3 matrix, row-major: `m[row][col]`.
+pub type Mat3 = [[f64; 3]; 3];
+
+/// The 3x3 identity.
+pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+/// The 3x3 zero matrix.
+pub const ZERO3: Mat3 = [[0.0; 3]; 3];
+
+/// a + b
+#[inline]
+pub fn add(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// a - b
+#[inline]
+pub fn sub(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// s * a
+#[inline]
+pub fn scale(s: f64, a: Vec3) -> Vec3 {
+    [s * a[0], s * a[1], s * a[2]]
+}
+
+/// a . b
+#[inline]
+pub fn dot(a: Vec3, b: Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// a x b
+#[inline]
+pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// |a|
+#[inline]
+pub fn norm(a: Vec3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// |a - b|
+#[inline]
+pub fn distance(a: Vec3, b: Vec3) -> f64 {
+    norm(sub(a, b))
+}
+
+/// m v
+#[inline]
+pub fn mat_vec(m: &Mat3, v: Vec3) -> Vec3 {
+    [
+        m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
+        m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+        m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+/// m^T v
+#[inline]
+pub fn mat_t_vec(m: &Mat3, v: Vec3) -> Vec3 {
+    [
+        m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
+        m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+        m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+/// a b
+#[inline]
+pub fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut c = ZERO3;
+    for (i, row) in c.iter_mut().enumerate() {
+        for (j, cell) in row.iter_mut().enumerate() {
+            *cell = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+        }
+    }
+    c
+}
+
+/// m^T
+#[inline]
+pub fn transpose(m: &Mat3) -> Mat3 {
+    [[m[0][0], m[1][0], m[2][0]], [m[0][1], m[1][1], m[2][1]], [m[0][2], m[1][2], m[2][2]]]
+}
+
+/// a + b, elementwise.
+#[inline]
+pub fn mat_add(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut c = *a;
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] += b[i][j];
+        }
+    }
+    c
+}
+
+/// R I R^T for a symmetric I: the inertia I rotated into the frame of R.
+#[inline]
+pub fn rotate_symmetric(r: &Mat3, i: &Mat3) -> Mat3 {
+    let ri = mat_mul(r, i);
+    let mut out = ZERO3;
+    for a in 0..3 {
+        for b in a..3 {
+            let v = ri[a][0] * r[b][0] + ri[a][1] * r[b][1] + ri[a][2] * r[b][2];
+            out[a][b] = v;
+            out[b][a] = v;
+        }
+    }
+    out
+}
+
+/// The parallel-axis term m (|c|^2 E - c c^T): the inertia of a point mass m at c about the origin.
+#[inline]
+pub fn point_mass_inertia(m: f64, c: Vec3) -> Mat3 {
+    let [x, y, z] = c;
+    [
+        [m * (y * y + z * z), -m * x * y, -m * x * z],
+        [-m * x * y, m * (x * x + z * z), -m * y * z],
+        [-m * x * z, -m * y * z, m * (x * x + y * y)],
+    ]
+}
+
+/// Rotation about the unit axis `k` by `angle` [rad] (Rodrigues).
+pub fn axis_angle(k: Vec3, angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    let v = 1.0 - c;
+    let [x, y, z] = k;
+    [
+        [c + x * x * v, x * y * v - z * s, x * z * v + y * s],
+        [y * x * v + z * s, c + y * y * v, y * z * v - x * s],
+        [z * x * v - y * s, z * y * v + x * s, c + z * z * v],
+    ]
+}
+
+/// Rotation about x by `a` [rad].
+pub fn rot_x(a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+}
+
+/// Rotation about y by `a` [rad].
+pub fn rot_y(a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+}
+
+/// Rotation about z by `a` [rad].
+pub fn rot_z(a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+}
+
+/// Rotation from roll-pitch-yaw [rad] as URDF defines it: R = Rz(yaw) Ry(pitch) Rx(roll).
+pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Mat3 {
+    mat_mul(&rot_z(yaw), &mat_mul(&rot_y(pitch), &rot_x(roll)))
+}
+
+/// Eigenvalues of a symmetric 3x3 matrix, ascending (closed form, Smith 1961).
+pub fn symmetric_eigenvalues(a: &Mat3) -> [f64; 3] {
+    let p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    let q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+    if p1 <= 1e-30 * (1.0 + q * q) {
+        let mut e = [a[0][0], a[1][1], a[2][2]];
+        e.sort_by(f64::total_cmp);
+        return e;
+    }
+    let p2 = (a[0][0] - q).powi(2) + (a[1][1] - q).powi(2) + (a[2][2] - q).powi(2) + 2.0 * p1;
+    let p = (p2 / 6.0).sqrt();
+    let mut b = *a;
+    for (i, row) in b.iter_mut().enumerate() {
+        for (j, cell) in row.iter_mut().enumerate() {
+            *cell = (*cell - if i == j { q } else { 0.0 }) / p;
+        }
+    }
+    let det_b = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
+        - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
+        + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+    let r = (det_b / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    let e_max = q + 2.0 * p * phi.cos();
+    let e_min = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+    let e_mid = 3.0 * q - e_max - e_min;
+    [e_min, e_mid, e_max]
+}
+
+/// A rigid transform `parent_from_child`: p_parent = rotation p_child + translation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Rotation matrix, child axes in parent coordinates.
+    pub rotation: Mat3,
+    /// Origin of the child in parent coordinates [m].
+    pub translation: Vec3,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Pose::IDENTITY
+    }
+}
+
+impl Pose {
+    /// The identity transform.
+    pub const IDENTITY: Pose = Pose { rotation: IDENTITY, translation: [0.0; 3] };
+
+    /// A transform from a rotation and a translation [m].
+    pub fn new(rotation: Mat3, translation: Vec3) -> Self {
+        Pose { rotation, translation }
+    }
+
+    /// A pure translation [m].
+    pub fn from_translation(t: Vec3) -> Self {
+        Pose { rotation: IDENTITY, translation: t }
+    }
+
+    /// A pure rotation.
+    pub fn from_rotation(r: Mat3) -> Self {
+        Pose { rotation: r, translation: [0.0; 3] }
+    }
+
+    /// self * other: `a_from_c = a_from_b * b_from_c`.
+    #[inline]
+    pub fn compose(&self, other: &Pose) -> Pose {
+        Pose {
+            rotation: mat_mul(&self.rotation, &other.rotation),
+            translation: add(mat_vec(&self.rotation, other.translation), self.translation),
+        }
+    }
+
+    /// The point p (child coordinates) in parent coordinates.
+    #[inline]
+    pub fn transform_point(&self, p: Vec3) -> Vec3 {
+        add(mat_vec(&self.rotation, p), self.translation)
+    }
+
+    /// The inverse transform `child_from_parent`.
+    pub fn inverse(&self) -> Pose {
+        let rt = transpose(&self.rotation);
+        Pose { rotation: rt, translation: scale(-1.0, mat_vec(&rt, self.translation)) }
+    }
+
+    /// True when every entry is finite.
+    pub fn is_finite(&self) -> bool {
+        self.translation.iter().all(|v| v.is_finite())
+            && self.rotation.iter().flatten().all(|v| v.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eigenvalues_of_a_rotated_diagonal_are_the_diagonal() {
+        let r = rpy(0.3, -0.7, 1.1);
+        let d = [[1.0, 0.0, 0.0], [0.0, 2.5, 0.0], [0.0, 0.0, 4.0]];
+        let e = symmetric_eigenvalues(&rotate_symmetric(&r, &d));
+        for (got, want) in e.iter().zip([1.0, 2.5, 4.0]) {
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn pose_inverse_composes_to_identity() {
+        let p = Pose::new(rpy(0.1, 0.2, 0.3), [1.0, -2.0, 0.5]);
+        let i = p.compose(&p.inverse());
+        for a in 0..3 {
+            assert!(i.translation[a].abs() < 1e-14);
+            for b in 0..3 {
+                assert!((i.rotation[a][b] - IDENTITY[a][b]).abs() < 1e-14);
+            }
+        }
+    }
+}

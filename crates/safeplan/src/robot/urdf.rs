@@ -1,0 +1,343 @@
+//! Robots from URDF: the chain from a named base link to a named tip link.
+//!
+//! Links attached by fixed joints are merged into the moving link they hang from, with their
+//! mass properties combined (parallel-axis theorem). The base link and everything fixed to it
+//! do not move and are left out of the arm's mass properties. Subtrees behind movable joints
+//! that are not on the chain (e.g. gripper fingers) are left out. Meshes are ignored; URDF
+//! `<collision>` spheres, boxes and cylinders become collision primitives.
+
+use std::collections::HashMap;
+
+use super::{Joint, JointKind, JointLimits, Link, Robot, RobotOptions};
+use crate::error::{Error, Result};
+use crate::geometry::Shape;
+use crate::math::{
+    mat_add, point_mass_inertia, rotate_symmetric, rpy, scale, sub, Mat3, Pose, Vec3,
+    ZERO3,
+};
+
+/// Limits that URDF cannot express, used for every joint of the chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrdfDefaults {
+    /// Acceleration limit [rad/s^2] or [m/s^2] (URDF has none).
+    pub max_acceleration: f64,
+    /// Jerk limit [rad/s^3] or [m/s^3] (URDF has none).
+    pub max_jerk: f64,
+    /// Velocity limit used when a joint's `<limit velocity>` is missing or zero.
+    pub max_velocity: f64,
+}
+
+impl Default for UrdfDefaults {
+    /// Ours: moderate limits of a collaborative arm, to be overridden from a datasheet.
+    fn default() -> Self {
+        UrdfDefaults { max_acceleration: 5.0, max_jerk: 50.0, max_velocity: 1.0 }
+    }
+}
+
+struct UrdfJoint<'a> {
+    name: &'a str,
+    kind: &'a str,
+    parent: &'a str,
+    child: &'a str,
+    origin: Pose,
+    axis: Vec3,
+    limit: (f64, f64, f64),
+}
+
+#[derive(Clone, Copy)]
+struct Inertial {
+    mass: f64,
+    com: Vec3,
+    inertia: Mat3,
+}
+
+struct UrdfLink {
+    inertial: Option<Inertial>,
+    collision: Vec<Shape>,
+}
+
+/// Parses `xml` and builds the chain from `base` to `tip`.
+pub fn from_urdf(
+    xml: &str,
+    base: &str,
+    tip: &str,
+    defaults: UrdfDefaults,
+    options: RobotOptions,
+) -> Result<Robot> {
+    let doc = roxmltree::Document::parse(xml)
+        .map_err(|e| Error::Urdf(format!("not well-formed XML: {e}")))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "robot" {
+        return Err(Error::Urdf(format!("root element is <{}>, expected <robot>", root.tag_name().name())));
+    }
+    let name = root.attribute("name").unwrap_or("urdf_robot").to_string();
+    let mut links = HashMap::new();
+    for node in root.children().filter(|n| n.has_tag_name("link")) {
+        let lname = attr(&node, "name", "link")?;
+        links.insert(lname, parse_link(&node, lname)?);
+    }
+    let mut joints = Vec::new();
+    for node in root.children().filter(|n| n.has_tag_name("joint")) {
+        joints.push(parse_joint(&node)?);
+    }
+    for l in [base, tip] {
+        if !links.contains_key(l) {
+            return Err(Error::model("urdf.link", l, "no such link in the URDF"));
+        }
+    }
+    let chain = chain_between(&joints, base, tip)?;
+    build(&name, &links, &joints, &chain, defaults, options)
+}
+
+fn attr<'a>(node: &roxmltree::Node<'a, '_>, name: &str, what: &str) -> Result<&'a str> {
+    node.attribute(name)
+        .ok_or_else(|| Error::Urdf(format!("<{what}> without the '{name}' attribute (line {})", line(node))))
+}
+
+fn line(node: &roxmltree::Node) -> u32 {
+    node.document().text_pos_at(node.range().start).row
+}
+
+fn numbers<const N: usize>(node: &roxmltree::Node, name: &str, default: [f64; N]) -> Result<[f64; N]> {
+    let Some(text) = node.attribute(name) else { return Ok(default) };
+    let values: Vec<f64> = text
+        .split_whitespace()
+        .map(|t| t.parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| Error::Urdf(format!("attribute {name}=\"{text}\" is not {N} numbers (line {})", line(node))))?;
+    values.try_into().map_err(|_| {
+        Error::Urdf(format!("attribute {name}=\"{text}\" must have {N} numbers (line {})", line(node)))
+    })
+}
+
+fn number(node: &roxmltree::Node, name: &str) -> Result<Option<f64>> {
+    node.attribute(name)
+        .map(|t| {
+            t.trim().parse::<f64>().map_err(|_| {
+                Error::Urdf(format!("attribute {name}=\"{t}\" is not a number (line {})", line(node)))
+            })
+        })
+        .transpose()
+}
+
+fn origin(node: &roxmltree::Node) -> Result<Pose> {
+    let Some(o) = node.children().find(|n| n.has_tag_name("origin")) else {
+        return Ok(Pose::IDENTITY);
+    };
+    let [x, y, z] = numbers(&o, "xyz", [0.0; 3])?;
+    let [r, p, w] = numbers(&o, "rpy", [0.0; 3])?;
+    Ok(Pose::new(rpy(r, p, w), [x, y, z]))
+}
+
+fn child<'a, 'i>(node: &roxmltree::Node<'a, 'i>, tag: &str) -> Option<roxmltree::Node<'a, 'i>> {
+    node.children().find(|n| n.has_tag_name(tag))
+}
+
+fn parse_link(node: &roxmltree::Node, name: &str) -> Result<UrdfLink> {
+    let inertial = match child(node, "inertial") {
+        None => None,
+        Some(i) => {
+            let frame = origin(&i)?;
+            let mass = child(&i, "mass")
+                .and_then(|m| m.attribute("value"))
+                .ok_or_else(|| Error::model(format!("urdf.link[{name}].inertial.mass"), "missing", "<mass value> is required"))?;
+            let mass: f64 = mass.parse().map_err(|_| {
+                Error::model(format!("urdf.link[{name}].inertial.mass"), mass, "not a number")
+            })?;
+            let t = child(&i, "inertia").ok_or_else(|| {
+                Error::model(format!("urdf.link[{name}].inertial.inertia"), "missing", "<inertia> is required")
+            })?;
+            let get = |k: &str| number(&t, k).map(|v| v.unwrap_or(0.0));
+            let (ixx, ixy, ixz, iyy, iyz, izz) =
+                (get("ixx")?, get("ixy")?, get("ixz")?, get("iyy")?, get("iyz")?, get("izz")?);
+            let local = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+            Some(Inertial {
+                mass,
+                com: frame.translation,
+                inertia: rotate_symmetric(&frame.rotation, &local),
+            })
+        }
+    };
+    let mut collision = Vec::new();
+    for c in node.children().filter(|n| n.has_tag_name("collision")) {
+        let frame = origin(&c)?;
+        if let Some(g) = child(&c, "geometry") {
+            if let Some(shape) = parse_geometry(&g)? {
+                collision.push(shape.transformed(&frame));
+            }
+        }
+    }
+    Ok(UrdfLink { inertial, collision })
+}
+
+fn parse_geometry(g: &roxmltree::Node) -> Result<Option<Shape>> {
+    if let Some(s) = child(g, "sphere") {
+        let radius = number(&s, "radius")?.unwrap_or(0.0);
+        return Ok(Some(Shape::Sphere { center: [0.0; 3], radius }));
+    }
+    if let Some(b) = child(g, "box") {
+        let size: [f64; 3] = numbers(&b, "size", [0.0; 3])?;
+        return Ok(Some(Shape::Cuboid { pose: Pose::IDENTITY, half_extents: scale(0.5, size) }));
+    }
+    if let Some(c) = child(g, "cylinder").or_else(|| child(g, "capsule")) {
+        let radius = number(&c, "radius")?.unwrap_or(0.0);
+        let half = 0.5 * number(&c, "length")?.unwrap_or(0.0);
+        // A cylinder is enveloped by the capsule on its axis (conservative).
+        return Ok(Some(Shape::Capsule { a: [0.0, 0.0, -half], b: [0.0, 0.0, half], radius }));
+    }
+    Ok(None)
+}
+
+fn parse_joint<'a>(node: &roxmltree::Node<'a, '_>) -> Result<UrdfJoint<'a>> {
+    let name = attr(node, "name", "joint")?;
+    let kind = attr(node, "type", "joint")?;
+    let parent = child(node, "parent").and_then(|n| n.attribute("link"));
+    let childl = child(node, "child").and_then(|n| n.attribute("link"));
+    let (Some(parent), Some(childl)) = (parent, childl) else {
+        return Err(Error::model(format!("urdf.joint[{name}]"), "parent/child", "needs <parent link> and <child link>"));
+    };
+    let axis = match child(node, "axis") {
+        Some(a) => numbers(&a, "xyz", [1.0, 0.0, 0.0])?,
+        None => [1.0, 0.0, 0.0],
+    };
+    let limit = match child(node, "limit") {
+        Some(l) => (
+            number(&l, "lower")?.unwrap_or(0.0),
+            number(&l, "upper")?.unwrap_or(0.0),
+            number(&l, "velocity")?.unwrap_or(0.0),
+        ),
+        None => (0.0, 0.0, 0.0),
+    };
+    Ok(UrdfJoint { name, kind, parent, child: childl, origin: origin(node)?, axis, limit })
+}
+
+/// Indices of the joints from `base` down to `tip`, in order.
+fn chain_between(joints: &[UrdfJoint], base: &str, tip: &str) -> Result<Vec<usize>> {
+    let by_child: HashMap<&str, usize> = joints.iter().enumerate().map(|(i, j)| (j.child, i)).collect();
+    let mut chain = Vec::new();
+    let mut at = tip;
+    while at != base {
+        let Some(&j) = by_child.get(at) else {
+            return Err(Error::model("urdf.tip", tip, format!("no path from base link '{base}' to tip link '{tip}'")));
+        };
+        chain.push(j);
+        at = joints[j].parent;
+        if chain.len() > joints.len() {
+            return Err(Error::Urdf("the joints form a cycle".into()));
+        }
+    }
+    chain.reverse();
+    Ok(chain)
+}
+
+/// Mass properties and shapes accumulated into one moving link.
+struct Body {
+    name: String,
+    inertial: Option<Inertial>,
+    collision: Vec<Shape>,
+}
+
+impl Body {
+    /// Merges `link`, posed at `body_from_link`, and everything fixed to it that is off the chain.
+    fn absorb(&mut self, links: &HashMap<&str, UrdfLink>, joints: &[UrdfJoint], name: &str, body_from_link: &Pose, on_chain: &[&str]) {
+        let link = &links[name];
+        if let Some(i) = link.inertial {
+            let moved = Inertial {
+                mass: i.mass,
+                com: body_from_link.transform_point(i.com),
+                inertia: rotate_symmetric(&body_from_link.rotation, &i.inertia),
+            };
+            self.inertial = Some(match self.inertial {
+                None => moved,
+                Some(acc) => combine(&acc, &moved),
+            });
+        }
+        self.collision.extend(link.collision.iter().map(|s| s.transformed(body_from_link)));
+        for j in joints.iter().filter(|j| j.parent == name && j.kind == "fixed" && !on_chain.contains(&j.child)) {
+            self.absorb(links, joints, j.child, &body_from_link.compose(&j.origin), on_chain);
+        }
+    }
+}
+
+/// Two rigid bodies as one: masses add, CoMs average, inertias move to the common CoM.
+fn combine(a: &Inertial, b: &Inertial) -> Inertial {
+    let mass = a.mass + b.mass;
+    if mass <= 0.0 {
+        return Inertial { mass, com: a.com, inertia: mat_add(&a.inertia, &b.inertia) };
+    }
+    let com = scale(1.0 / mass, [
+        a.mass * a.com[0] + b.mass * b.com[0],
+        a.mass * a.com[1] + b.mass * b.com[1],
+        a.mass * a.com[2] + b.mass * b.com[2],
+    ]);
+    let ia = mat_add(&a.inertia, &point_mass_inertia(a.mass, sub(a.com, com)));
+    let ib = mat_add(&b.inertia, &point_mass_inertia(b.mass, sub(b.com, com)));
+    Inertial { mass, com, inertia: mat_add(&ia, &ib) }
+}
+
+fn build(
+    name: &str,
+    links: &HashMap<&str, UrdfLink>,
+    joints: &[UrdfJoint],
+    chain: &[usize],
+    defaults: UrdfDefaults,
+    mut options: RobotOptions,
+) -> Result<Robot> {
+    let on_chain: Vec<&str> = chain.iter().map(|&j| joints[j].child).collect();
+    let mut out_joints = Vec::new();
+    let mut bodies: Vec<Body> = Vec::new();
+    // Transform from the current moving body's frame to the URDF link being walked.
+    let mut pending = Pose::IDENTITY;
+    for &ji in chain {
+        let j = &joints[ji];
+        let kind = match j.kind {
+            "revolute" | "continuous" => JointKind::Revolute,
+            "prismatic" => JointKind::Prismatic,
+            "fixed" => {
+                pending = pending.compose(&j.origin);
+                if let Some(body) = bodies.last_mut() {
+                    body.absorb(links, joints, j.child, &pending, &on_chain);
+                }
+                continue;
+            }
+            other => {
+                return Err(Error::model(format!("urdf.joint[{}].type", j.name), other, "only revolute, continuous, prismatic and fixed joints are supported"));
+            }
+        };
+        let n = crate::math::norm(j.axis);
+        if !(n.is_finite() && n > 1e-12) {
+            return Err(Error::model(format!("urdf.joint[{}].axis", j.name), format!("{:?}", j.axis), "must be non-zero"));
+        }
+        let (lower, upper) = if j.kind == "continuous" { (f64::NEG_INFINITY, f64::INFINITY) } else { (j.limit.0, j.limit.1) };
+        let velocity = if j.limit.2 > 0.0 { j.limit.2 } else { defaults.max_velocity };
+        out_joints.push(Joint {
+            name: j.name.to_string(),
+            kind,
+            pre: pending.compose(&j.origin),
+            axis: scale(1.0 / n, j.axis),
+            post: Pose::IDENTITY,
+            offset: 0.0,
+            limits: JointLimits { lower, upper, max_velocity: velocity, max_acceleration: defaults.max_acceleration, max_jerk: defaults.max_jerk },
+        });
+        pending = Pose::IDENTITY;
+        let mut body = Body { name: j.child.to_string(), inertial: None, collision: Vec::new() };
+        body.absorb(links, joints, j.child, &Pose::IDENTITY, &on_chain);
+        bodies.push(body);
+    }
+    if out_joints.is_empty() {
+        return Err(Error::model("urdf.chain", format!("{} joints", chain.len()), "the chain has no movable joint"));
+    }
+    options.tool = pending.compose(&options.tool);
+    let mut out_links = Vec::new();
+    for b in bodies {
+        let inertial = match b.inertial {
+            Some(i) => i,
+            None if options.allow_massless => Inertial { mass: 0.0, com: [0.0; 3], inertia: ZERO3 },
+            None => {
+                return Err(Error::model(format!("urdf.link[{}].inertial", b.name), "missing", "a moving link needs <inertial> (or allow massless links explicitly)"));
+            }
+        };
+        out_links.push(Link { name: b.name, mass: inertial.mass, com: inertial.com, inertia: inertial.inertia, collision: b.collision });
+    }
+    Robot::new(name, out_joints, out_links, options)
+}

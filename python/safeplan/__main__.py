@@ -1,0 +1,3 @@
+from safeplan.cli import main
+
+raise SystemExit(main())
