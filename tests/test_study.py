@@ -298,6 +298,18 @@ def test_study_error_is_a_value_error():
     assert issubclass(StudyError, ValueError)
 
 
+def test_levels_follow_the_paper_order_or_the_given_order(ratings):
+    shuffled = ratings.sample(frac=1.0, random_state=0)
+    means = analyze_ratings(shuffled, FIXED_ONLY).response("anxiety").means
+    assert [cell.levels for cell in means[:3]] == [
+        ("PF", "PP", "slow"),
+        ("PF", "PP", "medium"),
+        ("PF", "PP", "fast"),
+    ]
+    settings = StudySettings(mixed=False, levels={"plan": ("S", "PF")})
+    assert analyze_ratings(ratings, settings).response("anxiety").means[0].levels[0] == "S"
+
+
 # --- outputs and the command line -------------------------------------------------------------
 
 

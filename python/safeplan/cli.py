@@ -1,37 +1,37 @@
-"""The ``safeplan`` command line: check, show, plan, demo, study, bench."""
+"""The ``safeplan`` command line.
+
+safeplan check SCENE            validate a scene file and print a summary
+safeplan show SCENE --out PNG   draw a scene as the planner sees it
+safeplan plan SCENE --out DIR   plan the scene's task; write paths and metrics
+safeplan demo --out DIR         the paper's simulations and experiment trajectories
+safeplan study ...              the user-study analysis (Sec. 6.2)
+safeplan bench WHAT             benchmarks printed beside a peer
+"""
 
 from __future__ import annotations
 
-import argparse
+import importlib
 import sys
 
-
-def _bench(args: argparse.Namespace) -> int:
-    from .bench import run
-
-    return run(args.what, args)
-
-
-def _study(argv: list[str]) -> int:
-    from .study.cli import main as study_main
-
-    return study_main(argv)
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="safeplan", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    bench = sub.add_parser("bench", help="benchmarks printed beside a peer")
-    bench.add_argument("what", choices=["kinematics", "distance", "planner", "trajectory"])
-    bench.add_argument("--quick", action="store_true", help="fewer repetitions")
-    bench.set_defaults(func=_bench)
-    sub.add_parser("study", help="user-study analysis (see 'safeplan study --help')", add_help=False)
-    return parser
+#: Each subcommand lives in its own module, which exposes ``main(argv) -> int``.
+COMMANDS = {
+    "check": "safeplan.scene_cli:check_main",
+    "show": "safeplan.scene_cli:show_main",
+    "plan": "safeplan.plan_cli:main",
+    "demo": "safeplan.demo:main",
+    "study": "safeplan.study.cli:main",
+    "bench": "safeplan.bench:main",
+}
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] == "study":
-        return _study(argv[1:])
-    args = build_parser().parse_args(argv)
-    return args.func(args)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return 0 if argv else 2
+    command, rest = argv[0], argv[1:]
+    if command not in COMMANDS:
+        print(f"safeplan: unknown command {command!r}; expected one of {sorted(COMMANDS)}")
+        return 2
+    module, func = COMMANDS[command].split(":")
+    return int(getattr(importlib.import_module(module), func)(rest) or 0)

@@ -2,7 +2,10 @@
 //! numpy in, numpy out; the GIL is released around long calls; no panic reaches Python.
 
 mod convert;
+mod geometry;
+mod planning;
 mod robot;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -11,5 +14,8 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     robot::register(m)?;
+    geometry::register(m)?;
+    planning::register(m)?;
+    trajectory::register(m)?;
     Ok(())
 }

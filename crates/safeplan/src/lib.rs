@@ -13,12 +13,15 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod cost;
 pub mod error;
 pub mod geometry;
 pub mod inertia;
 pub mod kinematics;
 pub mod math;
+pub mod planning;
 pub mod robot;
+pub mod trajectory;
 
 pub use error::{Error, Result};
 pub use robot::Robot;

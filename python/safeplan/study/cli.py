@@ -45,6 +45,13 @@ def _names(text: str) -> tuple[str, ...]:
     return tuple(name.strip() for name in text.split(",") if name.strip())
 
 
+def _level_order(text: str) -> tuple[str, tuple[str, ...]]:
+    factor, sep, levels = text.partition("=")
+    if not sep or not factor.strip() or not _names(levels):
+        raise argparse.ArgumentTypeError(f"expected FACTOR=L1,L2,..., got {text!r}")
+    return factor.strip(), _names(levels)
+
+
 def _add_analyze(parser: argparse.ArgumentParser) -> None:
     d = StudySettings()
     parser.add_argument("ratings", help="long-format CSV, one row per subject and trial")
@@ -55,6 +62,14 @@ def _add_analyze(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--alpha", type=float, default=d.alpha, help="keep terms with p < alpha")
     parser.add_argument("--levene-alpha", type=float, default=d.levene_alpha)
     parser.add_argument("--scale", type=float, nargs=2, default=d.scale, metavar=("LOW", "HIGH"))
+    parser.add_argument(
+        "--levels",
+        type=_level_order,
+        action="append",
+        default=[],
+        metavar="FACTOR=L1,L2,...",
+        help="level order in tables and plots, e.g. speed=slow,medium,fast (repeatable)",
+    )
     parser.add_argument("--no-mixed", action="store_true", help="skip the mixed model")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     parser.set_defaults(run=_run_analyze)
@@ -68,6 +83,7 @@ def _run_analyze(args: argparse.Namespace) -> int:
         alpha=args.alpha,
         scale=tuple(args.scale),
         levene_alpha=args.levene_alpha,
+        levels=dict(args.levels),
         mixed=not args.no_mixed,
     )
     result = analyze_csv(args.ratings, settings)

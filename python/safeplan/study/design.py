@@ -6,12 +6,42 @@ spaces do not depend on the coding, so any full-rank coding gives the same table
 """
 
 import itertools
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 Term = tuple[str, ...]
+Levels = Mapping[str, tuple[str, ...]]  # factor -> its levels, in the order they are shown
+
+# The paper's level orders (Sec. 6.1.1); used when a factor has exactly these levels.
+KNOWN_ORDERS = (("slow", "medium", "fast"), ("PF", "S"), ("PP", "RR"))
+
+
+def level_order(values: Iterable[str], given: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """Levels of one factor: `given` if set, else a known order (slow, medium, fast), else
+    sorted (numbers by value). Levels missing from `given` are appended, sorted."""
+    observed = list(dict.fromkeys(values))
+    known = next((order for order in KNOWN_ORDERS if set(order) == set(observed)), ())
+    first = [level for level in (given or known) if level in observed]
+    rest = sorted((level for level in observed if level not in first), key=_natural)
+    return (*first, *rest)
+
+
+def _natural(level: str) -> tuple:
+    try:
+        return (0, float(level), level)
+    except ValueError:
+        return (1, 0.0, level)
+
+
+def factor_levels(
+    frame: pd.DataFrame, factors: tuple[str, ...], given: Levels | None = None
+) -> dict[str, tuple[str, ...]]:
+    """`level_order` of every factor column; `given` overrides the order of some factors."""
+    given = given or {}
+    return {factor: level_order(frame[factor], tuple(given.get(factor, ()))) for factor in factors}
 
 
 def all_terms(factors: tuple[str, ...]) -> tuple[Term, ...]:
@@ -43,7 +73,7 @@ class Design:
     """Coded columns of every term of one ratings table, built once and sliced per model."""
 
     blocks: dict[Term, np.ndarray]  # term -> (n, prod(levels - 1)) coded columns
-    levels: dict[str, tuple[str, ...]]  # factor -> levels in order of first appearance
+    levels: Levels  # factor -> levels, see `level_order`
     n: int  # number of ratings
 
     def matrix(self, terms: tuple[Term, ...]) -> np.ndarray:
@@ -51,9 +81,11 @@ class Design:
         return np.column_stack([np.ones(self.n), *(self.blocks[term] for term in terms)])
 
 
-def build_design(frame: pd.DataFrame, factors: tuple[str, ...]) -> Design:
+def build_design(
+    frame: pd.DataFrame, factors: tuple[str, ...], levels: Levels | None = None
+) -> Design:
     """Sum-to-zero code every factor and form all interaction blocks as row-wise products."""
-    levels = {factor: tuple(pd.unique(frame[factor])) for factor in factors}
+    levels = factor_levels(frame, factors, levels)
     mains = {factor: _sum_coding(frame[factor], levels[factor]) for factor in factors}
     blocks = {}
     for term in all_terms(factors):

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .design import Levels, factor_levels
 from .errors import StudyError, StudyWarning
 from .settings import StudySettings
 
@@ -134,7 +135,7 @@ def _check_design(frame: pd.DataFrame, settings: StudySettings, source: str) -> 
             raise StudyError(
                 f"{source}: factor {factor!r} has one level ({levels[0]}); ANOVA needs two or more"
             )
-    counts = cell_counts(frame, settings.factors)
+    counts = cell_counts(frame, factor_levels(frame, settings.factors, settings.levels))
     empty = counts[counts["n"] == 0]
     if not empty.empty:
         cell = ", ".join(f"{f}={empty.iloc[0][f]}" for f in settings.factors)
@@ -151,9 +152,13 @@ def _check_design(frame: pd.DataFrame, settings: StudySettings, source: str) -> 
         )
 
 
-def cell_counts(frame: pd.DataFrame, factors: tuple[str, ...]) -> pd.DataFrame:
-    """Number of rows in every combination of factor levels (levels in order of appearance)."""
-    levels = [pd.unique(frame[factor]) for factor in factors]
-    grid = pd.MultiIndex.from_product(levels, names=list(factors))
-    counts = frame.groupby(list(factors), sort=False).size().reindex(grid, fill_value=0)
+def cell_grid(levels: Levels) -> pd.MultiIndex:
+    """Every combination of factor levels, first factor slowest."""
+    return pd.MultiIndex.from_product(list(levels.values()), names=list(levels))
+
+
+def cell_counts(frame: pd.DataFrame, levels: Levels) -> pd.DataFrame:
+    """Number of rows in every combination of factor levels."""
+    grid = cell_grid(levels)
+    counts = frame.groupby(list(levels), sort=False).size().reindex(grid, fill_value=0)
     return counts.rename("n").reset_index()

@@ -11,13 +11,13 @@ import numpy as np
 import pandas as pd
 
 from .anova import TOTAL_MEANING, AnovaTable, anova_type2_design
-from .design import Design, all_terms, build_design
+from .design import Design, Levels, all_terms, build_design
 from .elimination import EliminationStep, eliminate
 from .errors import StudyError
 from .files import write_text_atomic
 from .levene import LeveneResult, levene_test
 from .mixed import MixedResult, mixed_analysis
-from .ratings import cell_counts, check_ratings, read_ratings
+from .ratings import cell_counts, cell_grid, check_ratings, read_ratings
 from .settings import StudySettings
 
 
@@ -127,6 +127,7 @@ class StudyResult:
                 "alpha": s.alpha,
                 "scale": list(s.scale),
                 "levene_alpha": s.levene_alpha,
+                "levels": {factor: list(order) for factor, order in s.levels.items()},
                 "mixed": s.mixed,
             },
             "ratings": self.ratings,
@@ -167,8 +168,8 @@ def analyze_ratings(frame: pd.DataFrame, settings: StudySettings) -> StudyResult
 
 
 def _analyze_checked(frame: pd.DataFrame, settings: StudySettings) -> StudyResult:
-    design = build_design(frame, settings.factors)
-    counts = cell_counts(frame, settings.factors)["n"]
+    design = build_design(frame, settings.factors, settings.levels)
+    counts = cell_counts(frame, design.levels)["n"]
     balanced = counts.nunique() == 1
     notes = () if balanced else (f"unbalanced design: {counts.min()} to {counts.max()} per cell",)
     analyses = tuple(
@@ -205,7 +206,7 @@ def analyze_response(
         table=table,
         steps=elimination.steps,
         levene=levene_test(frame, response, settings.factors),
-        means=cell_means(frame, response, settings.factors),
+        means=cell_means(frame, response, design.levels),
         mixed=mixed,
         comparison=comparison,
     )
@@ -263,13 +264,13 @@ def _direction(smaller: list[bool]) -> str:
     return "mixed: some smaller, some larger"
 
 
-def cell_means(frame: pd.DataFrame, response: str, factors: tuple[str, ...]) -> tuple:
-    """Mean and standard error of `response` in every cell, levels in order of appearance."""
-    grouped = frame.groupby(list(factors), sort=False)[response]
-    summary = grouped.agg(["size", "mean", "std"])
+def cell_means(frame: pd.DataFrame, response: str, levels: Levels) -> tuple[CellMean, ...]:
+    """Mean and standard error of `response` in every cell, in the order of `cell_grid`."""
+    grouped = frame.groupby(list(levels), sort=False)[response]
+    summary = grouped.agg(["size", "mean", "std"]).reindex(cell_grid(levels))
     cells = []
-    for levels, row in summary.iterrows():
-        levels = levels if isinstance(levels, tuple) else (levels,)
+    for key, row in summary.iterrows():
+        key = key if isinstance(key, tuple) else (key,)
         se = row["std"] / np.sqrt(row["size"]) if row["size"] > 1 else float("nan")
-        cells.append(CellMean(tuple(map(str, levels)), int(row["size"]), row["mean"], se))
+        cells.append(CellMean(tuple(map(str, key)), int(row["size"]), row["mean"], se))
     return tuple(cells)

@@ -1,6 +1,7 @@
 """Settings of the study analysis and of the synthetic-ratings generator."""
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 from .errors import StudyError
 
@@ -28,6 +29,9 @@ class StudySettings:
     # Sec. 6.2 reports homogeneity "at a significance level of 0.01%"; not the paper's alpha,
     # so the default is the conventional 0.05 and the paper's value is one option away.
     levene_alpha: float = 0.05
+    # factor -> level order for tables and plots; default: the paper's (slow, medium, fast),
+    # else sorted
+    levels: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     mixed: bool = True  # also fit the subject-random-intercept model (slower: many ML fits)
 
     def __post_init__(self) -> None:
@@ -36,6 +40,9 @@ class StudySettings:
             raise StudyError(f"alpha must lie in (0, 1), got {self.alpha}")
         if not 0.0 < self.levene_alpha < 1.0:
             raise StudyError(f"levene_alpha must lie in (0, 1), got {self.levene_alpha}")
+        unknown = sorted(set(self.levels) - set(self.factors))
+        if unknown:
+            raise StudyError(f"level orders given for non-factors: {', '.join(unknown)}")
         low, high = self.scale
         if not low < high:
             raise StudyError(f"rating scale must be (low, high) with low < high, got {self.scale}")
