@@ -294,8 +294,13 @@ def test_unbalanced_design_is_analysed_with_a_warning(ratings):
     assert result.response("anxiety").table.total.df == len(ratings) - 5 - 1
 
 
-def test_study_error_is_a_value_error():
+def test_study_error_is_a_value_error_and_a_safeplan_error_inside_safeplan():
     assert issubclass(StudyError, ValueError)
+    try:
+        from safeplan.errors import SafeplanError
+    except ImportError:  # the subpackage on its own: ValueError only
+        return
+    assert issubclass(StudyError, SafeplanError)
 
 
 def test_levels_follow_the_paper_order_or_the_given_order(ratings):
