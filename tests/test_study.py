@@ -11,6 +11,9 @@ import numpy as np
 import pandas as pd
 import pytest
 import statsmodels.formula.api as smf
+from scipy import stats
+from statsmodels.stats.anova import anova_lm
+
 from safeplan.study import (
     SimulationSettings,
     StudyError,
@@ -28,8 +31,6 @@ from safeplan.study import (
 from safeplan.study.design import all_terms
 from safeplan.study.files import write_text_atomic
 from safeplan.study.paper import TABLE_3, TABLE_4, recompute
-from scipy import stats
-from statsmodels.stats.anova import anova_lm
 
 FACTORS = ("plan", "task", "speed")
 PAPER_TERMS = (("plan",), ("speed",), ("plan", "speed"))  # Plan, Speed, Plan*Speed

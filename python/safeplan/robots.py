@@ -69,7 +69,9 @@ def builtin(name: str) -> Robot:
     if name == "panda":
         return panda()
     if name not in BUILTIN_NAMES:
-        _raise(ModelError, "robot", name, f"unknown built-in robot; expected one of {BUILTIN_NAMES}")
+        _raise(
+            ModelError, "robot", name, f"unknown built-in robot; expected one of {BUILTIN_NAMES}"
+        )
     return Robot._builtin(name)
 
 

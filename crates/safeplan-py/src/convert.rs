@@ -38,7 +38,9 @@ pub fn guard<T>(f: impl FnOnce() -> safeplan::Result<T>) -> PyResult<T> {
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
-            Err(PyRuntimeError::new_err(format!("internal error in the safeplan engine (a bug, please report): {msg}")))
+            Err(PyRuntimeError::new_err(format!(
+                "internal error in the safeplan engine (a bug, please report): {msg}"
+            )))
         }
     }
 }
@@ -84,7 +86,12 @@ pub fn q_batch(q: PyArrayLikeDyn<'_, f64, AllowTypeChange>, dof: usize, name: &s
 
 /// A numpy array of `shape` from row-major `data`, with the leading N axis dropped when the
 /// caller passed one configuration.
-pub fn array<'py>(py: Python<'py>, data: Vec<f64>, batch: &QBatch, tail: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub fn array<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    batch: &QBatch,
+    tail: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let mut shape = if batch.single { Vec::new() } else { vec![batch.n] };
     shape.extend_from_slice(tail);
     let flat = numpy::PyArray1::from_vec(py, data);

@@ -1,5 +1,6 @@
 //! Python bindings of the safeplan engine: conversion and thin wrappers only.
 //! numpy in, numpy out; the GIL is released around long calls; no panic reaches Python.
+#![allow(clippy::needless_range_loop)]
 
 mod convert;
 mod geometry;

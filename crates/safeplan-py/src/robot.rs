@@ -28,14 +28,22 @@ fn mat3(values: &[f64], field: &str) -> Result<Mat3, Error> {
     if values.len() != 9 {
         return Err(Error::model(field, format!("{} values", values.len()), "expected a 3x3 matrix"));
     }
-    Ok([[values[0], values[1], values[2]], [values[3], values[4], values[5]], [values[6], values[7], values[8]]])
+    Ok([
+        [values[0], values[1], values[2]],
+        [values[3], values[4], values[5]],
+        [values[6], values[7], values[8]],
+    ])
 }
 
 fn pose4(values: &[f64], field: &str) -> Result<Pose, Error> {
     if values.len() != 16 {
         return Err(Error::model(field, format!("{} values", values.len()), "expected a 4x4 matrix"));
     }
-    let r = [[values[0], values[1], values[2]], [values[4], values[5], values[6]], [values[8], values[9], values[10]]];
+    let r = [
+        [values[0], values[1], values[2]],
+        [values[4], values[5], values[6]],
+        [values[8], values[9], values[10]],
+    ];
     Ok(Pose::new(r, [values[3], values[7], values[11]]))
 }
 
@@ -129,7 +137,13 @@ impl PyRobot {
                         mass: r.mass,
                         com: r.com,
                         inertia: mat3(&r.inertia, &format!("rows[{i}].inertia"))?,
-                        limits: JointLimits { lower, upper, max_velocity: v, max_acceleration: a, max_jerk: j },
+                        limits: JointLimits {
+                            lower,
+                            upper,
+                            max_velocity: v,
+                            max_acceleration: a,
+                            max_jerk: j,
+                        },
                         collision: Vec::new(),
                     })
                 })
@@ -210,7 +224,8 @@ impl PyRobot {
     #[getter]
     fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let col = |f: fn(&JointLimits) -> f64| self.inner.joints.iter().map(|j| f(&j.limits)).collect::<Vec<_>>();
+        let col =
+            |f: fn(&JointLimits) -> f64| self.inner.joints.iter().map(|j| f(&j.limits)).collect::<Vec<_>>();
         d.set_item("lower", col(|l| l.lower))?;
         d.set_item("upper", col(|l| l.upper))?;
         d.set_item("max_velocity", col(|l| l.max_velocity))?;
@@ -229,16 +244,35 @@ impl PyRobot {
     }
 
     /// A copy with other joint limits: five lists of dof values.
-    fn with_limits(&self, lower: Vec<f64>, upper: Vec<f64>, max_velocity: Vec<f64>, max_acceleration: Vec<f64>, max_jerk: Vec<f64>) -> PyResult<Self> {
+    fn with_limits(
+        &self,
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        max_velocity: Vec<f64>,
+        max_acceleration: Vec<f64>,
+        max_jerk: Vec<f64>,
+    ) -> PyResult<Self> {
         guard(|| {
             let n = self.inner.dof();
-            for (name, v) in [("lower", &lower), ("upper", &upper), ("max_velocity", &max_velocity), ("max_acceleration", &max_acceleration), ("max_jerk", &max_jerk)] {
+            for (name, v) in [
+                ("lower", &lower),
+                ("upper", &upper),
+                ("max_velocity", &max_velocity),
+                ("max_acceleration", &max_acceleration),
+                ("max_jerk", &max_jerk),
+            ] {
                 if v.len() != n {
                     return Err(Error::input(name, format!("{} values", v.len()), format!("expected {n}")));
                 }
             }
             let limits: Vec<JointLimits> = (0..n)
-                .map(|i| JointLimits { lower: lower[i], upper: upper[i], max_velocity: max_velocity[i], max_acceleration: max_acceleration[i], max_jerk: max_jerk[i] })
+                .map(|i| JointLimits {
+                    lower: lower[i],
+                    upper: upper[i],
+                    max_velocity: max_velocity[i],
+                    max_acceleration: max_acceleration[i],
+                    max_jerk: max_jerk[i],
+                })
                 .collect();
             self.inner.with_limits(&limits)
         })
@@ -248,12 +282,17 @@ impl PyRobot {
     /// A copy with another scalar inertia measure ("sagittal" needs frame and axis).
     #[pyo3(signature = (measure, frame = 1, axis = [0.0, 0.0, 1.0]))]
     fn with_inertia_measure(&self, measure: &str, frame: usize, axis: [f64; 3]) -> PyResult<Self> {
-        guard(|| self.inner.with_inertia_measure(measure_from(measure, frame, axis)?)).map(|r| PyRobot { inner: Arc::new(r) })
+        guard(|| self.inner.with_inertia_measure(measure_from(measure, frame, axis)?))
+            .map(|r| PyRobot { inner: Arc::new(r) })
     }
 
     /// Frames of the base, each link and the tool as 4x4 `base_from_frame`: (dof + 2, 4, 4),
     /// or (N, dof + 2, 4, 4) for a batch.
-    fn forward_kinematics<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn forward_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let b = self.batch(q)?;
         let per = (self.inner.dof() + 2) * 16;
         let robot = self.inner.clone();
@@ -267,7 +306,11 @@ impl PyRobot {
     }
 
     /// Tool (end-effector) position [m]: (3,) or (N, 3).
-    fn tool_position<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn tool_position<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let b = self.batch(q)?;
         let robot = self.inner.clone();
         let values = &b.values;
@@ -286,13 +329,22 @@ impl PyRobot {
 
     /// FK + CoM + I_b + the scalar inertia measure in one pass: a dict with "com" (N, 3) [m],
     /// "base_inertia" (N, 3, 3) [kg m^2] and "inertia" (N,) [kg m^2].
-    fn mass_properties<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyDict>> {
+    fn mass_properties<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let b = self.batch(q)?;
         let robot = self.inner.clone();
         let values = &b.values;
         let (com, inertia, measure) = detached(py, || {
-            let (mut com, mut inertia, mut measure) = (vec![0.0; 3 * b.n], vec![0.0; 9 * b.n], vec![0.0; b.n]);
-            mass_properties_batch(&robot, values, MassPropertiesOut { com: &mut com, base_inertia: &mut inertia, measure: &mut measure })?;
+            let (mut com, mut inertia, mut measure) =
+                (vec![0.0; 3 * b.n], vec![0.0; 9 * b.n], vec![0.0; b.n]);
+            mass_properties_batch(
+                &robot,
+                values,
+                MassPropertiesOut { com: &mut com, base_inertia: &mut inertia, measure: &mut measure },
+            )?;
             Ok((com, inertia, measure))
         })?;
         let d = PyDict::new(py);
@@ -303,38 +355,76 @@ impl PyRobot {
     }
 
     /// Robot centre of mass [m]: (3,) or (N, 3).
-    fn center_of_mass<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
-        self.mass_properties(py, q)?.get_item("com")?.ok_or_else(|| to_py_err(Error::input("com", "", "missing")))
+    fn center_of_mass<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.mass_properties(py, q)?
+            .get_item("com")?
+            .ok_or_else(|| to_py_err(Error::input("com", "", "missing")))
     }
 
     /// I_b, the composite inertia about the base origin in base axes [kg m^2]: (3, 3) or (N, 3, 3).
-    fn base_inertia<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
-        self.mass_properties(py, q)?.get_item("base_inertia")?.ok_or_else(|| to_py_err(Error::input("base_inertia", "", "missing")))
+    fn base_inertia<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.mass_properties(py, q)?
+            .get_item("base_inertia")?
+            .ok_or_else(|| to_py_err(Error::input("base_inertia", "", "missing")))
     }
 
     /// The robot's scalar inertia measure (its `inertia_measure` setting) [kg m^2]: () or (N,).
-    fn scalar_inertia<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
-        self.mass_properties(py, q)?.get_item("inertia")?.ok_or_else(|| to_py_err(Error::input("inertia", "", "missing")))
+    fn scalar_inertia<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.mass_properties(py, q)?
+            .get_item("inertia")?
+            .ok_or_else(|| to_py_err(Error::input("inertia", "", "missing")))
     }
 
     /// eq. 1: I_s = v^T I_b v, v the sagittal-plane normal [kg m^2]: () or (N,). Needs the
     /// "sagittal" measure.
-    fn sagittal_inertia<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn sagittal_inertia<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.scalar_with(py, q, |robot, frames, ib| match robot.inertia_measure {
-            InertiaMeasure::Sagittal { frame, axis } => Ok(sagittal_inertia(ib, sagittal_normal(frames, frame, axis))),
-            InertiaMeasure::MaxEigenvalue => Err(Error::model("inertia_measure", "max_eigenvalue", "this robot has no sagittal plane set; use with_inertia_measure('sagittal', ...)")),
+            InertiaMeasure::Sagittal { frame, axis } => {
+                Ok(sagittal_inertia(ib, sagittal_normal(frames, frame, axis)))
+            }
+            InertiaMeasure::MaxEigenvalue => Err(Error::model(
+                "inertia_measure",
+                "max_eigenvalue",
+                "this robot has no sagittal plane set; use with_inertia_measure('sagittal', ...)",
+            )),
         })
     }
 
     /// The largest eigenvalue of I_b [kg m^2]: () or (N,).
-    fn max_eigenvalue_inertia<'py>(&self, py: Python<'py>, q: PyArrayLikeDyn<'py, f64, AllowTypeChange>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn max_eigenvalue_inertia<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.scalar_with(py, q, |_, _, ib| Ok(max_eigenvalue(ib)))
     }
 
     /// Geometric Jacobian (6, dof) of `point` [m] given in frame `link` (0 = base, i = link i,
     /// dof + 1 = tool); rows are linear x y z then angular x y z.
     #[pyo3(signature = (q, link, point = [0.0, 0.0, 0.0]))]
-    fn jacobian<'py>(&self, py: Python<'py>, q: Vec<f64>, link: usize, point: [f64; 3]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        link: usize,
+        point: [f64; 3],
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let cols = guard(|| jacobian(&self.inner, &q, link, point))?;
         let dof = self.inner.dof();
         let mut data = vec![0.0; 6 * dof];
@@ -348,7 +438,12 @@ impl PyRobot {
     }
 
     fn __repr__(&self) -> String {
-        format!("Robot(name={:?}, dof={}, total_mass={:.4} kg)", self.inner.name, self.inner.dof(), self.inner.total_mass)
+        format!(
+            "Robot(name={:?}, dof={}, total_mass={:.4} kg)",
+            self.inner.name,
+            self.inner.dof(),
+            self.inner.total_mass
+        )
     }
 }
 

@@ -11,7 +11,11 @@ use crate::robot::Robot;
 pub fn check_batch(robot: &Robot, q: &[f64]) -> Result<usize> {
     let dof = robot.dof();
     if q.len() % dof != 0 {
-        return Err(Error::input("q", format!("{} values", q.len()), format!("expected a multiple of dof = {dof}")));
+        return Err(Error::input(
+            "q",
+            format!("{} values", q.len()),
+            format!("expected a multiple of dof = {dof}"),
+        ));
     }
     let n = q.len() / dof;
     for (r, row) in q.chunks_exact(dof).enumerate() {

@@ -3,8 +3,8 @@
 
 use crate::kinematics::Frames;
 use crate::math::{
-    add, mat_add, mat_vec, norm, point_mass_inertia, rotate_symmetric, scale, symmetric_eigenvalues,
-    Mat3, Vec3, ZERO3,
+    add, mat_add, mat_vec, norm, point_mass_inertia, rotate_symmetric, scale, symmetric_eigenvalues, Mat3,
+    Vec3, ZERO3,
 };
 use crate::robot::{InertiaMeasure, Robot};
 

@@ -4,6 +4,29 @@ use crate::error::{Error, Result};
 use crate::math::{axis_angle, cross, mat_vec, scale, sub, Pose, Vec3};
 use crate::robot::{Joint, JointKind, Robot};
 
+/// Which parts of a joint's transform are trivial, found once when the robot is built so that
+/// FK skips them without comparing matrices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct JointShape {
+    /// `pre` is the identity.
+    pub pre_identity: bool,
+    /// `post` is the identity.
+    pub post_identity: bool,
+    /// A revolute joint about its frame's z axis.
+    pub revolute_z: bool,
+}
+
+impl JointShape {
+    /// The shape of `joint`.
+    pub fn of(joint: &Joint) -> JointShape {
+        JointShape {
+            pre_identity: joint.pre == Pose::IDENTITY,
+            post_identity: joint.post == Pose::IDENTITY,
+            revolute_z: joint.kind == JointKind::Revolute && joint.axis == [0.0, 0.0, 1.0],
+        }
+    }
+}
+
 /// Frames of every link for one configuration: `frames[0]` is the base (identity),
 /// `frames[i]` is `base_from_link_i`, and `tool` is `base_from_tool`.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,21 +78,28 @@ fn compose_rz(a: &Pose, c: f64, s: f64) -> Pose {
     out
 }
 
+/// Joints whose sines and cosines FK computes up front, all at once (independent work the
+/// CPU overlaps), before the serial chain of transforms.
+const BATCHED_SIN_COS: usize = 16;
+
 /// Fills `frames` for configuration q. q must have `dof` entries (not checked: hot path).
 pub fn forward_kinematics_into(robot: &Robot, q: &[f64], frames: &mut Frames) {
+    let mut sc = [(0.0, 1.0); BATCHED_SIN_COS];
+    for ((out, joint), v) in sc.iter_mut().zip(&robot.joints).zip(q) {
+        *out = crate::math::sin_cos(v + joint.offset);
+    }
     let mut current = Pose::IDENTITY;
     frames.links[0] = current;
-    for (i, joint) in robot.joints.iter().enumerate() {
-        let at_joint =
-            if joint.pre == Pose::IDENTITY { current } else { current.compose(&joint.pre) };
+    for (i, (joint, shape)) in robot.joints.iter().zip(&robot.joint_shapes).enumerate() {
+        let at_joint = if shape.pre_identity { current } else { current.compose(&joint.pre) };
         frames.joints[i] = at_joint;
-        let moved = if joint.kind == JointKind::Revolute && joint.axis == [0.0, 0.0, 1.0] {
-            let (s, c) = (q[i] + joint.offset).sin_cos();
+        let moved = if shape.revolute_z {
+            let (s, c) = if i < BATCHED_SIN_COS { sc[i] } else { crate::math::sin_cos(q[i] + joint.offset) };
             compose_rz(&at_joint, c, s)
         } else {
             at_joint.compose(&motion(joint, q[i]))
         };
-        current = if joint.post == Pose::IDENTITY { moved } else { moved.compose(&joint.post) };
+        current = if shape.post_identity { moved } else { moved.compose(&joint.post) };
         frames.links[i + 1] = current;
     }
     frames.tool = current.compose(&robot.tool);

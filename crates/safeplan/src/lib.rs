@@ -11,6 +11,8 @@
 //! assert!((mp.mass - 23.45).abs() < 1e-12);
 //! ```
 #![warn(missing_docs)]
+// Matrix code reads best with explicit row and column indices.
+#![allow(clippy::needless_range_loop)]
 
 pub mod batch;
 pub mod cost;

@@ -42,7 +42,13 @@ fn revolute(a: f64, alpha: f64, d: f64, theta: f64) -> DhRow {
         mass: 0.0,
         com: [0.0; 3],
         inertia: diag(0.0, 0.0, 0.0),
-        limits: JointLimits { lower: -PI, upper: PI, max_velocity: 1.0, max_acceleration: 1.0, max_jerk: 1.0 },
+        limits: JointLimits {
+            lower: -PI,
+            upper: PI,
+            max_velocity: 1.0,
+            max_acceleration: 1.0,
+            max_jerk: 1.0,
+        },
         collision: Vec::new(),
     }
 }
@@ -123,7 +129,8 @@ pub fn puma560() -> Result<Robot> {
     ];
     // Position limits: Corke, puma560.m (qlim). Velocity, acceleration and jerk: ours, of the
     // order of the PUMA 560's rated joint speeds, to be overridden from a datasheet.
-    let qlim = [(-160.0, 160.0), (-45.0, 225.0), (-225.0, 45.0), (-110.0, 170.0), (-100.0, 100.0), (-266.0, 266.0)];
+    let qlim =
+        [(-160.0, 160.0), (-45.0, 225.0), (-225.0, 45.0), (-110.0, 170.0), (-100.0, 100.0), (-266.0, 266.0)];
     let vel = [2.0, 2.0, 2.5, 4.5, 4.5, 6.0];
     let acc = [4.0, 4.0, 5.0, 10.0, 10.0, 12.0];
     let jerk = [40.0, 40.0, 50.0, 100.0, 100.0, 120.0];
@@ -242,6 +249,10 @@ pub fn by_name(name: &str) -> Result<Robot> {
         "planar3" => planar3(),
         "puma560" => puma560(),
         "crs_a465" => crs_a465(),
-        other => Err(crate::error::Error::model("robot", other, "unknown built-in robot (planar3, puma560, crs_a465)")),
+        other => Err(crate::error::Error::model(
+            "robot",
+            other,
+            "unknown built-in robot (planar3, puma560, crs_a465)",
+        )),
     }
 }

@@ -42,12 +42,7 @@ pub struct DhRow {
 }
 
 /// Builds a robot from a DH table. Link i is named `link{i+1}`, joint i `joint{i+1}`.
-pub fn from_dh(
-    name: &str,
-    convention: DhConvention,
-    rows: &[DhRow],
-    options: RobotOptions,
-) -> Result<Robot> {
+pub fn from_dh(name: &str, convention: DhConvention, rows: &[DhRow], options: RobotOptions) -> Result<Robot> {
     let joints = rows.iter().enumerate().map(|(i, r)| joint(i, convention, r)).collect();
     let links = rows
         .iter()

@@ -8,6 +8,7 @@ mod validate;
 
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
+use crate::kinematics::JointShape;
 use crate::math::{Mat3, Pose, Vec3};
 
 /// How a joint moves its child link.
@@ -138,6 +139,8 @@ pub struct Robot {
     pub allow_massless: bool,
     /// Whether lumped, non-rigid-body link inertias are accepted (see `RobotOptions`).
     pub allow_lumped_inertia: bool,
+    /// Per joint, which parts of its transform FK may skip (derived from `joints`).
+    pub joint_shapes: Vec<JointShape>,
 }
 
 impl Robot {
@@ -151,11 +154,12 @@ impl Robot {
         let name = name.into();
         validate::chain(&joints, &links, &options)?;
         let total_mass = links.iter().map(|l| l.mass).sum();
-        let (allow_massless, allow_lumped_inertia) =
-            (options.allow_massless, options.allow_lumped_inertia);
+        let (allow_massless, allow_lumped_inertia) = (options.allow_massless, options.allow_lumped_inertia);
         let dof = joints.len();
         let home = options.home.clone().unwrap_or_else(|| vec![0.0; dof]);
+        let joint_shapes = joints.iter().map(JointShape::of).collect();
         let robot = Robot {
+            joint_shapes,
             name,
             joints,
             links,
@@ -216,9 +220,9 @@ impl Robot {
 
     /// True when q is inside the position limits.
     pub fn within_limits(&self, q: &[f64]) -> bool {
-        q.iter().zip(&self.joints).all(|(v, j)| {
-            *v >= j.limits.lower - LIMIT_TOLERANCE && *v <= j.limits.upper + LIMIT_TOLERANCE
-        })
+        q.iter()
+            .zip(&self.joints)
+            .all(|(v, j)| *v >= j.limits.lower - LIMIT_TOLERANCE && *v <= j.limits.upper + LIMIT_TOLERANCE)
     }
 
     /// A copy with other joint limits (validated).

@@ -11,10 +11,7 @@ use std::collections::HashMap;
 use super::{Joint, JointKind, JointLimits, Link, Robot, RobotOptions};
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
-use crate::math::{
-    mat_add, point_mass_inertia, rotate_symmetric, rpy, scale, sub, Mat3, Pose, Vec3,
-    ZERO3,
-};
+use crate::math::{mat_add, point_mass_inertia, rotate_symmetric, rpy, scale, sub, Mat3, Pose, Vec3, ZERO3};
 
 /// Limits that URDF cannot express, used for every joint of the chain.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,8 +61,8 @@ pub fn from_urdf(
     defaults: UrdfDefaults,
     options: RobotOptions,
 ) -> Result<Robot> {
-    let doc = roxmltree::Document::parse(xml)
-        .map_err(|e| Error::Urdf(format!("not well-formed XML: {e}")))?;
+    let doc =
+        roxmltree::Document::parse(xml).map_err(|e| Error::Urdf(format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(Error::Urdf(format!("root element is <{}>, expected <robot>", root.tag_name().name())));
@@ -100,11 +97,10 @@ fn line(node: &roxmltree::Node) -> u32 {
 
 fn numbers<const N: usize>(node: &roxmltree::Node, name: &str, default: [f64; N]) -> Result<[f64; N]> {
     let Some(text) = node.attribute(name) else { return Ok(default) };
-    let values: Vec<f64> = text
-        .split_whitespace()
-        .map(|t| t.parse::<f64>())
-        .collect::<std::result::Result<_, _>>()
-        .map_err(|_| Error::Urdf(format!("attribute {name}=\"{text}\" is not {N} numbers (line {})", line(node))))?;
+    let values: Vec<f64> =
+        text.split_whitespace().map(|t| t.parse::<f64>()).collect::<std::result::Result<_, _>>().map_err(
+            |_| Error::Urdf(format!("attribute {name}=\"{text}\" is not {N} numbers (line {})", line(node))),
+        )?;
     values.try_into().map_err(|_| {
         Error::Urdf(format!("attribute {name}=\"{text}\" must have {N} numbers (line {})", line(node)))
     })
@@ -138,14 +134,22 @@ fn parse_link(node: &roxmltree::Node, name: &str) -> Result<UrdfLink> {
         None => None,
         Some(i) => {
             let frame = origin(&i)?;
-            let mass = child(&i, "mass")
-                .and_then(|m| m.attribute("value"))
-                .ok_or_else(|| Error::model(format!("urdf.link[{name}].inertial.mass"), "missing", "<mass value> is required"))?;
+            let mass = child(&i, "mass").and_then(|m| m.attribute("value")).ok_or_else(|| {
+                Error::model(
+                    format!("urdf.link[{name}].inertial.mass"),
+                    "missing",
+                    "<mass value> is required",
+                )
+            })?;
             let mass: f64 = mass.parse().map_err(|_| {
                 Error::model(format!("urdf.link[{name}].inertial.mass"), mass, "not a number")
             })?;
             let t = child(&i, "inertia").ok_or_else(|| {
-                Error::model(format!("urdf.link[{name}].inertial.inertia"), "missing", "<inertia> is required")
+                Error::model(
+                    format!("urdf.link[{name}].inertial.inertia"),
+                    "missing",
+                    "<inertia> is required",
+                )
             })?;
             let get = |k: &str| number(&t, k).map(|v| v.unwrap_or(0.0));
             let (ixx, ixy, ixz, iyy, iyz, izz) =
@@ -194,7 +198,11 @@ fn parse_joint<'a>(node: &roxmltree::Node<'a, '_>) -> Result<UrdfJoint<'a>> {
     let parent = child(node, "parent").and_then(|n| n.attribute("link"));
     let childl = child(node, "child").and_then(|n| n.attribute("link"));
     let (Some(parent), Some(childl)) = (parent, childl) else {
-        return Err(Error::model(format!("urdf.joint[{name}]"), "parent/child", "needs <parent link> and <child link>"));
+        return Err(Error::model(
+            format!("urdf.joint[{name}]"),
+            "parent/child",
+            "needs <parent link> and <child link>",
+        ));
     };
     let axis = match child(node, "axis") {
         Some(a) => numbers(&a, "xyz", [1.0, 0.0, 0.0])?,
@@ -218,7 +226,11 @@ fn chain_between(joints: &[UrdfJoint], base: &str, tip: &str) -> Result<Vec<usiz
     let mut at = tip;
     while at != base {
         let Some(&j) = by_child.get(at) else {
-            return Err(Error::model("urdf.tip", tip, format!("no path from base link '{base}' to tip link '{tip}'")));
+            return Err(Error::model(
+                "urdf.tip",
+                tip,
+                format!("no path from base link '{base}' to tip link '{tip}'"),
+            ));
         };
         chain.push(j);
         at = joints[j].parent;
@@ -239,7 +251,14 @@ struct Body {
 
 impl Body {
     /// Merges `link`, posed at `body_from_link`, and everything fixed to it that is off the chain.
-    fn absorb(&mut self, links: &HashMap<&str, UrdfLink>, joints: &[UrdfJoint], name: &str, body_from_link: &Pose, on_chain: &[&str]) {
+    fn absorb(
+        &mut self,
+        links: &HashMap<&str, UrdfLink>,
+        joints: &[UrdfJoint],
+        name: &str,
+        body_from_link: &Pose,
+        on_chain: &[&str],
+    ) {
         let link = &links[name];
         if let Some(i) = link.inertial {
             let moved = Inertial {
@@ -253,7 +272,9 @@ impl Body {
             });
         }
         self.collision.extend(link.collision.iter().map(|s| s.transformed(body_from_link)));
-        for j in joints.iter().filter(|j| j.parent == name && j.kind == "fixed" && !on_chain.contains(&j.child)) {
+        for j in
+            joints.iter().filter(|j| j.parent == name && j.kind == "fixed" && !on_chain.contains(&j.child))
+        {
             self.absorb(links, joints, j.child, &body_from_link.compose(&j.origin), on_chain);
         }
     }
@@ -265,11 +286,14 @@ fn combine(a: &Inertial, b: &Inertial) -> Inertial {
     if mass <= 0.0 {
         return Inertial { mass, com: a.com, inertia: mat_add(&a.inertia, &b.inertia) };
     }
-    let com = scale(1.0 / mass, [
-        a.mass * a.com[0] + b.mass * b.com[0],
-        a.mass * a.com[1] + b.mass * b.com[1],
-        a.mass * a.com[2] + b.mass * b.com[2],
-    ]);
+    let com = scale(
+        1.0 / mass,
+        [
+            a.mass * a.com[0] + b.mass * b.com[0],
+            a.mass * a.com[1] + b.mass * b.com[1],
+            a.mass * a.com[2] + b.mass * b.com[2],
+        ],
+    );
     let ia = mat_add(&a.inertia, &point_mass_inertia(a.mass, sub(a.com, com)));
     let ib = mat_add(&b.inertia, &point_mass_inertia(b.mass, sub(b.com, com)));
     Inertial { mass, com, inertia: mat_add(&ia, &ib) }
@@ -301,14 +325,23 @@ fn build(
                 continue;
             }
             other => {
-                return Err(Error::model(format!("urdf.joint[{}].type", j.name), other, "only revolute, continuous, prismatic and fixed joints are supported"));
+                return Err(Error::model(
+                    format!("urdf.joint[{}].type", j.name),
+                    other,
+                    "only revolute, continuous, prismatic and fixed joints are supported",
+                ));
             }
         };
         let n = crate::math::norm(j.axis);
         if !(n.is_finite() && n > 1e-12) {
-            return Err(Error::model(format!("urdf.joint[{}].axis", j.name), format!("{:?}", j.axis), "must be non-zero"));
+            return Err(Error::model(
+                format!("urdf.joint[{}].axis", j.name),
+                format!("{:?}", j.axis),
+                "must be non-zero",
+            ));
         }
-        let (lower, upper) = if j.kind == "continuous" { (f64::NEG_INFINITY, f64::INFINITY) } else { (j.limit.0, j.limit.1) };
+        let (lower, upper) =
+            if j.kind == "continuous" { (f64::NEG_INFINITY, f64::INFINITY) } else { (j.limit.0, j.limit.1) };
         let velocity = if j.limit.2 > 0.0 { j.limit.2 } else { defaults.max_velocity };
         out_joints.push(Joint {
             name: j.name.to_string(),
@@ -317,7 +350,13 @@ fn build(
             axis: scale(1.0 / n, j.axis),
             post: Pose::IDENTITY,
             offset: 0.0,
-            limits: JointLimits { lower, upper, max_velocity: velocity, max_acceleration: defaults.max_acceleration, max_jerk: defaults.max_jerk },
+            limits: JointLimits {
+                lower,
+                upper,
+                max_velocity: velocity,
+                max_acceleration: defaults.max_acceleration,
+                max_jerk: defaults.max_jerk,
+            },
         });
         pending = Pose::IDENTITY;
         let mut body = Body { name: j.child.to_string(), inertial: None, collision: Vec::new() };
@@ -325,7 +364,11 @@ fn build(
         bodies.push(body);
     }
     if out_joints.is_empty() {
-        return Err(Error::model("urdf.chain", format!("{} joints", chain.len()), "the chain has no movable joint"));
+        return Err(Error::model(
+            "urdf.chain",
+            format!("{} joints", chain.len()),
+            "the chain has no movable joint",
+        ));
     }
     options.tool = pending.compose(&options.tool);
     let mut out_links = Vec::new();
@@ -334,10 +377,20 @@ fn build(
             Some(i) => i,
             None if options.allow_massless => Inertial { mass: 0.0, com: [0.0; 3], inertia: ZERO3 },
             None => {
-                return Err(Error::model(format!("urdf.link[{}].inertial", b.name), "missing", "a moving link needs <inertial> (or allow massless links explicitly)"));
+                return Err(Error::model(
+                    format!("urdf.link[{}].inertial", b.name),
+                    "missing",
+                    "a moving link needs <inertial> (or allow massless links explicitly)",
+                ));
             }
         };
-        out_links.push(Link { name: b.name, mass: inertial.mass, com: inertial.com, inertia: inertial.inertia, collision: b.collision });
+        out_links.push(Link {
+            name: b.name,
+            mass: inertial.mass,
+            com: inertial.com,
+            inertia: inertial.inertia,
+            collision: b.collision,
+        });
     }
     Robot::new(name, out_joints, out_links, options)
 }

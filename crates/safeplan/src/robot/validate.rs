@@ -74,11 +74,9 @@ fn joint(i: usize, j: &Joint) -> Result<()> {
     if j.kind == JointKind::Prismatic && !(l.lower.is_finite() && l.upper.is_finite()) {
         return Err(Error::model(field("limits"), l.lower, "prismatic limits must be finite"));
     }
-    for (name, v) in [
-        ("max_velocity", l.max_velocity),
-        ("max_acceleration", l.max_acceleration),
-        ("max_jerk", l.max_jerk),
-    ] {
+    for (name, v) in
+        [("max_velocity", l.max_velocity), ("max_acceleration", l.max_acceleration), ("max_jerk", l.max_jerk)]
+    {
         if !(v.is_finite() && v > 0.0) {
             return Err(Error::model(field(name), v, "must be finite and > 0"));
         }
