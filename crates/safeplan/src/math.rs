@@ -289,8 +289,9 @@ const FAST_SIN_COS_LIMIT: f64 = 1.0e5;
 /// accurate to a few ulp. Cody-Waite reduction by pi/2 (three parts, fdlibm's constants),
 /// then fdlibm's minimax kernels on [-pi/4, pi/4].
 #[inline]
+#[allow(clippy::excessive_precision)] // fdlibm's constants, digit for digit
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < FAST_SIN_COS_LIMIT) {
+    if x.is_nan() || x.abs() >= FAST_SIN_COS_LIMIT {
         return x.sin_cos();
     }
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
