@@ -338,6 +338,6 @@ mod sin_cos_tests {
             let (ws, wc) = x.sin_cos();
             assert!((s - ws).abs() < 1e-15 && (c - wc).abs() < 1e-15, "x = {x}: {s} {c} vs {ws} {wc}");
         }
-        assert_eq!(super::sin_cos(f64::INFINITY).0.is_nan(), true);
+        assert!(super::sin_cos(f64::INFINITY).0.is_nan());
     }
 }
