@@ -1,2 +1,19 @@
-//! Search: best-first over a grid of the gross-motion joints (Sec. 2.1, 3), backwards search
-//! (Sec. 4), smoothing, and the baselines.
+//! Search: best-first over a grid of the gross-motion joints (Sec. 2.1, 3) in two stages,
+//! smoothing, and the baselines (best-first without danger, Khatib's potential field).
+//!
+//! The searches see the world only through a [`Landscape`]: a function from a configuration
+//! to the measured quantities of the cost (eqs. 9-12) and a certified edge check.
+
+pub mod best_first;
+pub mod landscape;
+pub mod potential_field;
+pub mod result;
+pub mod settings;
+pub mod smoothing;
+
+pub use best_first::best_first;
+pub use landscape::{Landscape, Sample};
+pub use potential_field::{potential_field, PotentialFieldSettings};
+pub use result::{PlanResult, Status, Waypoint};
+pub use settings::{Neighbourhood, PlannerSettings, Stages};
+pub use smoothing::{smooth, SmoothingSettings};

@@ -1,0 +1,323 @@
+//! Best-first search (Latombe 1991, as in Sec. 2.1) over a grid of the active joints, in two
+//! stages (Sec. 3): it repeatedly expands the lowest-cost leaf, so it follows the steepest
+//! descent of J and escapes local minima by well-filling. Resolution complete, deterministic
+//! (ties break by insertion order), and bounded by a node and a time budget.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::time::Instant;
+
+use crate::cost::{CostSettings, Weights};
+use crate::error::{Error, Result};
+use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::settings::{Neighbourhood, PlannerSettings};
+
+/// Most joints one grid may span: cells pack into a u128 key, 16 bits a joint.
+pub const MAX_ACTIVE_JOINTS: usize = 8;
+/// Expansions between two reads of the clock.
+const CLOCK_EVERY: usize = 256;
+
+type Cell = [i16; MAX_ACTIVE_JOINTS];
+
+struct Node {
+    cell: Cell,
+    parent: Option<u32>,
+    sample: Sample,
+    stage: u8,
+}
+
+#[derive(PartialEq)]
+struct Entry {
+    cost: f64,
+    seq: u64,
+    node: u32,
+}
+
+impl Eq for Entry {}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // BinaryHeap is a max-heap: reverse so the lowest cost (then the oldest) pops first.
+        other.cost.total_cmp(&self.cost).then_with(|| other.seq.cmp(&self.seq))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+fn key(cell: &Cell) -> u128 {
+    cell.iter().enumerate().fold(0u128, |k, (i, c)| k | (u128::from(*c as u16) << (16 * i)))
+}
+
+fn offsets(active: usize, neighbourhood: Neighbourhood) -> Vec<Cell> {
+    let mut out = Vec::new();
+    match neighbourhood {
+        Neighbourhood::Axis => {
+            for j in 0..active {
+                for s in [-1i16, 1] {
+                    let mut c = [0; MAX_ACTIVE_JOINTS];
+                    c[j] = s;
+                    out.push(c);
+                }
+            }
+        }
+        Neighbourhood::Full => {
+            let total = 3usize.pow(active as u32);
+            for code in 0..total {
+                let mut c = [0; MAX_ACTIVE_JOINTS];
+                let mut rest = code;
+                for cj in c.iter_mut().take(active) {
+                    *cj = (rest % 3) as i16 - 1;
+                    rest /= 3;
+                }
+                if c.iter().any(|v| *v != 0) {
+                    out.push(c);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// One best-first search: the grid, its nodes, and the budget shared by both stages.
+struct Search<'a, L: Landscape> {
+    landscape: &'a mut L,
+    cost: &'a CostSettings,
+    settings: &'a PlannerSettings,
+    start: Vec<f64>,
+    active: usize,
+    offsets: Vec<Cell>,
+    nodes: Vec<Node>,
+    expansions: usize,
+    evaluations: usize,
+    clock: Instant,
+    q: Vec<f64>,
+    q_parent: Vec<f64>,
+}
+
+enum StageEnd {
+    Goal(u32),
+    Switch(u32),
+    Exhausted,
+    Budget,
+}
+
+impl<'a, L: Landscape> Search<'a, L> {
+    fn config_into(&self, cell: &Cell, out: &mut [f64]) {
+        out.copy_from_slice(&self.start);
+        for j in 0..self.active {
+            out[j] = self.start[j] + self.settings.resolution * f64::from(cell[j]);
+        }
+    }
+
+    fn config(&self, node: u32) -> Vec<f64> {
+        let mut q = self.start.clone();
+        let cell = self.nodes[node as usize].cell;
+        self.config_into(&cell, &mut q);
+        q
+    }
+
+    fn in_limits(&self, q: &[f64]) -> bool {
+        (0..self.active).all(|j| {
+            let (lo, hi) = self.landscape.limits(j);
+            q[j] >= lo && q[j] <= hi
+        })
+    }
+
+    fn over_budget(&self) -> bool {
+        self.expansions >= self.settings.max_expansions
+            || (self.expansions % CLOCK_EVERY == 0
+                && self.clock.elapsed().as_secs_f64() > self.settings.max_time)
+    }
+
+    fn switch_reached(&self, sample: &Sample) -> bool {
+        let d = self.cost.danger;
+        crate::cost::danger(&d, sample.measures.inertia, sample.measures.com_distance)
+            < self.settings.stages.threshold
+            && sample.measures.posture == 0.0
+    }
+
+    /// Runs best-first from `root` with `weights` until the goal, the switch condition (when
+    /// `switching`), exhaustion or the budget.
+    fn run_stage(&mut self, root: u32, weights: Weights, stage: u8, switching: bool) -> StageEnd {
+        let mut visited: HashMap<u128, u32> = HashMap::new();
+        let mut heap = BinaryHeap::new();
+        let mut seq = 0u64;
+        visited.insert(key(&self.nodes[root as usize].cell), root);
+        let root_cost = Waypoint::new(self.cost, &weights, self.nodes[root as usize].sample).cost;
+        heap.push(Entry { cost: root_cost, seq, node: root });
+        while let Some(Entry { node, .. }) = heap.pop() {
+            let sample = self.nodes[node as usize].sample;
+            let q_node = self.config(node);
+            // Stage 1 ends only at the switch: the goal alone is not a safe arrival (Sec. 3).
+            if switching {
+                if self.switch_reached(&sample) {
+                    return StageEnd::Switch(node);
+                }
+            } else if self.landscape.at_goal(&q_node, &sample) {
+                return StageEnd::Goal(node);
+            }
+            if self.over_budget() {
+                return StageEnd::Budget;
+            }
+            self.expansions += 1;
+            self.q_parent.copy_from_slice(&q_node);
+            let cell = self.nodes[node as usize].cell;
+            for k in 0..self.offsets.len() {
+                let mut next = cell;
+                for j in 0..self.active {
+                    next[j] += self.offsets[k][j];
+                }
+                let nk = key(&next);
+                if visited.contains_key(&nk) {
+                    continue;
+                }
+                let mut q = std::mem::take(&mut self.q);
+                self.config_into(&next, &mut q);
+                let accepted = self.try_cell(&q, &sample);
+                self.q = q;
+                let Some(s) = accepted else {
+                    continue;
+                };
+                let id = self.nodes.len() as u32;
+                self.nodes.push(Node { cell: next, parent: Some(node), sample: s, stage });
+                visited.insert(nk, id);
+                seq += 1;
+                let c = Waypoint::new(self.cost, &weights, s).cost;
+                if c.is_finite() {
+                    heap.push(Entry { cost: c, seq, node: id });
+                }
+            }
+        }
+        StageEnd::Exhausted
+    }
+
+    /// The sample of a neighbour cell when it is within limits, collision-free and reachable
+    /// from its parent by a free straight motion.
+    fn try_cell(&mut self, q: &[f64], parent: &Sample) -> Option<Sample> {
+        if !self.in_limits(q) {
+            return None;
+        }
+        self.evaluations += 1;
+        let s = self.landscape.sample(q);
+        if s.collision {
+            return None;
+        }
+        let parent_q = self.q_parent.clone();
+        if !self.landscape.edge_is_free(
+            &parent_q,
+            q,
+            parent.measures.obstacle_distance,
+            s.measures.obstacle_distance,
+        ) {
+            return None;
+        }
+        Some(s)
+    }
+
+    fn path_to(&self, node: u32) -> (Vec<Vec<f64>>, Vec<(Sample, u8)>) {
+        let mut ids = vec![node];
+        while let Some(p) = self.nodes[*ids.last().unwrap_or(&node) as usize].parent {
+            ids.push(p);
+        }
+        ids.reverse();
+        let path = ids.iter().map(|&i| self.config(i)).collect();
+        let samples =
+            ids.iter().map(|&i| (self.nodes[i as usize].sample, self.nodes[i as usize].stage)).collect();
+        (path, samples)
+    }
+
+    fn best_node(&self, by: impl Fn(&Sample) -> f64) -> u32 {
+        (0..self.nodes.len())
+            .min_by(|a, b| by(&self.nodes[*a].sample).total_cmp(&by(&self.nodes[*b].sample)))
+            .unwrap_or(0) as u32
+    }
+}
+
+/// Plans from `start` over the first `active` joints (the others stay at their start values).
+/// `start` must be collision-free and within limits.
+pub fn best_first<L: Landscape>(
+    landscape: &mut L,
+    start: &[f64],
+    cost: &CostSettings,
+    settings: &PlannerSettings,
+    active: usize,
+) -> Result<PlanResult> {
+    settings.validate(landscape.dof())?;
+    cost.validate()?;
+    if start.len() != landscape.dof() || start.iter().any(|v| !v.is_finite()) {
+        return Err(Error::input(
+            "start",
+            format!("{start:?}"),
+            format!("expected {} finite values", landscape.dof()),
+        ));
+    }
+    if active == 0 || active > MAX_ACTIVE_JOINTS.min(landscape.dof()) {
+        return Err(Error::input(
+            "active_joints",
+            active,
+            format!("must be in 1..={}", MAX_ACTIVE_JOINTS.min(landscape.dof())),
+        ));
+    }
+    let clock = Instant::now();
+    let root_sample = landscape.sample(start);
+    if root_sample.collision {
+        return Err(Error::input("start", format!("{start:?}"), "the start configuration is in collision"));
+    }
+    let mut search = Search {
+        landscape,
+        cost,
+        settings,
+        start: start.to_vec(),
+        active,
+        offsets: offsets(active, settings.neighbourhood),
+        nodes: vec![Node { cell: [0; MAX_ACTIVE_JOINTS], parent: None, sample: root_sample, stage: 1 }],
+        expansions: 0,
+        evaluations: 1,
+        clock,
+        q: start.to_vec(),
+        q_parent: start.to_vec(),
+    };
+    let stages = settings.stages;
+    let (status, end) = if settings.two_stage {
+        match search.run_stage(0, stages.stage1, 1, true) {
+            StageEnd::Goal(n) => (Status::Solved, n),
+            StageEnd::Switch(n) => match search.run_stage(n, stages.stage2, 2, false) {
+                StageEnd::Goal(g) => (Status::Solved, g),
+                StageEnd::Exhausted => (Status::NoPath, search.best_node(|s| s.measures.goal_distance)),
+                _ => (Status::BudgetExhausted, search.best_node(|s| s.measures.goal_distance)),
+            },
+            StageEnd::Exhausted => (Status::NoSafePath, search.best_node(|s| danger_of(cost, s))),
+            StageEnd::Budget => (Status::NoSafePath, search.best_node(|s| danger_of(cost, s))),
+        }
+    } else {
+        match search.run_stage(0, stages.stage1, 1, false) {
+            StageEnd::Goal(g) => (Status::Solved, g),
+            StageEnd::Exhausted => (Status::NoPath, search.best_node(|s| s.measures.goal_distance)),
+            _ => (Status::BudgetExhausted, search.best_node(|s| s.measures.goal_distance)),
+        }
+    };
+    let (path, samples) = search.path_to(end);
+    let waypoints = samples
+        .iter()
+        .map(|(s, stage)| Waypoint::new(cost, if *stage == 2 { &stages.stage2 } else { &stages.stage1 }, *s))
+        .collect();
+    let stage2_index = samples.iter().position(|(_, stage)| *stage == 2).map(|i| i.saturating_sub(1));
+    Ok(PlanResult {
+        status,
+        path,
+        waypoints,
+        stage2_index,
+        expansions: search.expansions,
+        evaluations: search.evaluations,
+        nanoseconds: search.clock.elapsed().as_nanos() as u64,
+    })
+}
+
+fn danger_of(cost: &CostSettings, s: &Sample) -> f64 {
+    crate::cost::danger(&cost.danger, s.measures.inertia, s.measures.com_distance)
+}

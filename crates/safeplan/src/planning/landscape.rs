@@ -1,0 +1,33 @@
+//! What a search needs to know of the world: the cost measures at a configuration, and
+//! whether the straight joint-space motion between two configurations is free.
+
+use crate::cost::Measures;
+use crate::math::Vec3;
+
+/// The measured quantities of one configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Inputs of the cost terms (eqs. 9-12).
+    pub measures: Measures,
+    /// True when the robot's finest spheres intersect an obstacle (or itself).
+    pub collision: bool,
+    /// Decomposition level of the sphere hierarchies the distance query needed.
+    pub level: usize,
+    /// Tool position [m].
+    pub tool: Vec3,
+}
+
+/// A cost landscape over full configurations (all joints).
+pub trait Landscape {
+    /// Number of joints.
+    fn dof(&self) -> usize;
+    /// Joint position limits (lower, upper) [rad or m].
+    fn limits(&self, joint: usize) -> (f64, f64);
+    /// Measures at q.
+    fn sample(&mut self, q: &[f64]) -> Sample;
+    /// True when the straight motion from `a` to `b` is collision-free. `clearance_a` and
+    /// `clearance_b` are the obstacle distances at the ends [m], already known to the caller.
+    fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool;
+    /// True when the goal is reached at this sample (e.g. tool within tolerance of the goal).
+    fn at_goal(&self, q: &[f64], sample: &Sample) -> bool;
+}
