@@ -73,19 +73,17 @@ impl Shape {
     /// The same shape expressed in the parent frame of `parent_from_owner`.
     pub fn transformed(&self, parent_from_owner: &Pose) -> Shape {
         match self {
-            Shape::Sphere { center, radius } => Shape::Sphere {
-                center: parent_from_owner.transform_point(*center),
-                radius: *radius,
-            },
+            Shape::Sphere { center, radius } => {
+                Shape::Sphere { center: parent_from_owner.transform_point(*center), radius: *radius }
+            }
             Shape::Capsule { a, b, radius } => Shape::Capsule {
                 a: parent_from_owner.transform_point(*a),
                 b: parent_from_owner.transform_point(*b),
                 radius: *radius,
             },
-            Shape::Cuboid { pose, half_extents } => Shape::Cuboid {
-                pose: parent_from_owner.compose(pose),
-                half_extents: *half_extents,
-            },
+            Shape::Cuboid { pose, half_extents } => {
+                Shape::Cuboid { pose: parent_from_owner.compose(pose), half_extents: *half_extents }
+            }
         }
     }
 }

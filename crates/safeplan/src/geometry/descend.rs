@@ -1,0 +1,170 @@
+//! Branch and bound over a pair of sphere hierarchies: the pair of nodes whose surface
+//! distance (a lower bound of every leaf pair below them, by the containment invariant) is not
+//! below the best leaf distance found so far is never refined.
+
+use super::distance_ball_ball::ball_distance;
+use super::sphere_tree::Node;
+use crate::math::{Pose, Vec3};
+
+/// Read access to the nodes of one hierarchy and their centres in the world frame.
+pub(crate) trait View {
+    /// Node `i` (centre in the owner's frame).
+    fn node(&self, i: usize) -> &Node;
+    /// Centre of node `i` in the world frame [m].
+    fn center(&mut self, i: usize) -> Vec3;
+}
+
+/// A hierarchy already in the world frame (obstacles, people).
+pub(crate) struct Fixed<'a> {
+    pub nodes: &'a [Node],
+}
+
+impl View for Fixed<'_> {
+    #[inline]
+    fn node(&self, i: usize) -> &Node {
+        &self.nodes[i]
+    }
+    #[inline]
+    fn center(&mut self, i: usize) -> Vec3 {
+        self.nodes[i].center
+    }
+}
+
+/// A link's hierarchy, posed on demand: a centre is transformed the first time it is needed
+/// in a query (`stamp[i] == epoch` marks it done), so unvisited nodes cost nothing.
+pub(crate) struct Posed<'a> {
+    pub nodes: &'a [Node],
+    pub pose: &'a Pose,
+    pub posed: &'a mut [Vec3],
+    pub stamp: &'a mut [u32],
+    pub epoch: u32,
+}
+
+impl View for Posed<'_> {
+    #[inline]
+    fn node(&self, i: usize) -> &Node {
+        &self.nodes[i]
+    }
+    #[inline]
+    fn center(&mut self, i: usize) -> Vec3 {
+        if self.stamp[i] != self.epoch {
+            self.posed[i] = self.pose.transform_point(self.nodes[i].center);
+            self.stamp[i] = self.epoch;
+        }
+        self.posed[i]
+    }
+}
+
+/// A node pair waiting to be examined, with its surface distance [m].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Task {
+    a: u32,
+    b: u32,
+    lower_bound: f64,
+}
+
+/// The state of one query across all the hierarchy pairs it descends.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Search {
+    /// Smallest leaf-pair surface distance found [m]; negative when leaves overlap.
+    pub best: f64,
+    /// max(level) of the leaf pair that gave `best`.
+    pub best_level: usize,
+    /// One below the deepest level at which examined balls still overlapped: the level at
+    /// which the covering was found clear (Sec. 2.1.3).
+    pub clear_level: usize,
+}
+
+impl Search {
+    pub fn new() -> Search {
+        Search { best: f64::INFINITY, best_level: 0, clear_level: 0 }
+    }
+
+    /// True once overlapping leaves were found: the answer (collision, distance 0) is known.
+    #[inline]
+    pub fn collided(&self) -> bool {
+        self.best < 0.0
+    }
+}
+
+/// Reusable buffers of `descend`.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Buffers {
+    stack: Vec<Task>,
+    kids: Vec<(f64, u32)>,
+}
+
+/// Descends from the roots of `a` and `b` (whose surface distance is `root_bound` [m]);
+/// returns true when it lowered `search.best`.
+pub(crate) fn descend<A: View, B: View>(
+    a: &mut A,
+    b: &mut B,
+    root_bound: f64,
+    search: &mut Search,
+    buf: &mut Buffers,
+) -> bool {
+    let mut improved = false;
+    buf.stack.clear();
+    buf.stack.push(Task { a: 0, b: 0, lower_bound: root_bound });
+    while let Some(task) = buf.stack.pop() {
+        if task.lower_bound >= search.best {
+            continue;
+        }
+        let (na, nb) = (*a.node(task.a as usize), *b.node(task.b as usize));
+        let level = na.level.max(nb.level) as usize;
+        if na.is_leaf() && nb.is_leaf() {
+            search.best = task.lower_bound;
+            search.best_level = level;
+            improved = true;
+            if search.collided() {
+                return true;
+            }
+            continue;
+        }
+        if task.lower_bound < 0.0 {
+            search.clear_level = search.clear_level.max(level + 1);
+        }
+        refine(a, b, task, &na, &nb, search.best, buf);
+    }
+    improved
+}
+
+/// Pushes the children pairs of `task` that may still beat `best`, nearest on top. The side
+/// with the larger ball is split (the other when it is a leaf).
+fn refine<A: View, B: View>(
+    a: &mut A,
+    b: &mut B,
+    task: Task,
+    na: &Node,
+    nb: &Node,
+    best: f64,
+    buf: &mut Buffers,
+) {
+    buf.kids.clear();
+    let split_a = !na.is_leaf() && (nb.is_leaf() || na.radius >= nb.radius);
+    if split_a {
+        let cb = b.center(task.b as usize);
+        for c in na.children() {
+            let r = a.node(c).radius;
+            let d = ball_distance(a.center(c), r, cb, nb.radius);
+            if d < best {
+                buf.kids.push((d, c as u32));
+            }
+        }
+    } else {
+        let ca = a.center(task.a as usize);
+        for c in nb.children() {
+            let r = b.node(c).radius;
+            let d = ball_distance(ca, na.radius, b.center(c), r);
+            if d < best {
+                buf.kids.push((d, c as u32));
+            }
+        }
+    }
+    // Farthest first onto the stack, so the nearest pair is examined next.
+    buf.kids.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(y.1.cmp(&x.1)));
+    for &(d, c) in &buf.kids {
+        let (ta, tb) = if split_a { (c, task.b) } else { (task.a, c) };
+        buf.stack.push(Task { a: ta, b: tb, lower_bound: d });
+    }
+}

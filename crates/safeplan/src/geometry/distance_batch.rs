@@ -1,0 +1,51 @@
+//! Distance queries over a batch of N configurations, with one scratch workspace.
+
+use super::distance_robot_environment::{
+    robot_distance, robot_distance_brute_force, Distance, DistanceScratch,
+};
+use super::distance_self::self_distance;
+use super::environment::{Environment, Excluded};
+use super::robot_geometry::RobotGeometry;
+use crate::batch::check_batch;
+use crate::error::Result;
+use crate::kinematics::{forward_kinematics_into, Frames};
+use crate::robot::Robot;
+
+/// Which distance a batch computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DistanceQuery {
+    /// Robot against environment, branch and bound (`robot_distance`).
+    Hierarchical,
+    /// Robot against environment, brute force over finest balls (`robot_distance_brute_force`).
+    BruteForce,
+    /// Non-adjacent links against each other (`self_distance`).
+    SelfDistance,
+}
+
+/// FK and the distance `query` for every configuration of a flat (N, dof) batch `q`.
+pub fn distance_batch(
+    robot: &Robot,
+    geometry: &RobotGeometry,
+    env: &Environment,
+    excluded: &Excluded,
+    q: &[f64],
+    query: DistanceQuery,
+) -> Result<Vec<Distance>> {
+    let n = check_batch(robot, q)?;
+    excluded.validate(env)?;
+    let mut frames = Frames::new(robot);
+    let mut scratch = DistanceScratch::new(geometry);
+    let mut out = Vec::with_capacity(n);
+    for qi in q.chunks_exact(robot.dof()) {
+        forward_kinematics_into(robot, qi, &mut frames);
+        let poses = &frames.links[1..];
+        out.push(match query {
+            DistanceQuery::Hierarchical => robot_distance(geometry, poses, env, excluded, &mut scratch),
+            DistanceQuery::BruteForce => {
+                robot_distance_brute_force(geometry, poses, env, excluded, &mut scratch)
+            }
+            DistanceQuery::SelfDistance => self_distance(geometry, poses, &mut scratch),
+        });
+    }
+    Ok(out)
+}

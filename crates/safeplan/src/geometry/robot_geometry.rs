@@ -1,0 +1,158 @@
+//! The robot's sphere hierarchies: one per link, in the link frame.
+
+use super::sphere_tree::SphereTree;
+use super::tree_settings::TreeSettings;
+use crate::error::{Error, Result};
+use crate::geometry::Shape;
+use crate::math::{dot, norm, scale, sub, Vec3};
+use crate::robot::Robot;
+
+/// Segments shorter than this are not turned into capsules [m] (ours: below any link length).
+const MIN_SEGMENT: f64 = 1e-6;
+
+/// Sphere hierarchies of every link of a robot, in link frames. A link's hierarchy comes from
+/// its collision primitives (`Link::collision`: the built-ins' capsules and spheres, URDF
+/// `<collision>` primitives) or, when it has none, from capsules of `link_radius` along the
+/// link's kinematic segments (joint axis point, DH corner, link origin, next joint).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotGeometry {
+    /// One hierarchy per link (index as in `Robot::links`); `None` for a link without geometry.
+    pub links: Vec<Option<SphereTree>>,
+    /// Link names, as in `Robot::links`.
+    pub link_names: Vec<String>,
+    /// Link pairs (i < j) checked by `self_distance`: not adjacent (j > i + 1), both with
+    /// geometry, and apart at the home configuration (pairs in contact there, such as the
+    /// links of a spherical wrist, are taken as touching by design; ours, as MoveIt's setup
+    /// assistant disables "default" collisions).
+    pub self_pairs: Vec<(usize, usize)>,
+    pub(crate) offsets: Vec<usize>,
+}
+
+impl RobotGeometry {
+    /// Hierarchies from each link's collision primitives, or from capsules along the link.
+    ///
+    /// ```
+    /// use safeplan::geometry::{RobotGeometry, TreeSettings};
+    /// let robot = safeplan::robot::builtin::puma560().unwrap();
+    /// let geometry = RobotGeometry::from_robot(&robot, &TreeSettings::default()).unwrap();
+    /// assert_eq!(geometry.links.len(), 6);
+    /// ```
+    pub fn from_robot(robot: &Robot, settings: &TreeSettings) -> Result<RobotGeometry> {
+        settings.validate()?;
+        let trees = (0..robot.dof())
+            .map(|i| {
+                let shapes = link_shapes(robot, i, settings.link_radius);
+                if shapes.is_empty() {
+                    return Ok(None);
+                }
+                SphereTree::from_shapes(&shapes, settings)
+                    .map(Some)
+                    .map_err(|e| rename(e, &robot.links[i].name))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        RobotGeometry::from_trees(robot, trees)
+    }
+
+    /// Hierarchies given explicitly, one entry per link (`None`: no geometry).
+    pub fn from_trees(robot: &Robot, links: Vec<Option<SphereTree>>) -> Result<RobotGeometry> {
+        if links.len() != robot.dof() {
+            return Err(Error::scene(
+                "links",
+                links.len(),
+                format!("expected one entry per link ({})", robot.dof()),
+            ));
+        }
+        let mut offsets = Vec::with_capacity(links.len() + 1);
+        let mut total = 0;
+        for t in &links {
+            offsets.push(total);
+            total += t.as_ref().map_or(0, |t| t.nodes().len());
+        }
+        offsets.push(total);
+        let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
+        let mut geometry = RobotGeometry { links, link_names, self_pairs: Vec::new(), offsets };
+        geometry.self_pairs = super::distance_self::pairs_apart_at(&geometry, robot, &robot.home);
+        Ok(geometry)
+    }
+
+    /// Hierarchies over explicit balls per link (centre [m] in the link frame, radius [m]),
+    /// as spherized URDFs give them; an empty list leaves a link without geometry.
+    pub fn from_link_spheres(robot: &Robot, spheres: Vec<Vec<(Vec3, f64)>>) -> Result<RobotGeometry> {
+        let trees = spheres
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| {
+                if s.is_empty() {
+                    Ok(None)
+                } else {
+                    SphereTree::from_spheres(s)
+                        .map(Some)
+                        .map_err(|e| rename(e, &format!("link_spheres[{i}]")))
+                }
+            })
+            .collect::<Result<Vec<_>>>()?;
+        RobotGeometry::from_trees(robot, trees)
+    }
+
+    /// Number of nodes of all hierarchies together.
+    pub fn node_count(&self) -> usize {
+        self.offsets.last().copied().unwrap_or(0)
+    }
+
+    /// Index of link `link`'s first node in a flat array of all nodes.
+    #[inline]
+    pub fn offset(&self, link: usize) -> usize {
+        self.offsets[link]
+    }
+
+    /// The deepest level of any link's hierarchy.
+    pub fn max_level(&self) -> usize {
+        self.links.iter().flatten().map(|t| t.depth() - 1).max().unwrap_or(0)
+    }
+}
+
+/// The link's collision primitives, or capsules along its kinematic segments.
+fn link_shapes(robot: &Robot, i: usize, radius: f64) -> Vec<Shape> {
+    let link = &robot.links[i];
+    if !link.collision.is_empty() {
+        return link.collision.clone();
+    }
+    let points = kinematic_points(robot, i);
+    let mut shapes: Vec<Shape> = points
+        .windows(2)
+        .filter(|w| norm(sub(w[1], w[0])) > MIN_SEGMENT)
+        .map(|w| Shape::Capsule { a: w[0], b: w[1], radius })
+        .collect();
+    if shapes.is_empty() {
+        // A link of zero length (a wrist link): a ball at its joint.
+        shapes.push(Shape::Sphere { center: points[0], radius });
+    }
+    shapes
+}
+
+/// The polyline of a link in its own frame: where its joint's axis passes, the corner after
+/// the offset along that axis (DH d), the link origin, and the next joint (or the tool).
+fn kinematic_points(robot: &Robot, i: usize) -> Vec<Vec3> {
+    let joint = &robot.joints[i];
+    let link_from_moved = joint.post.inverse();
+    let along_axis = scale(dot(joint.post.translation, joint.axis), joint.axis);
+    let next = match robot.joints.get(i + 1) {
+        Some(j) => j.pre.translation,
+        None => robot.tool.translation,
+    };
+    vec![
+        link_from_moved.transform_point([0.0; 3]),
+        link_from_moved.transform_point(along_axis),
+        [0.0; 3],
+        next,
+    ]
+}
+
+fn rename(e: Error, link: &str) -> Error {
+    match e {
+        Error::Scene { field, value, reason } => {
+            Error::Scene { field: format!("links.{link}.{field}"), value, reason }
+        }
+        other => other,
+    }
+}

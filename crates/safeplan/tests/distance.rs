@@ -1,0 +1,292 @@
+//! Distance queries: the branch and bound over sphere hierarchies equals brute force over the
+//! finest balls, on seeded random scenes (the count is a knob: SAFEPLAN_DISTANCE_CASES).
+
+use safeplan::geometry::*;
+use safeplan::kinematics::forward_kinematics;
+use safeplan::math::{rpy, Pose, Vec3};
+use safeplan::robot::{builtin, Robot};
+
+/// SplitMix64: a small seeded generator, so the cases are the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn point(&mut self, half: f64) -> Vec3 {
+        [self.uniform(-half, half), self.uniform(-half, half), self.uniform(-half, half)]
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+}
+
+fn cases() -> usize {
+    std::env::var("SAFEPLAN_DISTANCE_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(1000)
+}
+
+fn random_shape(rng: &mut Rng) -> Shape {
+    let center = rng.point(1.0);
+    match rng.below(3) {
+        0 => Shape::Sphere { center, radius: rng.uniform(0.02, 0.3) },
+        1 => Shape::Capsule {
+            a: center,
+            b: safeplan::math::add(center, rng.point(0.4)),
+            radius: rng.uniform(0.02, 0.15),
+        },
+        _ => Shape::Cuboid {
+            pose: Pose::new(
+                rpy(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)),
+                center,
+            ),
+            half_extents: [rng.uniform(0.01, 0.4), rng.uniform(0.01, 0.4), rng.uniform(0.01, 0.4)],
+        },
+    }
+}
+
+fn random_human(rng: &mut Rng, name: &str, settings: &TreeSettings) -> Human {
+    let regions = ["head", "torso", "right_hand", "left_hand"]
+        .iter()
+        .map(|r| HumanRegion::from_shapes(*r, &[random_shape(rng)], settings).unwrap())
+        .collect();
+    Human { name: name.into(), regions, com: [0.0; 3], points: Vec::new() }
+}
+
+fn random_q(rng: &mut Rng, robot: &Robot) -> Vec<f64> {
+    robot.joints.iter().map(|j| rng.uniform(j.limits.lower, j.limits.upper)).collect()
+}
+
+struct Case {
+    robot: Robot,
+    geometry: RobotGeometry,
+    env: Environment,
+    excluded: Excluded,
+    q: Vec<f64>,
+}
+
+fn random_case(rng: &mut Rng, robots: &[Robot]) -> Case {
+    let settings = TreeSettings { levels: 1 + rng.below(5), ..TreeSettings::default() };
+    let robot = robots[rng.below(robots.len())].clone();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    let obstacles = (0..rng.below(4))
+        .map(|i| Obstacle::from_shapes(format!("o{i}"), &[random_shape(rng)], &settings).unwrap())
+        .collect();
+    let humans: Vec<Human> =
+        (0..rng.below(3)).map(|i| random_human(rng, &format!("h{i}"), &settings)).collect();
+    let excluded = if !humans.is_empty() && rng.below(2) == 0 {
+        Excluded::region(0, "right_hand")
+    } else {
+        Excluded::none()
+    };
+    let env = Environment::new(obstacles, humans).unwrap();
+    let q = random_q(rng, &robot);
+    Case { robot, geometry, env, excluded, q }
+}
+
+#[test]
+fn hierarchical_distance_equals_brute_force_on_random_scenes() {
+    let robots = [builtin::planar3().unwrap(), builtin::puma560().unwrap(), builtin::crs_a465().unwrap()];
+    let mut rng = Rng(20240611);
+    let (mut collisions, mut agreed) = (0, 0);
+    for case_index in 0..cases() {
+        let c = random_case(&mut rng, &robots);
+        let frames = forward_kinematics(&c.robot, &c.q).unwrap();
+        let mut scratch = DistanceScratch::new(&c.geometry);
+        let fast = robot_distance(&c.geometry, &frames.links[1..], &c.env, &c.excluded, &mut scratch);
+        let slow =
+            robot_distance_brute_force(&c.geometry, &frames.links[1..], &c.env, &c.excluded, &mut scratch);
+        assert_eq!(fast.collision, slow.collision, "case {case_index}: {fast:?} vs {slow:?}");
+        if fast.distance.is_finite() || slow.distance.is_finite() {
+            assert!(
+                (fast.distance - slow.distance).abs() <= 1e-12,
+                "case {case_index}: {fast:?} vs {slow:?}"
+            );
+        } else {
+            assert_eq!(fast.object, ObjectRef::None);
+        }
+        collisions += usize::from(fast.collision);
+        agreed += 1;
+    }
+    eprintln!("{agreed} random scenes agree with brute force ({collisions} in collision)");
+    // Both kinds of answer occur, so the test exercises both.
+    assert!(collisions > agreed / 20 && collisions < agreed, "{collisions} collisions in {agreed}");
+}
+
+#[test]
+fn hierarchical_self_distance_equals_brute_force() {
+    let robots = [builtin::puma560().unwrap(), builtin::crs_a465().unwrap()];
+    let mut rng = Rng(7);
+    for _ in 0..cases() / 4 {
+        let robot = &robots[rng.below(2)];
+        let settings = TreeSettings { levels: 1 + rng.below(5), ..TreeSettings::default() };
+        let geometry = RobotGeometry::from_robot(robot, &settings).unwrap();
+        let frames = forward_kinematics(robot, &random_q(&mut rng, robot)).unwrap();
+        let mut scratch = DistanceScratch::new(&geometry);
+        let fast = self_distance(&geometry, &frames.links[1..], &mut scratch);
+        let slow = self_distance_brute_force(&geometry, &frames.links[1..]);
+        assert_eq!(fast.collision, slow.collision);
+        assert!((fast.distance - slow.distance).abs() <= 1e-12, "{fast:?} vs {slow:?}");
+    }
+}
+
+fn one_ball_robot() -> (Robot, RobotGeometry) {
+    let robot = builtin::planar3().unwrap();
+    let tree = SphereTree::from_spheres(vec![([0.0; 3], 0.1)]).unwrap();
+    let geometry = RobotGeometry::from_trees(&robot, vec![None, None, Some(tree)]).unwrap();
+    (robot, geometry)
+}
+
+fn ball_env(center: Vec3, radius: f64) -> Environment {
+    let o =
+        Obstacle::from_shapes("ball", &[Shape::Sphere { center, radius }], &TreeSettings::default()).unwrap();
+    Environment::new(vec![o], vec![]).unwrap()
+}
+
+fn query(robot: &Robot, geometry: &RobotGeometry, env: &Environment, excluded: &Excluded) -> Distance {
+    let frames = forward_kinematics(robot, &[0.0, 0.0, 0.0]).unwrap();
+    robot_distance(geometry, &frames.links[1..], env, excluded, &mut DistanceScratch::new(geometry))
+}
+
+#[test]
+fn distance_is_zero_when_spheres_touch() {
+    let (robot, geometry) = one_ball_robot();
+    // planar3 at q = 0: the tip (link 3 origin) is at x = 1.05 m.
+    let d = query(&robot, &geometry, &ball_env([1.05 + 0.3, 0.0, 0.0], 0.2), &Excluded::none());
+    assert!(d.distance.abs() < 1e-12 && !d.collision, "{d:?}");
+}
+
+#[test]
+fn overlapping_spheres_collide_with_distance_zero_at_the_finest_level() {
+    let (robot, geometry) = one_ball_robot();
+    let d = query(&robot, &geometry, &ball_env([1.2, 0.0, 0.0], 0.2), &Excluded::none());
+    assert!(d.collision && d.distance == 0.0, "{d:?}");
+    assert_eq!((d.link, d.object), (2, ObjectRef::Obstacle(0)));
+}
+
+#[test]
+fn an_empty_environment_has_infinite_distance_and_no_object() {
+    let (robot, geometry) = one_ball_robot();
+    let d = query(&robot, &geometry, &Environment::default(), &Excluded::none());
+    assert_eq!(d, Distance::NOTHING);
+}
+
+#[test]
+fn clear_level_zero_balls_need_no_decomposition() {
+    let robot = builtin::puma560().unwrap();
+    let geometry = RobotGeometry::from_robot(&robot, &TreeSettings::default()).unwrap();
+    let frames = forward_kinematics(&robot, &robot.home).unwrap();
+    let far = ball_env([5.0, 0.0, 0.0], 0.2);
+    let d = robot_distance(
+        &geometry,
+        &frames.links[1..],
+        &far,
+        &Excluded::none(),
+        &mut DistanceScratch::new(&geometry),
+    );
+    assert_eq!(d.level, 0);
+    // A table right under the reaching arm makes the query open finer levels.
+    let table =
+        Shape::Cuboid { pose: Pose::from_translation([0.6, 0.0, -0.2]), half_extents: [0.4, 0.4, 0.05] };
+    let near = Environment::new(
+        vec![Obstacle::from_shapes("table", &[table], &TreeSettings::default()).unwrap()],
+        vec![],
+    )
+    .unwrap();
+    let q = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let frames = forward_kinematics(&robot, &q).unwrap();
+    let d = robot_distance(
+        &geometry,
+        &frames.links[1..],
+        &near,
+        &Excluded::none(),
+        &mut DistanceScratch::new(&geometry),
+    );
+    assert!(d.level >= 1, "{d:?}");
+}
+
+#[test]
+fn an_excluded_region_is_not_an_obstacle_but_the_rest_of_the_person_is() {
+    let (robot, geometry) = one_ball_robot();
+    let settings = TreeSettings::default();
+    let hand = HumanRegion::from_shapes(
+        "right_hand",
+        &[Shape::Sphere { center: [1.2, 0.0, 0.0], radius: 0.05 }],
+        &settings,
+    )
+    .unwrap();
+    let torso = HumanRegion::from_shapes(
+        "torso",
+        &[Shape::Sphere { center: [1.8, 0.0, 0.0], radius: 0.2 }],
+        &settings,
+    )
+    .unwrap();
+    let person = Human { name: "p".into(), regions: vec![hand, torso], com: [1.8, 0.0, 0.0], points: vec![] };
+    let env = Environment::new(vec![], vec![person]).unwrap();
+    let all = query(&robot, &geometry, &env, &Excluded::none());
+    assert!(all.collision);
+    let interactive = query(&robot, &geometry, &env, &Excluded::region(0, "right_hand"));
+    assert!(!interactive.collision);
+    assert_eq!(interactive.object, ObjectRef::Human { human: 0, region: 1 });
+    assert!((interactive.distance - (1.8 - 0.2 - 1.05 - 0.1)).abs() < 1e-12);
+}
+
+#[test]
+fn an_unknown_excluded_region_is_rejected_with_its_name() {
+    let env = Environment::default();
+    let err = Excluded::region(0, "tail").validate(&env).unwrap_err();
+    assert!(err.to_string().contains("excluded[0].human"), "{err}");
+}
+
+#[test]
+fn links_without_collision_geometry_get_capsules_along_the_links() {
+    let mut robot = builtin::puma560().unwrap();
+    for l in &mut robot.links {
+        l.collision.clear();
+    }
+    let settings = TreeSettings::default();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    assert!(geometry.links.iter().all(|t| t.is_some()));
+    // Link 2 (the upper arm, a = 0.4318 m): its root ball spans the link.
+    let root = geometry.links[1].as_ref().unwrap().root();
+    assert!((root.radius - (0.5 * 0.4318 + settings.link_radius)).abs() < 1e-6, "{root:?}");
+}
+
+#[test]
+fn wrist_links_in_contact_at_home_are_not_self_pairs() {
+    let robot = builtin::puma560().unwrap();
+    let geometry = RobotGeometry::from_robot(&robot, &TreeSettings::default()).unwrap();
+    assert!(!geometry.self_pairs.contains(&(3, 5)));
+    let frames = forward_kinematics(&robot, &robot.home).unwrap();
+    let d = self_distance(&geometry, &frames.links[1..], &mut DistanceScratch::new(&geometry));
+    assert!(!d.collision, "{d:?}");
+}
+
+#[test]
+fn a_batch_matches_one_query_per_configuration() {
+    let robot = builtin::puma560().unwrap();
+    let settings = TreeSettings::default();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    let env = ball_env([0.5, 0.3, 0.0], 0.2);
+    let mut rng = Rng(3);
+    let qs: Vec<f64> = (0..20).flat_map(|_| random_q(&mut rng, &robot)).collect();
+    let batch =
+        distance_batch(&robot, &geometry, &env, &Excluded::none(), &qs, DistanceQuery::Hierarchical).unwrap();
+    for (q, d) in qs.chunks(6).zip(&batch) {
+        let frames = forward_kinematics(&robot, q).unwrap();
+        let one = robot_distance(
+            &geometry,
+            &frames.links[1..],
+            &env,
+            &Excluded::none(),
+            &mut DistanceScratch::new(&geometry),
+        );
+        assert_eq!(&one, d);
+    }
+}
