@@ -295,7 +295,7 @@ pub fn best_first<L: Landscape>(
             StageEnd::Budget => (Status::NoSafePath, search.best_node(|s| danger_of(cost, s))),
         }
     } else {
-        match search.run_stage(0, stages.stage1, 1, false) {
+        match search.run_stage(0, settings.single_weights(), 1, false) {
             StageEnd::Goal(g) => (Status::Solved, g),
             StageEnd::Exhausted => (Status::NoPath, search.best_node(|s| s.measures.goal_distance)),
             _ => (Status::BudgetExhausted, search.best_node(|s| s.measures.goal_distance)),
@@ -304,7 +304,14 @@ pub fn best_first<L: Landscape>(
     let (path, samples) = search.path_to(end);
     let waypoints = samples
         .iter()
-        .map(|(s, stage)| Waypoint::new(cost, if *stage == 2 { &stages.stage2 } else { &stages.stage1 }, *s))
+        .map(|(s, stage)| {
+            let weights = match (settings.two_stage, *stage) {
+                (false, _) => settings.single_weights(),
+                (true, 2) => stages.stage2,
+                (true, _) => stages.stage1,
+            };
+            Waypoint::new(cost, &weights, *s)
+        })
         .collect();
     let stage2_index = samples.iter().position(|(_, stage)| *stage == 2).map(|i| i.saturating_sub(1));
     Ok(PlanResult {

@@ -6,8 +6,10 @@
 
 pub mod best_first;
 pub mod landscape;
+pub mod plan;
 pub mod potential_field;
 pub mod result;
+pub mod scene;
 pub mod settings;
 pub mod smoothing;
 
@@ -17,3 +19,5 @@ pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use result::{PlanResult, Status, Waypoint};
 pub use settings::{Neighbourhood, PlannerSettings, Stages};
 pub use smoothing::{smooth, SmoothingSettings};
+pub use plan::{evaluate, plan_best_first, plan_potential_field};
+pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};

@@ -78,8 +78,11 @@ pub struct PlannerSettings {
     pub active_joints: Option<usize>,
     /// Stage weights and threshold.
     pub stages: Stages,
-    /// Two stages (Sec. 3) or one search with the stage-1 weights throughout.
+    /// Two stages (Sec. 3), or one search with `single_stage` weights throughout.
     pub two_stage: bool,
+    /// Weights of the single-stage search; `None` = the stage-1 weights (the same terms with
+    /// the same emphasis on danger, for comparing one stage with two).
+    pub single_stage: Option<Weights>,
     /// Stop after this many expansions (ours: 200 000).
     pub max_expansions: usize,
     /// Stop after this much time [s] (ours: 10 s).
@@ -94,6 +97,7 @@ impl Default for PlannerSettings {
             active_joints: None,
             stages: Stages::TABLE_2,
             two_stage: true,
+            single_stage: None,
             max_expansions: 200_000,
             max_time: 10.0,
         }
@@ -117,6 +121,15 @@ impl PlannerSettings {
         if !(self.max_time.is_finite() && self.max_time > 0.0) {
             return Err(Error::input("max_time", self.max_time, "must be > 0 [s]"));
         }
-        self.stages.validate()
+        if self.two_stage {
+            self.stages.validate()
+        } else {
+            self.single_weights().validate("single_stage")
+        }
+    }
+
+    /// The weights of a single-stage search.
+    pub fn single_weights(&self) -> Weights {
+        self.single_stage.unwrap_or(self.stages.stage1)
     }
 }

@@ -1,0 +1,100 @@
+//! Planning one segment of a task on a real scene: checks, the two-stage best-first search,
+//! smoothing per stage, and the baselines on the same cost code.
+
+use crate::cost::{CostSettings, Weights};
+use crate::error::{Error, Result};
+use crate::planning::best_first::best_first;
+use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::potential_field::{potential_field, PotentialFieldSettings};
+use crate::planning::result::{PlanResult, Waypoint};
+use crate::planning::scene::{Problem, SceneLandscape};
+use crate::planning::settings::PlannerSettings;
+use crate::planning::smoothing::{smooth, SmoothingSettings};
+
+fn check_start(problem: &Problem, land: &mut SceneLandscape, start: &[f64]) -> Result<()> {
+    problem.validate()?;
+    problem.robot.check_configuration(start, "start")?;
+    let s = land.sample(start);
+    if s.collision {
+        return Err(Error::input("start", format!("{start:?}"), "the start configuration is in collision"));
+    }
+    Ok(())
+}
+
+/// Best-first (two-stage unless `settings.two_stage` is false) from `start`, then, when
+/// `smoothing` is given, each stage's stretch shortcut on its own so the switch stays put.
+pub fn plan_best_first(
+    problem: &Problem,
+    start: &[f64],
+    cost: &CostSettings,
+    settings: &PlannerSettings,
+    smoothing: Option<&SmoothingSettings>,
+) -> Result<PlanResult> {
+    let mut land = SceneLandscape::new(problem);
+    check_start(problem, &mut land, start)?;
+    let mut result = best_first(&mut land, start, cost, settings, problem.active_joints)?;
+    if let Some(sm) = smoothing {
+        smooth_result(&mut land, cost, settings, sm, &mut result)?;
+    }
+    result.evaluations = land.samples;
+    Ok(result)
+}
+
+fn weights_of(settings: &PlannerSettings, stage2: bool) -> Weights {
+    match (settings.two_stage, stage2) {
+        (false, _) => settings.single_weights(),
+        (true, true) => settings.stages.stage2,
+        (true, false) => settings.stages.stage1,
+    }
+}
+
+fn smooth_result(
+    land: &mut SceneLandscape,
+    cost: &CostSettings,
+    settings: &PlannerSettings,
+    sm: &SmoothingSettings,
+    result: &mut PlanResult,
+) -> Result<()> {
+    let clock = std::time::Instant::now();
+    let samples: Vec<Sample> = result.waypoints.iter().map(|w| w.sample).collect();
+    let split = result.stage2_index.unwrap_or(result.path.len() - 1);
+    let (p1, s1) = smooth(land, cost, &result.path[..=split], &samples[..=split], sm)?;
+    let (mut path, mut all) = (p1, s1);
+    let mut stage2_index = None;
+    if result.stage2_index.is_some() {
+        let (p2, s2) = smooth(land, cost, &result.path[split..], &samples[split..], sm)?;
+        stage2_index = Some(path.len() - 1);
+        path.extend(p2.into_iter().skip(1));
+        all.extend(s2.into_iter().skip(1));
+    }
+    let boundary = stage2_index.unwrap_or(usize::MAX);
+    result.waypoints =
+        all.iter().enumerate().map(|(i, s)| Waypoint::new(cost, &weights_of(settings, i > boundary), *s)).collect();
+    result.path = path;
+    result.stage2_index = stage2_index;
+    result.nanoseconds += clock.elapsed().as_nanos() as u64;
+    Ok(())
+}
+
+/// Khatib's potential-field planner on the same scene and cost code.
+pub fn plan_potential_field(
+    problem: &Problem,
+    start: &[f64],
+    cost: &CostSettings,
+    settings: &PotentialFieldSettings,
+) -> Result<PlanResult> {
+    let mut land = SceneLandscape::new(problem);
+    check_start(problem, &mut land, start)?;
+    let mut r = potential_field(&mut land, start, cost, settings, problem.active_joints)?;
+    r.evaluations = land.samples;
+    Ok(r)
+}
+
+/// Every measure and term at each configuration of `qs` (rows of `dof` values), for plots.
+pub fn evaluate(problem: &Problem, qs: &[f64], cost: &CostSettings) -> Result<Vec<Waypoint>> {
+    let mut land = SceneLandscape::new(problem);
+    let dof = land.dof();
+    crate::batch::check_batch(&problem.robot, qs)?;
+    let w = Weights::new(1.0, 1.0, 1.0);
+    Ok(qs.chunks_exact(dof).map(|q| Waypoint::new(cost, &w, land.sample(q))).collect())
+}

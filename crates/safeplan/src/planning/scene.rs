@@ -1,0 +1,236 @@
+//! The landscape of a real scene: a robot, its sphere hierarchies, obstacles and people,
+//! measured at each configuration with the engine's FK, inertia and distance queries.
+
+use std::sync::Arc;
+
+use crate::cost::{posture_potential, Measures};
+use crate::error::{Error, Result};
+use crate::geometry::{robot_distance, self_distance, DistanceScratch, Environment, Excluded, RobotGeometry};
+use crate::inertia::{inertia_measure, mass_properties};
+use crate::kinematics::{forward_kinematics_into, Frames};
+use crate::math::{distance, norm, Vec3};
+use crate::planning::landscape::{Landscape, Sample};
+use crate::robot::{JointKind, Robot};
+
+/// Where a segment ends.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Goal {
+    /// A tool position [m]; D_G is the tool's distance to it (eq. 9).
+    Position(Vec3),
+    /// A configuration; D_G is the largest joint difference of the active joints [rad].
+    Configuration(Vec<f64>),
+}
+
+/// The posture potential's target (Sec. 4): quadrants of `half_width` around `center`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Posture {
+    /// Joint angles of the intermediate location [rad].
+    pub center: Vec<f64>,
+    /// Half the quadrant width [rad] (ours: pi/4, so the quadrant spans 90 degrees).
+    pub half_width: f64,
+    /// Joints the posture applies to (the first `joints`).
+    pub joints: usize,
+}
+
+/// Ours: the quadrant of eq. 12 spans 90 degrees, centred on the IL's joint angle.
+pub const DEFAULT_POSTURE_HALF_WIDTH: f64 = std::f64::consts::FRAC_PI_4;
+/// Ours: the end effector is at a position goal within 5 cm (half a grid step of the PUMA's
+/// forearm at the paper's 0.1 rad resolution).
+pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.05;
+/// Deepest bisection of an edge whose clearance does not certify it (2^-8 of the edge).
+const EDGE_DEPTH: u32 = 8;
+
+/// One planning problem: the scene, which body regions are not obstacles, the goal.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The robot.
+    pub robot: Arc<Robot>,
+    /// Its sphere hierarchies.
+    pub geometry: Arc<RobotGeometry>,
+    /// Obstacles and people.
+    pub environment: Arc<Environment>,
+    /// Body regions left out of the obstacle set in this (interactive) segment.
+    pub excluded: Excluded,
+    /// The goal.
+    pub goal: Goal,
+    /// Goal tolerance: [m] for position goals, [rad] for configuration goals.
+    pub goal_tolerance: f64,
+    /// Joints searched over (for configuration goals and the posture).
+    pub active_joints: usize,
+    /// The posture potential's target, when imposed (Sec. 4).
+    pub posture: Option<Posture>,
+    /// Whether self-collision between non-adjacent links counts as collision.
+    pub self_collision: bool,
+}
+
+impl Problem {
+    /// Checks the goal, the tolerance and the exclusions against the scene.
+    pub fn validate(&self) -> Result<()> {
+        match &self.goal {
+            Goal::Position(p) if p.iter().any(|v| !v.is_finite()) => {
+                return Err(Error::input("goal", format!("{p:?}"), "must be finite [m]"));
+            }
+            Goal::Configuration(q) => self.robot.check_configuration(q, "goal")?,
+            _ => {}
+        }
+        if !(self.goal_tolerance.is_finite() && self.goal_tolerance > 0.0) {
+            return Err(Error::input("goal_tolerance", self.goal_tolerance, "must be > 0"));
+        }
+        self.excluded.validate(&self.environment)
+    }
+}
+
+/// The landscape of a `Problem`, with its scratch buffers.
+pub struct SceneLandscape<'a> {
+    problem: &'a Problem,
+    frames: Frames,
+    scratch: DistanceScratch,
+    reach: Vec<f64>,
+    /// Configurations measured so far.
+    pub samples: usize,
+}
+
+impl<'a> SceneLandscape<'a> {
+    /// A landscape over `problem`.
+    pub fn new(problem: &'a Problem) -> SceneLandscape<'a> {
+        SceneLandscape {
+            problem,
+            frames: Frames::new(&problem.robot),
+            scratch: DistanceScratch::new(&problem.geometry),
+            reach: reach_bounds(&problem.robot, &problem.geometry),
+            samples: 0,
+        }
+    }
+
+    /// Bound on how far any robot sphere moves on the straight motion a -> b [m].
+    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).zip(&self.reach).map(|((x, y), r)| (y - x).abs() * r).sum()
+    }
+
+    fn edge_free_at(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64, depth: u32) -> bool {
+        // Distance is 1-Lipschitz in each sphere's position and no sphere moves farther than
+        // the bound, so the motion is free when the end clearances cover it.
+        if ca + cb > self.motion_bound(a, b) {
+            return true;
+        }
+        if depth == 0 {
+            return true;
+        }
+        let mid: Vec<f64> = a.iter().zip(b).map(|(x, y)| 0.5 * (x + y)).collect();
+        let s = self.sample(&mid);
+        if s.collision {
+            return false;
+        }
+        let cm = s.measures.obstacle_distance;
+        self.edge_free_at(a, &mid, ca, cm, depth - 1) && self.edge_free_at(&mid, b, cm, cb, depth - 1)
+    }
+}
+
+/// Per joint, an upper bound on the distance from its axis to any point of any robot sphere
+/// it moves [m] (1 for prismatic joints: their motion moves points by exactly |dq|).
+pub fn reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
+    let extent: Vec<f64> = geometry
+        .links
+        .iter()
+        .map(|t| t.as_ref().map_or(0.0, |t| t.nodes().iter().map(|n| norm(n.center) + n.radius).fold(0.0, f64::max)))
+        .collect();
+    let n = robot.dof();
+    (0..n)
+        .map(|j| {
+            if robot.joints[j].kind == JointKind::Prismatic {
+                return 1.0;
+            }
+            let mut chain = 0.0;
+            let mut best: f64 = 0.0;
+            for k in j..n {
+                if k > j {
+                    chain += norm(robot.joints[k].pre.translation);
+                }
+                chain += norm(robot.joints[k].post.translation);
+                // Prismatic joints further out can extend the chain up to their upper limit.
+                if k > j && robot.joints[k].kind == JointKind::Prismatic {
+                    chain += robot.joints[k].limits.upper.abs().max(robot.joints[k].limits.lower.abs());
+                }
+                best = best.max(chain + extent[k]);
+            }
+            best
+        })
+        .collect()
+}
+
+impl Landscape for SceneLandscape<'_> {
+    fn dof(&self) -> usize {
+        self.problem.robot.dof()
+    }
+
+    fn limits(&self, joint: usize) -> (f64, f64) {
+        let l = &self.problem.robot.joints[joint].limits;
+        (l.lower, l.upper)
+    }
+
+    fn sample(&mut self, q: &[f64]) -> Sample {
+        self.samples += 1;
+        let p = self.problem;
+        forward_kinematics_into(&p.robot, q, &mut self.frames);
+        let mp = mass_properties(&p.robot, &self.frames);
+        let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
+        let com_distance =
+            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
+        let poses = &self.frames.links[1..];
+        let mut d = robot_distance(&p.geometry, poses, &p.environment, &p.excluded, &mut self.scratch);
+        if p.self_collision {
+            let s = self_distance(&p.geometry, poses, &mut self.scratch);
+            if s.collision {
+                d.collision = true;
+                d.distance = 0.0;
+            }
+        }
+        let tool = self.frames.tool.translation;
+        let goal_distance = match &p.goal {
+            Goal::Position(g) => distance(tool, *g),
+            Goal::Configuration(g) => {
+                q.iter().zip(g).take(p.active_joints).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+            }
+        };
+        let posture = p.posture.as_ref().map_or(0.0, |ps| {
+            posture_potential(&q[..ps.joints], &ps.center[..ps.joints], ps.half_width)
+        });
+        Sample {
+            measures: Measures { goal_distance, obstacle_distance: d.distance, inertia, com_distance, posture },
+            collision: d.collision,
+            level: d.level,
+            tool,
+        }
+    }
+
+    fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
+        self.edge_free_at(a, b, clearance_a, clearance_b, EDGE_DEPTH)
+    }
+
+    fn at_goal(&self, _q: &[f64], sample: &Sample) -> bool {
+        sample.measures.goal_distance <= self.problem.goal_tolerance
+    }
+}
+
+/// The robot's largest scalar inertia over its joint ranges, estimated from seeded samples:
+/// the I_max of eq. 5 that the paper's simulations use ("the maximum robot inertia").
+pub fn max_inertia(robot: &Robot, samples: usize) -> f64 {
+    let mut frames = Frames::new(robot);
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut q = robot.home.clone();
+    let mut best: f64 = 0.0;
+    for k in 0..=samples {
+        if k > 0 {
+            for (v, j) in q.iter_mut().zip(&robot.joints) {
+                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                let (lo, hi) = (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
+                *v = lo + u * (hi - lo);
+            }
+        }
+        forward_kinematics_into(robot, &q, &mut frames);
+        let mp = mass_properties(robot, &frames);
+        best = best.max(inertia_measure(robot, &frames, &mp.base_inertia));
+    }
+    best
+}

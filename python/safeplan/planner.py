@@ -1,0 +1,334 @@
+"""The planners: the safe planner of Kulić & Croft (two-stage best-first with the danger
+criterion, Secs. 2-3) and its baselines on the same scenes and cost code: best-first without
+danger, and Khatib's potential-field planner (Sec. 6.1.1).
+
+Values the paper gives cite their table or equation; every other default is ours.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .errors import InputError, _raise
+
+__all__ = [
+    "BestFirstPlanner",
+    "CostSettings",
+    "PlanResult",
+    "PlannerSettings",
+    "PotentialFieldPlanner",
+    "SafePlanner",
+    "Stages",
+]
+
+
+@dataclass(frozen=True)
+class Stages:
+    """Weights (W_G, W_O, W_D) of the two stages of the search (eq. 11, Sec. 3).
+
+    threshold: stage 1 ends when the danger criterion is below it (ours: 0.35 for the product
+    criterion, which is 1 at I_max and D_min, eq. 8).
+    """
+
+    stage1: tuple[float, float, float] = (0.1, 0.2, 0.7)
+    stage2: tuple[float, float, float] = (0.7, 0.2, 0.1)
+    threshold: float = 0.35
+
+    @classmethod
+    def table1(cls, threshold: float = 0.35) -> Stages:
+        """Table 1 of the paper (planar arm): 0.2/0/0.8 then 0.9/0/0.1."""
+        return cls((0.2, 0.0, 0.8), (0.9, 0.0, 0.1), threshold)
+
+    @classmethod
+    def table2(cls, threshold: float = 0.35) -> Stages:
+        """Table 2 of the paper (PUMA560): 0.1/0.2/0.7 then 0.7/0.2/0.1."""
+        return cls((0.1, 0.2, 0.7), (0.7, 0.2, 0.1), threshold)
+
+
+@dataclass(frozen=True)
+class CostSettings:
+    """Parameters of the cost terms. The paper gives none of these numbers; all are ours.
+
+    criterion: "product" (eqs. 5-8) or "sum" (eqs. 2-4).
+    min_distance, max_distance: D_min and D_max of eqs. 3, 6, 7 [m].
+    epsilon: the cap of eq. 3 near D_min [m].
+    inertia_weight, distance_weight: W_i and W_d of eq. 4 (W_i + W_d = 1).
+    max_inertia: I_max of eq. 5 [kg m^2]; None = the robot's largest inertia, as in Sec. 5.
+    influence_distance: D_Omin of eq. 10 [m].
+    danger_scale: K of eq. 11 (the paper: 1 for the sum criterion).
+    posture_weight: weight of the posture potential (eq. 12) in J.
+    """
+
+    criterion: str = "product"
+    min_distance: float = 0.3
+    max_distance: float = 1.5
+    epsilon: float = 0.01
+    inertia_weight: float = 0.5
+    distance_weight: float = 0.5
+    max_inertia: float | None = None
+    influence_distance: float = 0.15
+    danger_scale: float = 1.0
+    posture_weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """Settings of the searches.
+
+    resolution: grid step of the active joints [rad] (Sec. 2.1: 0.1 rad).
+    neighbourhood: "full" (3^n - 1 neighbours) or "axis" (2n). Ours: full.
+    active_joints: joints searched over; None = the robot's gross-motion joints (Sec. 3).
+    two_stage: the two-stage search of Sec. 3; False = one stage with `single_stage` weights
+    (None: the stage-1 weights).
+    goal_tolerance: how close the tool must come to a position goal [m] (ours: 0.05).
+    max_expansions, max_time: the search budget (ours: 200 000 nodes, 10 s).
+    smoothing: shortcut the grid path (Sec. 3); check_step: the finer step it checks at [rad].
+    self_collision: count self-collision of non-adjacent links (ours: off).
+    """
+
+    resolution: float = 0.1
+    neighbourhood: str = "full"
+    active_joints: int | None = None
+    two_stage: bool = True
+    single_stage: tuple[float, float, float] | None = None
+    goal_tolerance: float = 0.05
+    max_expansions: int = 200_000
+    max_time: float = 10.0
+    smoothing: bool = True
+    check_step: float = 0.025
+    self_collision: bool = False
+    posture_half_width: float = math.pi / 4
+
+
+@dataclass
+class _Request:
+    method: str
+    start: list[float]
+    goal_position: tuple[float, float, float] | None
+    goal_configuration: list[float] | None
+    goal_tolerance: float
+    excluded: list[tuple[int, str]]
+    active_joints: int
+    resolution: float
+    neighbourhood: str
+    stage1: tuple[float, float, float]
+    stage2: tuple[float, float, float]
+    threshold: float
+    two_stage: bool
+    single_stage: tuple[float, float, float] | None
+    max_expansions: int
+    max_time: float
+    smoothing: bool
+    check_step: float
+    self_collision: bool
+    posture_center: list[float] | None
+    posture_half_width: float
+
+
+@dataclass
+class PlanResult:
+    """A planned segment. Failure is data: ``status`` says why.
+
+    status: "solved", "no_path", "no_safe_path", "budget_exhausted" or "local_minimum".
+    path: (N, dof) configurations [rad]. metrics: named arrays per waypoint (cost, goal,
+    obstacle, danger, posture, inertia, com_distance, obstacle_distance, goal_distance,
+    level, collision, tool). stage2_index: where stage 2 began.
+    """
+
+    status: str
+    path: np.ndarray
+    metrics: dict[str, np.ndarray]
+    stage2_index: int | None
+    expansions: int
+    evaluations: int
+    nanoseconds: int
+    planner: str = ""
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "solved"
+
+    @property
+    def seconds(self) -> float:
+        return self.nanoseconds * 1e-9
+
+    def summary(self) -> dict:
+        m = self.metrics
+        return {
+            "planner": self.planner,
+            "status": self.status,
+            "waypoints": len(self.path),
+            "path_length_rad": float(np.abs(np.diff(self.path, axis=0)).sum()) if len(self.path) > 1 else 0.0,
+            "max_danger": float(np.max(m["danger"])),
+            "mean_danger": float(np.mean(m["danger"])),
+            "min_com_distance": float(np.min(m["com_distance"])),
+            "min_obstacle_distance": float(np.min(m["obstacle_distance"])),
+            "expansions": self.expansions,
+            "planning_ms": self.nanoseconds * 1e-6,
+            "stage2_index": self.stage2_index,
+        }
+
+    def write(self, out: str | Path, name: str = "path") -> list[Path]:
+        """Writes ``NAME.csv`` (q and metrics per waypoint) and ``NAME.json``, each whole or
+        not at all."""
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        dof = self.path.shape[1]
+        cols = [f"q{i + 1}" for i in range(dof)]
+        scalar = [k for k, v in self.metrics.items() if v.ndim == 1]
+        rows = [",".join(cols + scalar + ["tool_x", "tool_y", "tool_z"])]
+        for i in range(len(self.path)):
+            vals = [*self.path[i], *(self.metrics[k][i] for k in scalar), *self.metrics["tool"][i]]
+            rows.append(",".join(f"{v:.9g}" for v in vals))
+        csv_path = _atomic_write(out / f"{name}.csv", "\n".join(rows) + "\n")
+        doc = {
+            **self.summary(),
+            "evaluations": self.evaluations,
+            "nanoseconds": self.nanoseconds,
+            "settings": self.settings,
+            "path": self.path.tolist(),
+            "metrics": {k: v.tolist() for k, v in self.metrics.items()},
+        }
+        json_path = _atomic_write(out / f"{name}.json", json.dumps(doc, indent=1))
+        return [csv_path, json_path]
+
+
+def _atomic_write(path: Path, text: str) -> Path:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _goal(goal) -> tuple[tuple[float, float, float] | None, list[float] | None]:
+    if isinstance(goal, dict):
+        if "position" in goal:
+            return _goal(goal["position"])
+        if "configuration" in goal:
+            return None, [float(v) for v in goal["configuration"]]
+    g = np.asarray(goal, dtype=float)
+    if g.shape == (3,):
+        return (float(g[0]), float(g[1]), float(g[2])), None
+    _raise(InputError, "goal", goal, "expected a position (3,) or {'configuration': q}")
+    raise AssertionError
+
+
+class _BestFirstBase:
+    name = "best_first"
+
+    def __init__(self, cost: CostSettings, stages: Stages, settings: PlannerSettings):
+        self.cost, self.stages, self.settings = cost, stages, settings
+
+    def _cost_for(self, scene) -> CostSettings:
+        if self.cost.criterion == "product" and self.cost.max_inertia is None:
+            return replace(self.cost, max_inertia=_core.robot_max_inertia(scene.robot))
+        return replace(self.cost, max_inertia=self.cost.max_inertia or 1.0)
+
+    def _request(self, scene, start, goal, interactive, target, method, posture=None) -> _Request:
+        s = self.settings
+        robot = scene.robot
+        goal_position, goal_configuration = _goal(goal)
+        excluded = scene.excluded_for(target) if interactive else []
+        return _Request(
+            method=method,
+            start=[float(v) for v in np.asarray(start, dtype=float)],
+            goal_position=goal_position,
+            goal_configuration=goal_configuration,
+            goal_tolerance=s.goal_tolerance if goal_position else s.resolution / 2,
+            excluded=excluded,
+            active_joints=s.active_joints or robot.gross_joints,
+            resolution=s.resolution,
+            neighbourhood=s.neighbourhood,
+            stage1=tuple(self.stages.stage1),
+            stage2=tuple(self.stages.stage2),
+            threshold=self.stages.threshold,
+            two_stage=s.two_stage,
+            single_stage=s.single_stage,
+            max_expansions=s.max_expansions,
+            max_time=s.max_time,
+            smoothing=s.smoothing,
+            check_step=s.check_step,
+            self_collision=s.self_collision,
+            posture_center=None if posture is None else [float(v) for v in posture],
+            posture_half_width=s.posture_half_width,
+        )
+
+    def plan(self, scene, start, goal, interactive: bool = False, target=None, posture=None) -> PlanResult:
+        """Plans one segment from ``start`` to ``goal`` (a tool position [m] or
+        ``{"configuration": q}``). In an interactive segment the person's ``target`` region
+        (e.g. ``"right_hand"`` or ``(person_index, "right_hand")``) is not an obstacle."""
+        cost = self._cost_for(scene)
+        req = self._request(scene, start, goal, interactive, target, self.method, posture)
+        raw = _core.plan(scene.core, req, cost)
+        return PlanResult(
+            status=raw["status"],
+            path=raw["path"],
+            metrics=raw["metrics"],
+            stage2_index=raw["stage2_index"],
+            expansions=raw["expansions"],
+            evaluations=raw["evaluations"],
+            nanoseconds=raw["nanoseconds"],
+            planner=self.name,
+            settings={"cost": asdict(cost), "stages": asdict(self.stages), "planner": asdict(self.settings)},
+        )
+
+    method = "best_first"
+
+    def evaluate(self, scene, q, goal, interactive: bool = False, target=None) -> dict[str, np.ndarray]:
+        """Every cost term and measure at each configuration of q (N, dof), for plots."""
+        cost = self._cost_for(scene)
+        req = self._request(scene, np.asarray(q, float).reshape(-1, scene.robot.dof)[0], goal, interactive, target, self.method)
+        qs = np.asarray(q, dtype=float).reshape(-1, scene.robot.dof)
+        return _core.evaluate_terms(scene.core, req, cost, qs.tolist())["metrics"]
+
+
+class SafePlanner(_BestFirstBase):
+    """The safe planner: two-stage best-first search with the danger criterion (Secs. 2-3)."""
+
+    name = "safe"
+
+    def __init__(
+        self,
+        danger: str = "product",
+        stages: Stages | None = None,
+        settings: PlannerSettings | None = None,
+        cost: CostSettings | None = None,
+    ):
+        cost = replace(cost or CostSettings(), criterion=danger)
+        super().__init__(cost, stages or Stages.table2(), settings or PlannerSettings())
+
+
+class BestFirstPlanner(_BestFirstBase):
+    """Baseline: best-first search without the danger term (W_D = 0), one stage with the
+    stage-2 goal and obstacle weights (Sec. 5, Fig. 9)."""
+
+    name = "best_first_no_danger"
+
+    def __init__(self, weights=(0.7, 0.2, 0.0), settings: PlannerSettings | None = None, cost: CostSettings | None = None):
+        settings = replace(settings or PlannerSettings(), two_stage=False, single_stage=tuple(weights))
+        super().__init__(cost or CostSettings(), Stages.table2(), settings)
+
+
+class PotentialFieldPlanner(_BestFirstBase):
+    """Baseline: Khatib's potential-field planner (Khatib 1986), as in the experiments."""
+
+    name = "potential_field"
+    method = "potential_field"
+
+    def __init__(self, settings: PlannerSettings | None = None, cost: CostSettings | None = None):
+        settings = replace(settings or PlannerSettings(), smoothing=False, max_expansions=20_000)
+        super().__init__(cost or CostSettings(), Stages.table2(), settings)
