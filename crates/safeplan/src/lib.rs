@@ -18,6 +18,7 @@ pub mod batch;
 pub mod cost;
 pub mod error;
 pub mod geometry;
+pub mod ik;
 pub mod inertia;
 pub mod kinematics;
 pub mod math;

@@ -15,9 +15,9 @@ pub mod smoothing;
 
 pub use best_first::best_first;
 pub use landscape::{Landscape, Sample};
+pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use result::{PlanResult, Status, Waypoint};
+pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{Neighbourhood, PlannerSettings, Stages};
 pub use smoothing::{smooth, SmoothingSettings};
-pub use plan::{evaluate, plan_best_first, plan_potential_field};
-pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};

@@ -68,8 +68,11 @@ fn smooth_result(
         all.extend(s2.into_iter().skip(1));
     }
     let boundary = stage2_index.unwrap_or(usize::MAX);
-    result.waypoints =
-        all.iter().enumerate().map(|(i, s)| Waypoint::new(cost, &weights_of(settings, i > boundary), *s)).collect();
+    result.waypoints = all
+        .iter()
+        .enumerate()
+        .map(|(i, s)| Waypoint::new(cost, &weights_of(settings, i > boundary), *s))
+        .collect();
     result.path = path;
     result.stage2_index = stage2_index;
     result.nanoseconds += clock.elapsed().as_nanos() as u64;

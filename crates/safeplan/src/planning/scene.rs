@@ -132,7 +132,10 @@ pub fn reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
     let extent: Vec<f64> = geometry
         .links
         .iter()
-        .map(|t| t.as_ref().map_or(0.0, |t| t.nodes().iter().map(|n| norm(n.center) + n.radius).fold(0.0, f64::max)))
+        .map(|t| {
+            t.as_ref()
+                .map_or(0.0, |t| t.nodes().iter().map(|n| norm(n.center) + n.radius).fold(0.0, f64::max))
+        })
         .collect();
     let n = robot.dof();
     (0..n)
@@ -192,11 +195,18 @@ impl Landscape for SceneLandscape<'_> {
                 q.iter().zip(g).take(p.active_joints).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
             }
         };
-        let posture = p.posture.as_ref().map_or(0.0, |ps| {
-            posture_potential(&q[..ps.joints], &ps.center[..ps.joints], ps.half_width)
-        });
+        let posture = p
+            .posture
+            .as_ref()
+            .map_or(0.0, |ps| posture_potential(&q[..ps.joints], &ps.center[..ps.joints], ps.half_width));
         Sample {
-            measures: Measures { goal_distance, obstacle_distance: d.distance, inertia, com_distance, posture },
+            measures: Measures {
+                goal_distance,
+                obstacle_distance: d.distance,
+                inertia,
+                com_distance,
+                posture,
+            },
             collision: d.collision,
             level: d.level,
             tool,
@@ -224,7 +234,8 @@ pub fn max_inertia(robot: &Robot, samples: usize) -> f64 {
             for (v, j) in q.iter_mut().zip(&robot.joints) {
                 state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
                 let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                let (lo, hi) = (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
+                let (lo, hi) =
+                    (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
                 *v = lo + u * (hi - lo);
             }
         }
