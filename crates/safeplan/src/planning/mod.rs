@@ -4,6 +4,7 @@
 //! The searches see the world only through a [`Landscape`]: a function from a configuration
 //! to the measured quantities of the cost (eqs. 9-12) and a certified edge check.
 
+pub mod backwards;
 pub mod best_first;
 pub mod landscape;
 pub mod plan;
@@ -21,3 +22,4 @@ pub use result::{PlanResult, Status, Waypoint};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{Neighbourhood, PlannerSettings, Stages};
 pub use smoothing::{smooth, SmoothingSettings};
+pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};

@@ -19,6 +19,9 @@ pub enum Goal {
     Position(Vec3),
     /// A configuration; D_G is the largest joint difference of the active joints [rad].
     Configuration(Vec<f64>),
+    /// Clearance from the obstacles of at least this [m]: where the backwards search of
+    /// Sec. 4 stops ("once obstacle influence is minimal"); D_G = max(0, d - D_O).
+    Clearance(f64),
 }
 
 /// The posture potential's target (Sec. 4): quadrants of `half_width` around `center`.
@@ -71,6 +74,9 @@ impl Problem {
                 return Err(Error::input("goal", format!("{p:?}"), "must be finite [m]"));
             }
             Goal::Configuration(q) => self.robot.check_configuration(q, "goal")?,
+            Goal::Clearance(d) if !(d.is_finite() && *d > 0.0) => {
+                return Err(Error::input("goal.clearance", d, "must be > 0 [m]"));
+            }
             _ => {}
         }
         if !(self.goal_tolerance.is_finite() && self.goal_tolerance > 0.0) {
@@ -194,6 +200,7 @@ impl Landscape for SceneLandscape<'_> {
             Goal::Configuration(g) => {
                 q.iter().zip(g).take(p.active_joints).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
             }
+            Goal::Clearance(c) => (c - d.distance).max(0.0),
         };
         let posture = p
             .posture
@@ -218,7 +225,12 @@ impl Landscape for SceneLandscape<'_> {
     }
 
     fn at_goal(&self, _q: &[f64], sample: &Sample) -> bool {
-        sample.measures.goal_distance <= self.problem.goal_tolerance
+        // With a posture imposed, the goal also needs the right posture (Sec. 4).
+        let reached = match self.problem.goal {
+            Goal::Clearance(_) => sample.measures.goal_distance <= 0.0,
+            _ => sample.measures.goal_distance <= self.problem.goal_tolerance,
+        };
+        reached && sample.measures.posture == 0.0
     }
 }
 

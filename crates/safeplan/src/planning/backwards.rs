@@ -1,0 +1,180 @@
+//! The backwards search of Sec. 4 (Fig. 4): when the goal lies within the obstacles'
+//! influence distance, take the IK solutions of the goal, pick the one with the lowest danger,
+//! search backwards from it until obstacle influence is minimal (the intermediate location,
+//! IL), then search forwards from the start to the IL with the posture potential (eq. 12)
+//! added, and join the two paths into one that is continuous in joint space.
+
+use crate::cost::{danger, CostSettings, Weights};
+use crate::error::Result;
+use crate::ik::{solve_all, IkGoal, IkSettings};
+use crate::planning::best_first::best_first;
+use crate::planning::landscape::Landscape;
+use crate::planning::plan::plan_best_first;
+use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::scene::{Goal, Posture, Problem, SceneLandscape, DEFAULT_POSTURE_HALF_WIDTH};
+use crate::planning::settings::PlannerSettings;
+use crate::planning::smoothing::SmoothingSettings;
+
+/// One IK solution of the goal with what decided the choice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// The configuration.
+    pub q: Vec<f64>,
+    /// Its danger criterion.
+    pub danger: f64,
+    /// Its obstacle distance D_O [m].
+    pub clearance: f64,
+    /// Whether it collides (then it is never chosen).
+    pub collision: bool,
+}
+
+/// What the combined search did (Fig. 4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BackwardsReport {
+    /// Whether the backwards search was used.
+    pub used: bool,
+    /// Why (or why not).
+    pub reason: String,
+    /// The IK solutions of the goal.
+    pub candidates: Vec<Candidate>,
+    /// Index of the chosen candidate.
+    pub chosen: Option<usize>,
+    /// The intermediate location.
+    pub intermediate: Option<Vec<f64>>,
+    /// Index of the IL in the joined path.
+    pub intermediate_index: Option<usize>,
+    /// Nodes expanded by the backwards search.
+    pub backward_expansions: usize,
+    /// Nodes expanded by the forwards search.
+    pub forward_expansions: usize,
+}
+
+/// Weights of the backwards search (ours): descend the obstacle potential toward clearance.
+const BACKWARD_WEIGHTS: Weights = Weights::new(1.0, 1.0, 0.0);
+
+fn candidates(problem: &Problem, start: &[f64], cost: &CostSettings, ik: &IkSettings) -> Result<Vec<Candidate>> {
+    let Goal::Position(p) = problem.goal else { return Ok(Vec::new()) };
+    let sols = solve_all(&problem.robot, &IkGoal { position: p, orientation: None }, start, problem.active_joints, ik)?;
+    let mut land = SceneLandscape::new(problem);
+    Ok(sols
+        .into_iter()
+        .map(|q| {
+            let s = land.sample(&q);
+            let dc = danger(&cost.danger, s.measures.inertia, s.measures.com_distance);
+            Candidate { q, danger: dc, clearance: s.measures.obstacle_distance, collision: s.collision }
+        })
+        .collect())
+}
+
+fn forward_only(problem: &Problem, start: &[f64], cost: &CostSettings, settings: &PlannerSettings, sm: Option<&SmoothingSettings>, mut report: BackwardsReport) -> Result<(PlanResult, BackwardsReport)> {
+    let r = plan_best_first(problem, start, cost, settings, sm)?;
+    report.forward_expansions = r.expansions;
+    Ok((r, report))
+}
+
+/// Plans with the combined backwards-forwards search of Fig. 4.
+pub fn plan_with_backwards(
+    problem: &Problem,
+    start: &[f64],
+    cost: &CostSettings,
+    settings: &PlannerSettings,
+    smoothing: Option<&SmoothingSettings>,
+    ik: &IkSettings,
+) -> Result<(PlanResult, BackwardsReport)> {
+    let clock = std::time::Instant::now();
+    problem.validate()?;
+    problem.robot.check_configuration(start, "start")?;
+    let cands = candidates(problem, start, cost, ik)?;
+    let chosen = (0..cands.len()).filter(|&i| !cands[i].collision).min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger));
+    let mut report = BackwardsReport {
+        used: false,
+        reason: String::new(),
+        candidates: cands.clone(),
+        chosen,
+        intermediate: None,
+        intermediate_index: None,
+        backward_expansions: 0,
+        forward_expansions: 0,
+    };
+    let Some(ci) = chosen else {
+        report.reason = "no collision-free IK solution of the goal: forward search only".into();
+        return forward_only(problem, start, cost, settings, smoothing, report);
+    };
+    if cands[ci].clearance > cost.influence_distance {
+        report.reason = format!(
+            "the goal configuration is {:.3} m from obstacles, outside the influence distance {:.3} m: forward search only",
+            cands[ci].clearance, cost.influence_distance
+        );
+        return forward_only(problem, start, cost, settings, smoothing, report);
+    }
+    // Backwards: from the chosen goal configuration until obstacle influence vanishes.
+    let back_problem = Problem { goal: Goal::Clearance(cost.influence_distance), posture: None, ..problem.clone() };
+    let back_settings = PlannerSettings { two_stage: false, single_stage: Some(BACKWARD_WEIGHTS), ..settings.clone() };
+    let back = {
+        let mut land = SceneLandscape::new(&back_problem);
+        best_first(&mut land, &cands[ci].q, cost, &back_settings, problem.active_joints)?
+    };
+    report.backward_expansions = back.expansions;
+    if back.status != Status::Solved {
+        report.reason = format!("the backwards search ended {}: forward search only", back.status.as_str());
+        return forward_only(problem, start, cost, settings, smoothing, report);
+    }
+    let il = back.path.last().cloned().unwrap_or_else(|| cands[ci].q.clone());
+    // Forwards: to the IL's tool position, with the posture potential centred on the IL.
+    let posture = Posture { center: il.clone(), half_width: DEFAULT_POSTURE_HALF_WIDTH, joints: problem.active_joints };
+    let il_tool = back.waypoints.last().map_or([0.0; 3], |w| w.sample.tool);
+    let fwd_problem = Problem { goal: Goal::Position(il_tool), posture: Some(posture), ..problem.clone() };
+    let fwd = plan_best_first(&fwd_problem, start, cost, settings, smoothing)?;
+    report.forward_expansions = fwd.expansions;
+    report.used = true;
+    report.reason = format!(
+        "the goal configuration is {:.3} m from obstacles, within the influence distance {:.3} m",
+        cands[ci].clearance, cost.influence_distance
+    );
+    let (path, stage2_index, il_index) = join(&fwd, &back, &il, settings.resolution);
+    let mut land = SceneLandscape::new(&fwd_problem);
+    let stage2 = settings.stages.stage2;
+    let weights_at = |i: usize| if stage2_index.is_some_and(|s| i > s) || !settings.two_stage { stage2 } else { settings.stages.stage1 };
+    let waypoints: Vec<Waypoint> = path
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let mut s = land.sample(q);
+            // D_G is the distance to the segment's goal, not to the IL.
+            if let Goal::Position(g) = problem.goal {
+                s.measures.goal_distance = crate::math::distance(s.tool, g);
+            }
+            Waypoint::new(cost, &weights_at(i), s)
+        })
+        .collect();
+    report.intermediate = Some(il);
+    report.intermediate_index = Some(il_index);
+    let status = if fwd.status == Status::Solved { Status::Solved } else { fwd.status };
+    let result = PlanResult {
+        status,
+        path,
+        waypoints,
+        stage2_index,
+        expansions: back.expansions + fwd.expansions,
+        evaluations: back.evaluations + fwd.evaluations,
+        nanoseconds: clock.elapsed().as_nanos() as u64,
+    };
+    Ok((result, report))
+}
+
+/// Forward path, a straight joint-space connector to the IL in steps of at most `resolution`,
+/// then the backwards path reversed (IL to goal).
+fn join(fwd: &PlanResult, back: &PlanResult, il: &[f64], resolution: f64) -> (Vec<Vec<f64>>, Option<usize>, usize) {
+    let mut path = fwd.path.clone();
+    if let Some(end) = path.last().cloned() {
+        let span = end.iter().zip(il).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let n = (span / resolution).ceil() as usize;
+        for k in 1..=n {
+            let t = k as f64 / n as f64;
+            path.push(end.iter().zip(il).map(|(a, b)| a + t * (b - a)).collect());
+        }
+    }
+    let il_index = path.len() - 1;
+    path.extend(back.path.iter().rev().skip(1).cloned());
+    (path, fwd.stage2_index, il_index)
+}
