@@ -52,9 +52,20 @@ pub struct BackwardsReport {
 /// Weights of the backwards search (ours): descend the obstacle potential toward clearance.
 const BACKWARD_WEIGHTS: Weights = Weights::new(1.0, 1.0, 0.0);
 
-fn candidates(problem: &Problem, start: &[f64], cost: &CostSettings, ik: &IkSettings) -> Result<Vec<Candidate>> {
+fn candidates(
+    problem: &Problem,
+    start: &[f64],
+    cost: &CostSettings,
+    ik: &IkSettings,
+) -> Result<Vec<Candidate>> {
     let Goal::Position(p) = problem.goal else { return Ok(Vec::new()) };
-    let sols = solve_all(&problem.robot, &IkGoal { position: p, orientation: None }, start, problem.active_joints, ik)?;
+    let sols = solve_all(
+        &problem.robot,
+        &IkGoal { position: p, orientation: None },
+        start,
+        problem.active_joints,
+        ik,
+    )?;
     let mut land = SceneLandscape::new(problem);
     Ok(sols
         .into_iter()
@@ -66,7 +77,14 @@ fn candidates(problem: &Problem, start: &[f64], cost: &CostSettings, ik: &IkSett
         .collect())
 }
 
-fn forward_only(problem: &Problem, start: &[f64], cost: &CostSettings, settings: &PlannerSettings, sm: Option<&SmoothingSettings>, mut report: BackwardsReport) -> Result<(PlanResult, BackwardsReport)> {
+fn forward_only(
+    problem: &Problem,
+    start: &[f64],
+    cost: &CostSettings,
+    settings: &PlannerSettings,
+    sm: Option<&SmoothingSettings>,
+    mut report: BackwardsReport,
+) -> Result<(PlanResult, BackwardsReport)> {
     let r = plan_best_first(problem, start, cost, settings, sm)?;
     report.forward_expansions = r.expansions;
     Ok((r, report))
@@ -85,7 +103,9 @@ pub fn plan_with_backwards(
     problem.validate()?;
     problem.robot.check_configuration(start, "start")?;
     let cands = candidates(problem, start, cost, ik)?;
-    let chosen = (0..cands.len()).filter(|&i| !cands[i].collision).min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger));
+    let chosen = (0..cands.len())
+        .filter(|&i| !cands[i].collision)
+        .min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger));
     let mut report = BackwardsReport {
         used: false,
         reason: String::new(),
@@ -108,8 +128,10 @@ pub fn plan_with_backwards(
         return forward_only(problem, start, cost, settings, smoothing, report);
     }
     // Backwards: from the chosen goal configuration until obstacle influence vanishes.
-    let back_problem = Problem { goal: Goal::Clearance(cost.influence_distance), posture: None, ..problem.clone() };
-    let back_settings = PlannerSettings { two_stage: false, single_stage: Some(BACKWARD_WEIGHTS), ..settings.clone() };
+    let back_problem =
+        Problem { goal: Goal::Clearance(cost.influence_distance), posture: None, ..problem.clone() };
+    let back_settings =
+        PlannerSettings { two_stage: false, single_stage: Some(BACKWARD_WEIGHTS), ..settings.clone() };
     let back = {
         let mut land = SceneLandscape::new(&back_problem);
         best_first(&mut land, &cands[ci].q, cost, &back_settings, problem.active_joints)?
@@ -121,7 +143,8 @@ pub fn plan_with_backwards(
     }
     let il = back.path.last().cloned().unwrap_or_else(|| cands[ci].q.clone());
     // Forwards: to the IL's tool position, with the posture potential centred on the IL.
-    let posture = Posture { center: il.clone(), half_width: DEFAULT_POSTURE_HALF_WIDTH, joints: problem.active_joints };
+    let posture =
+        Posture { center: il.clone(), half_width: DEFAULT_POSTURE_HALF_WIDTH, joints: problem.active_joints };
     let il_tool = back.waypoints.last().map_or([0.0; 3], |w| w.sample.tool);
     let fwd_problem = Problem { goal: Goal::Position(il_tool), posture: Some(posture), ..problem.clone() };
     let fwd = plan_best_first(&fwd_problem, start, cost, settings, smoothing)?;
@@ -134,7 +157,13 @@ pub fn plan_with_backwards(
     let (path, stage2_index, il_index) = join(&fwd, &back, &il, settings.resolution);
     let mut land = SceneLandscape::new(&fwd_problem);
     let stage2 = settings.stages.stage2;
-    let weights_at = |i: usize| if stage2_index.is_some_and(|s| i > s) || !settings.two_stage { stage2 } else { settings.stages.stage1 };
+    let weights_at = |i: usize| {
+        if stage2_index.is_some_and(|s| i > s) || !settings.two_stage {
+            stage2
+        } else {
+            settings.stages.stage1
+        }
+    };
     let waypoints: Vec<Waypoint> = path
         .iter()
         .enumerate()
@@ -164,7 +193,12 @@ pub fn plan_with_backwards(
 
 /// Forward path, a straight joint-space connector to the IL in steps of at most `resolution`,
 /// then the backwards path reversed (IL to goal).
-fn join(fwd: &PlanResult, back: &PlanResult, il: &[f64], resolution: f64) -> (Vec<Vec<f64>>, Option<usize>, usize) {
+fn join(
+    fwd: &PlanResult,
+    back: &PlanResult,
+    il: &[f64],
+    resolution: f64,
+) -> (Vec<Vec<f64>>, Option<usize>, usize) {
     let mut path = fwd.path.clone();
     if let Some(end) = path.last().cloned() {
         let span = end.iter().zip(il).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);

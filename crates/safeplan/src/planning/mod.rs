@@ -14,6 +14,7 @@ pub mod scene;
 pub mod settings;
 pub mod smoothing;
 
+pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};
 pub use best_first::best_first;
 pub use landscape::{Landscape, Sample};
 pub use plan::{evaluate, plan_best_first, plan_potential_field};
@@ -22,4 +23,3 @@ pub use result::{PlanResult, Status, Waypoint};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{Neighbourhood, PlannerSettings, Stages};
 pub use smoothing::{smooth, SmoothingSettings};
-pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};

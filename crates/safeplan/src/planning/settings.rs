@@ -63,9 +63,10 @@ impl Stages {
     }
 }
 
-/// Ours: stage 1 ends when the product danger criterion is below 0.35 (it is 1 at I_max and
-/// D_min, eq. 8).
-pub const DEFAULT_THRESHOLD: f64 = 0.35;
+/// Ours: stage 1 ends when the product danger criterion is below 0.05 (it is 1 at I_max and
+/// D_min, eq. 8; an arm at its largest inertia keeps it below 0.05 beyond about 0.8 m of CoM
+/// distance with the default D_min and D_max).
+pub const DEFAULT_THRESHOLD: f64 = 0.05;
 
 /// Settings of the best-first search.
 #[derive(Debug, Clone, PartialEq)]

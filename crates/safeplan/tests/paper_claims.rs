@@ -1,0 +1,159 @@
+//! The paper's simulation claims (Sec. 5) on a PUMA560 scene built in the engine: a seated
+//! person in front of the arm, a box beside them, and a hand-over at the person's right hand.
+
+use std::sync::Arc;
+
+use safeplan::cost::{CostSettings, DangerCriterion, DangerSettings, Weights};
+use safeplan::geometry::{
+    Environment, Excluded, Human, HumanRegion, Obstacle, RobotGeometry, Shape, TreeSettings,
+};
+use safeplan::math::{Pose, Vec3};
+use safeplan::planning::{
+    max_inertia, plan_best_first, Goal, PlanResult, PlannerSettings, Problem, SmoothingSettings, Status,
+};
+use safeplan::robot::builtin::puma560;
+
+fn capsule(a: Vec3, b: Vec3, radius: f64) -> Shape {
+    Shape::Capsule { a, b, radius }
+}
+
+fn region(name: &str, shapes: &[Shape]) -> HumanRegion {
+    HumanRegion::from_shapes(name, shapes, &TreeSettings::default()).unwrap()
+}
+
+/// A seated person at x = 0.95 m facing the robot (-x); their right is +y.
+fn person() -> Human {
+    let regions = vec![
+        region("head", &[Shape::Sphere { center: [0.95, 0.0, 0.45], radius: 0.11 }]),
+        region("torso", &[capsule([0.95, 0.0, -0.15], [0.95, 0.0, 0.25], 0.16)]),
+        region("right_upper_arm", &[capsule([0.95, 0.2, 0.2], [0.85, 0.25, -0.05], 0.05)]),
+        region("right_forearm", &[capsule([0.85, 0.25, -0.05], [0.66, 0.27, 0.0], 0.04)]),
+        region("right_hand", &[Shape::Sphere { center: [0.58, 0.27, 0.0], radius: 0.05 }]),
+        region("left_upper_arm", &[capsule([0.95, -0.2, 0.2], [0.95, -0.25, -0.1], 0.05)]),
+        region("left_forearm", &[capsule([0.95, -0.25, -0.1], [0.75, -0.25, -0.15], 0.04)]),
+        region("thighs", &[capsule([0.95, 0.0, -0.25], [0.55, 0.0, -0.25], 0.14)]),
+    ];
+    Human {
+        name: "person".into(),
+        regions,
+        com: [0.92, 0.0, -0.05],
+        points: vec![("right_hand".into(), [0.55, 0.25, 0.0])],
+    }
+}
+
+fn problem() -> Problem {
+    let robot = Arc::new(puma560().unwrap());
+    let geometry = Arc::new(RobotGeometry::from_robot(&robot, &TreeSettings::default()).unwrap());
+    let table = Obstacle::from_shapes(
+        "box",
+        &[Shape::Cuboid {
+            pose: Pose::from_translation([0.45, -0.55, -0.25]),
+            half_extents: [0.2, 0.15, 0.2],
+        }],
+        &TreeSettings::default(),
+    )
+    .unwrap();
+    let environment = Arc::new(Environment::new(vec![table], vec![person()]).unwrap());
+    Problem {
+        robot,
+        geometry,
+        environment,
+        excluded: Excluded::region(0, "right_hand"),
+        goal: Goal::Position([0.45, 0.30, 0.05]),
+        goal_tolerance: 0.05,
+        active_joints: 3,
+        posture: None,
+        self_collision: false,
+    }
+}
+
+fn cost(problem: &Problem) -> CostSettings {
+    CostSettings {
+        danger: DangerSettings {
+            criterion: DangerCriterion::Product { max_inertia: max_inertia(&problem.robot, 20_000) },
+            min_distance: 0.3,
+            max_distance: 1.5,
+        },
+        // K of eq. 11 puts the product criterion on the scale of the goal term (Sec. 5).
+        danger_scale: 30.0,
+        ..Default::default()
+    }
+}
+
+/// Upper arm raised a little, forearm forward: a posture of moderate inertia.
+const START: [f64; 6] = [0.0, 0.2, -0.4, 0.0, 0.0, 0.0];
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    s / n as f64
+}
+
+fn no_danger() -> PlannerSettings {
+    PlannerSettings {
+        two_stage: false,
+        single_stage: Some(Weights::new(0.7, 0.2, 0.0)),
+        ..Default::default()
+    }
+}
+
+fn inertia(r: &PlanResult, from: f64) -> f64 {
+    let skip = (r.waypoints.len() as f64 * from) as usize;
+    mean(r.waypoints.iter().skip(skip).map(|w| w.sample.measures.inertia))
+}
+
+fn com_distance(r: &PlanResult, from: f64) -> f64 {
+    let skip = (r.waypoints.len() as f64 * from) as usize;
+    mean(r.waypoints.iter().skip(skip).map(|w| w.sample.measures.com_distance))
+}
+
+#[test]
+fn safe_path_keeps_the_com_farther_and_the_inertia_lower_than_best_first_without_danger() {
+    // Sec. 5, Fig. 9: "the danger criterion pushes the CoM of the robot away from the person
+    // along the majority of the path, as well as significantly reducing the robot's inertia".
+    let p = problem();
+    let c = cost(&p);
+    let sm = SmoothingSettings::default();
+    let safe = plan_best_first(&p, &START, &c, &PlannerSettings::default(), Some(&sm)).unwrap();
+    let plain = plan_best_first(&p, &START, &c, &no_danger(), Some(&sm)).unwrap();
+    assert_eq!(safe.status, Status::Solved);
+    assert_eq!(plain.status, Status::Solved);
+    assert!(
+        inertia(&safe, 0.0) < 0.95 * inertia(&plain, 0.0),
+        "{} vs {}",
+        inertia(&safe, 0.0),
+        inertia(&plain, 0.0)
+    );
+    assert!(com_distance(&safe, 0.0) > com_distance(&plain, 0.0) + 0.1);
+    // Near the person: the last third of each path.
+    assert!(inertia(&safe, 0.67) < inertia(&plain, 0.67));
+    assert!(com_distance(&safe, 0.67) > com_distance(&plain, 0.67));
+}
+
+#[test]
+fn two_stage_search_expands_fewer_nodes_than_one_stage_with_the_same_terms() {
+    let p = problem();
+    let c = cost(&p);
+    let two = plan_best_first(&p, &START, &c, &PlannerSettings::default(), None).unwrap();
+    let one =
+        plan_best_first(&p, &START, &c, &PlannerSettings { two_stage: false, ..Default::default() }, None)
+            .unwrap();
+    assert_eq!(two.status, Status::Solved);
+    assert!(two.expansions * 2 < one.expansions, "{} vs {}", two.expansions, one.expansions);
+}
+
+#[test]
+fn no_planner_returns_a_path_that_collides_between_waypoints() {
+    let p = problem();
+    let c = cost(&p);
+    let mut land = safeplan::planning::SceneLandscape::new(&p);
+    for settings in [PlannerSettings::default(), no_danger()] {
+        let r = plan_best_first(&p, &START, &c, &settings, Some(&SmoothingSettings::default())).unwrap();
+        for pair in r.path.windows(2) {
+            for k in 0..=20 {
+                let t = k as f64 / 20.0;
+                let q: Vec<f64> = pair[0].iter().zip(&pair[1]).map(|(a, b)| a + t * (b - a)).collect();
+                assert!(!safeplan::planning::Landscape::sample(&mut land, &q).collision);
+            }
+        }
+    }
+}
