@@ -157,3 +157,64 @@ fn no_planner_returns_a_path_that_collides_between_waypoints() {
         }
     }
 }
+
+/// Fig. 10: the goal is the person's hand, close to the forearm, torso and legs, so it lies
+/// within the obstacles' influence distance; the initial pose is the reverse of the final one.
+fn enclosed_goal_problem() -> Problem {
+    let mut p = problem();
+    p.goal = Goal::Position([0.53, 0.27, 0.02]);
+    p
+}
+
+const REVERSED_START: [f64; 6] = [0.0, 2.9, -2.7, 0.0, 0.0, 0.0];
+
+#[test]
+fn backwards_search_expands_fewer_nodes_and_joins_a_continuous_free_path() {
+    use safeplan::ik::IkSettings;
+    use safeplan::planning::plan_with_backwards;
+    let p = enclosed_goal_problem();
+    let c = cost(&p);
+    let settings = PlannerSettings { max_expansions: 300_000, max_time: 60.0, ..Default::default() };
+    let (back, report) =
+        plan_with_backwards(&p, &REVERSED_START, &c, &settings, None, &IkSettings::default()).unwrap();
+    assert!(report.used, "{}", report.reason);
+    assert_eq!(back.status, Status::Solved);
+    let forward = plan_best_first(&p, &REVERSED_START, &c, &settings, None).unwrap();
+    println!(
+        "backwards + forwards: {} + {} expansions; forward only: {} ({})",
+        report.backward_expansions,
+        report.forward_expansions,
+        forward.expansions,
+        forward.status.as_str()
+    );
+    assert!(back.expansions < forward.expansions);
+    // Continuous in joint space: no step larger than the grid resolution.
+    for pair in back.path.windows(2) {
+        let step = pair[0].iter().zip(&pair[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(step <= settings.resolution + 1e-9, "step {step}");
+    }
+    let mut land = safeplan::planning::SceneLandscape::new(&p);
+    for pair in back.path.windows(2) {
+        for k in 0..=10 {
+            let t = k as f64 / 10.0;
+            let q: Vec<f64> = pair[0].iter().zip(&pair[1]).map(|(a, b)| a + t * (b - a)).collect();
+            assert!(!safeplan::planning::Landscape::sample(&mut land, &q).collision);
+        }
+    }
+    // The chosen IK solution has the lowest danger among the collision-free candidates.
+    let chosen = report.chosen.unwrap();
+    for cand in report.candidates.iter().filter(|c| !c.collision) {
+        assert!(report.candidates[chosen].danger <= cand.danger);
+    }
+    // Sec. 5: "posture correction is performed during low danger sections of the path".
+    let zero_at = back.waypoints.iter().position(|w| w.terms.posture == 0.0).unwrap();
+    let peak = back
+        .waypoints
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.terms.danger.total_cmp(&b.1.terms.danger))
+        .unwrap()
+        .0;
+    println!("posture zero at waypoint {zero_at}, danger peaks at {peak} of {}", back.path.len());
+    assert!(zero_at <= peak);
+}
