@@ -34,23 +34,27 @@ __all__ = [
 class Stages:
     """Weights (W_G, W_O, W_D) of the two stages of the search (eq. 11, Sec. 3).
 
-    threshold: stage 1 ends when the danger criterion is below it (ours: 0.35 for the product
+    threshold: stage 1 ends when the danger criterion is below it (ours: 0.05 for the product
     criterion, which is 1 at I_max and D_min, eq. 8).
     """
 
     stage1: tuple[float, float, float] = (0.1, 0.2, 0.7)
     stage2: tuple[float, float, float] = (0.7, 0.2, 0.1)
-    threshold: float = 0.35
+    threshold: float = 0.05
 
     @classmethod
-    def table1(cls, threshold: float = 0.35) -> Stages:
+    def table1(cls, threshold: float = 0.05) -> Stages:
         """Table 1 of the paper (planar arm): 0.2/0/0.8 then 0.9/0/0.1."""
         return cls((0.2, 0.0, 0.8), (0.9, 0.0, 0.1), threshold)
 
     @classmethod
-    def table2(cls, threshold: float = 0.35) -> Stages:
+    def table2(cls, threshold: float = 0.05) -> Stages:
         """Table 2 of the paper (PUMA560): 0.1/0.2/0.7 then 0.7/0.2/0.1."""
         return cls((0.1, 0.2, 0.7), (0.7, 0.2, 0.1), threshold)
+
+
+#: Ours: K of eq. 11 for the product criterion (see CostSettings.danger_scale).
+PRODUCT_DANGER_SCALE = 30.0
 
 
 @dataclass(frozen=True)
@@ -63,7 +67,9 @@ class CostSettings:
     inertia_weight, distance_weight: W_i and W_d of eq. 4 (W_i + W_d = 1).
     max_inertia: I_max of eq. 5 [kg m^2]; None = the robot's largest inertia, as in Sec. 5.
     influence_distance: D_Omin of eq. 10 [m].
-    danger_scale: K of eq. 11 (the paper: 1 for the sum criterion).
+    danger_scale: K of eq. 11; None = 1 for the sum criterion (the paper, Sec. 5) and 30 for
+    the product criterion (ours: the product criterion is ~0.05 where the goal term is ~0.5,
+    and "K must be chosen so that the danger criterion is on the same scale", Sec. 5).
     posture_weight: weight of the posture potential (eq. 12) in J.
     """
 
@@ -75,7 +81,7 @@ class CostSettings:
     distance_weight: float = 0.5
     max_inertia: float | None = None
     influence_distance: float = 0.15
-    danger_scale: float = 1.0
+    danger_scale: float | None = None
     posture_weight: float = 1.0
 
 
@@ -152,6 +158,7 @@ class PlanResult:
     nanoseconds: int
     planner: str = ""
     settings: dict = field(default_factory=dict)
+    backwards: dict | None = None
 
     @property
     def solved(self) -> bool:
@@ -234,9 +241,12 @@ class _BestFirstBase:
         self.cost, self.stages, self.settings = cost, stages, settings
 
     def _cost_for(self, scene) -> CostSettings:
-        if self.cost.criterion == "product" and self.cost.max_inertia is None:
-            return replace(self.cost, max_inertia=_core.robot_max_inertia(scene.robot))
-        return replace(self.cost, max_inertia=self.cost.max_inertia or 1.0)
+        cost = self.cost
+        if cost.danger_scale is None:
+            cost = replace(cost, danger_scale=PRODUCT_DANGER_SCALE if cost.criterion == "product" else 1.0)
+        if cost.criterion == "product" and cost.max_inertia is None:
+            return replace(cost, max_inertia=_core.robot_max_inertia(scene.robot))
+        return replace(cost, max_inertia=cost.max_inertia or 1.0)
 
     def _request(self, scene, start, goal, interactive, target, method, posture=None) -> _Request:
         s = self.settings
@@ -267,12 +277,22 @@ class _BestFirstBase:
             posture_half_width=s.posture_half_width,
         )
 
-    def plan(self, scene, start, goal, interactive: bool = False, target=None, posture=None) -> PlanResult:
+    def plan(
+        self, scene, start, goal, interactive: bool = False, target=None, posture=None, backwards=None
+    ) -> PlanResult:
         """Plans one segment from ``start`` to ``goal`` (a tool position [m] or
         ``{"configuration": q}``). In an interactive segment the person's ``target`` region
-        (e.g. ``"right_hand"`` or ``(person_index, "right_hand")``) is not an obstacle."""
+        (e.g. ``"right_hand"`` or ``(person_index, "right_hand")``) is not an obstacle.
+
+        backwards: use the combined backwards-forwards search of Sec. 4 (Fig. 4), which itself
+        searches backwards only when the goal lies within the obstacles' influence distance.
+        None = the planner's default (the safe planner: yes, for position goals)."""
         cost = self._cost_for(scene)
-        req = self._request(scene, start, goal, interactive, target, self.method, posture)
+        method = self.method
+        use_back = self.backwards if backwards is None else backwards
+        if use_back and method == "best_first" and not isinstance(goal, dict):
+            method = "backwards"
+        req = self._request(scene, start, goal, interactive, target, method, posture)
         raw = _core.plan(scene.core, req, cost)
         return PlanResult(
             status=raw["status"],
@@ -284,9 +304,11 @@ class _BestFirstBase:
             nanoseconds=raw["nanoseconds"],
             planner=self.name,
             settings={"cost": asdict(cost), "stages": asdict(self.stages), "planner": asdict(self.settings)},
+            backwards=raw.get("backwards"),
         )
 
     method = "best_first"
+    backwards = False
 
     def evaluate(self, scene, q, goal, interactive: bool = False, target=None) -> dict[str, np.ndarray]:
         """Every cost term and measure at each configuration of q (N, dof), for plots."""
@@ -297,9 +319,11 @@ class _BestFirstBase:
 
 
 class SafePlanner(_BestFirstBase):
-    """The safe planner: two-stage best-first search with the danger criterion (Secs. 2-3)."""
+    """The safe planner: two-stage best-first search with the danger criterion (Secs. 2-3),
+    with the backwards search of Sec. 4 for goals among obstacles."""
 
     name = "safe"
+    backwards = True
 
     def __init__(
         self,

@@ -5,8 +5,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::cost::{CostSettings, DangerCriterion, DangerSettings, Weights};
 use safeplan::geometry::Excluded;
+use safeplan::ik::{solve_all, IkGoal, IkSettings};
 use safeplan::planning::{
-    evaluate, max_inertia, plan_best_first, plan_potential_field, Goal, Neighbourhood, PlanResult, PlannerSettings,
+    evaluate, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards, BackwardsReport, Goal, Neighbourhood, PlanResult, PlannerSettings,
     Posture, PotentialFieldSettings, Problem, SmoothingSettings, Stages, Waypoint,
 };
 use safeplan::Error;
@@ -173,17 +174,66 @@ fn plan<'py>(py: Python<'py>, scene: PyRef<'py, PyCoreScene>, request: RequestAr
     let dof = scene_ref.robot.dof();
     let (problem, cost, settings) = guard(|| Ok((request.problem(scene_ref)?, cost.build(mass)?, request.settings()?)))?;
     let smoothing = SmoothingSettings { check_step: request.check_step, output_step: request.resolution };
-    let result = detached(py, || match request.method.as_str() {
+    let (result, report) = detached(py, || match request.method.as_str() {
         "best_first" => {
             plan_best_first(&problem, &request.start, &cost, &settings, request.smoothing.then_some(&smoothing))
+                .map(|r| (r, None))
         }
+        "backwards" => plan_with_backwards(
+            &problem,
+            &request.start,
+            &cost,
+            &settings,
+            request.smoothing.then_some(&smoothing),
+            &IkSettings::default(),
+        )
+        .map(|(r, b)| (r, Some(b))),
         "potential_field" => {
             let pf = PotentialFieldSettings { max_iterations: settings.max_expansions, ..Default::default() };
-            plan_potential_field(&problem, &request.start, &cost, &pf)
+            plan_potential_field(&problem, &request.start, &cost, &pf).map(|r| (r, None))
         }
-        other => Err(Error::input("method", other, "expected 'best_first' or 'potential_field'")),
+        other => Err(Error::input("method", other, "expected 'best_first', 'backwards' or 'potential_field'")),
     })?;
-    result_dict(py, result, dof)
+    let d = result_dict(py, result, dof)?;
+    if let Some(b) = report {
+        d.set_item("backwards", report_dict(py, &b)?)?;
+    }
+    Ok(d)
+}
+
+fn report_dict<'py>(py: Python<'py>, b: &BackwardsReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("used", b.used)?;
+    d.set_item("reason", b.reason.clone())?;
+    d.set_item("candidates", b.candidates.iter().map(|c| c.q.clone()).collect::<Vec<_>>())?;
+    d.set_item("candidate_danger", b.candidates.iter().map(|c| c.danger).collect::<Vec<_>>())?;
+    d.set_item("candidate_clearance", b.candidates.iter().map(|c| c.clearance).collect::<Vec<_>>())?;
+    d.set_item("candidate_collision", b.candidates.iter().map(|c| c.collision).collect::<Vec<_>>())?;
+    d.set_item("chosen", b.chosen)?;
+    d.set_item("intermediate", b.intermediate.clone())?;
+    d.set_item("intermediate_index", b.intermediate_index)?;
+    d.set_item("backward_expansions", b.backward_expansions)?;
+    d.set_item("forward_expansions", b.forward_expansions)?;
+    Ok(d)
+}
+
+/// Every distinct IK solution for a tool position [m] (and orientation, a 3x3 rotation),
+/// moving the first `joints` joints from `reference`: a list of configurations.
+#[pyfunction]
+#[pyo3(signature = (robot, position, reference, joints, orientation = None, starts = 600, seed = 7))]
+fn ik_solutions(
+    py: Python<'_>,
+    robot: PyRef<'_, PyRobot>,
+    position: [f64; 3],
+    reference: Vec<f64>,
+    joints: usize,
+    orientation: Option<[[f64; 3]; 3]>,
+    starts: usize,
+    seed: u64,
+) -> PyResult<Vec<Vec<f64>>> {
+    let r = robot.inner.clone();
+    let settings = IkSettings { starts, seed, ..Default::default() };
+    detached(py, || solve_all(&r, &IkGoal { position, orientation }, &reference, joints, &settings))
 }
 
 /// Every measure and cost term at each configuration of q (N, dof): a dict like `metrics`.
@@ -217,5 +267,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_terms, m)?)?;
     m.add_function(wrap_pyfunction!(robot_max_inertia, m)?)?;
+    m.add_function(wrap_pyfunction!(ik_solutions, m)?)?;
     Ok(())
 }
