@@ -12,13 +12,21 @@ from __future__ import annotations
 from . import robots
 from ._core import Robot, __version__
 from .errors import InputError, ModelError, SafeplanError, SceneError
+from .human import Human
+from .scene import Box, Capsule, Scene, Sphere, load_scene
 
 __all__ = [
+    "Box",
+    "Capsule",
+    "Human",
     "InputError",
     "ModelError",
     "Robot",
     "SafeplanError",
+    "Scene",
     "SceneError",
+    "Sphere",
     "__version__",
+    "load_scene",
     "robots",
 ]

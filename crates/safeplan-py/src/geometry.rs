@@ -1,7 +1,382 @@
-//! Bindings of the engine's geometry module.
+//! Bindings of the engine's geometry module: the robot + environment scene of distance queries.
 
+use std::sync::Arc;
+
+use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use safeplan::geometry::{
+    distance_batch, Distance, DistanceQuery, Environment, Excluded, Human, HumanRegion, ObjectRef, Obstacle,
+    RobotGeometry, Shape, SphereTree, TreeSettings,
+};
+use safeplan::kinematics::{forward_kinematics_into, Frames};
+use safeplan::math::{Pose, Vec3};
+use safeplan::robot::Robot;
+use safeplan::Error;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
-    Ok(())
+use crate::convert::{array, detached, guard, q_batch, QBatch};
+use crate::robot::PyRobot;
+
+/// A primitive as Python passes it: (kind, values) with kind "sphere" [cx cy cz r],
+/// "capsule" [ax ay az bx by bz r] or "box" [cx cy cz hx hy hz r00 .. r22] (half extents [m]).
+type ShapeArgs = (String, Vec<f64>);
+/// A named object: (name, primitives).
+type ObjectArgs = (String, Vec<ShapeArgs>);
+/// A person: (name, regions, centre of mass [m], named points [m]).
+type HumanArgs = (String, Vec<ObjectArgs>, [f64; 3], Vec<(String, [f64; 3])>);
+
+fn shape(args: &ShapeArgs, field: &str) -> Result<Shape, Error> {
+    let (kind, v) = args;
+    let want = match kind.as_str() {
+        "sphere" => 4,
+        "capsule" => 7,
+        "box" => 15,
+        other => return Err(Error::scene(field, other, "expected 'sphere', 'capsule' or 'box'")),
+    };
+    if v.len() != want {
+        return Err(Error::scene(
+            field,
+            format!("{} values", v.len()),
+            format!("a {kind} takes {want} values"),
+        ));
+    }
+    let p = |i: usize| -> Vec3 { [v[i], v[i + 1], v[i + 2]] };
+    let s = match kind.as_str() {
+        "sphere" => Shape::Sphere { center: p(0), radius: v[3] },
+        "capsule" => Shape::Capsule { a: p(0), b: p(3), radius: v[6] },
+        _ => Shape::Cuboid { pose: Pose::new([p(6), p(9), p(12)], p(0)), half_extents: p(3) },
+    };
+    s.validate(field)?;
+    Ok(s)
+}
+
+fn shapes(list: &[ShapeArgs], field: &str) -> Result<Vec<Shape>, Error> {
+    list.iter().enumerate().map(|(i, s)| shape(s, &format!("{field}[{i}]"))).collect()
+}
+
+fn human(args: &HumanArgs, settings: &TreeSettings) -> Result<Human, Error> {
+    let (name, regions, com, points) = args;
+    let regions = regions
+        .iter()
+        .map(|(r, s)| HumanRegion::from_shapes(r.clone(), &shapes(s, &format!("{name}.{r}"))?, settings))
+        .collect::<Result<Vec<_>, Error>>()?;
+    Ok(Human { name: name.clone(), regions, com: *com, points: points.clone() })
+}
+
+fn geometry(
+    robot: &Robot,
+    settings: &TreeSettings,
+    link_spheres: Option<Vec<Vec<[f64; 4]>>>,
+) -> Result<RobotGeometry, Error> {
+    match link_spheres {
+        None => RobotGeometry::from_robot(robot, settings),
+        Some(sets) => {
+            let sets = sets
+                .into_iter()
+                .map(|s| s.into_iter().map(|b| ([b[0], b[1], b[2]], b[3])).collect())
+                .collect();
+            RobotGeometry::from_link_spheres(robot, sets)
+        }
+    }
+}
+
+/// The robot, its sphere hierarchies and its environment (obstacles, people), as the planner
+/// sees them. Immutable; every method that takes q accepts (dof,) or (N, dof).
+#[pyclass(name = "CoreScene", module = "safeplan._core", frozen)]
+pub struct CoreScene {
+    pub robot: Arc<Robot>,
+    pub geometry: Arc<RobotGeometry>,
+    pub environment: Arc<Environment>,
+}
+
+/// One cell of a distance result per configuration, as numpy columns.
+struct Columns {
+    distance: Vec<f64>,
+    collision: Vec<bool>,
+    level: Vec<i64>,
+    link: Vec<i64>,
+    obstacle: Vec<i64>,
+    human: Vec<i64>,
+    region: Vec<i64>,
+    other_link: Vec<i64>,
+    /// Index into `labels` per configuration (-1: nothing measured).
+    object_id: Vec<i64>,
+    labels: Vec<String>,
+}
+
+impl Columns {
+    fn new(results: &[Distance], env: &Environment) -> Columns {
+        let idx = |f: fn(&ObjectRef) -> Option<usize>| {
+            results.iter().map(|d| f(&d.object).map_or(-1, |i| i as i64)).collect::<Vec<_>>()
+        };
+        Columns {
+            distance: results.iter().map(|d| d.distance).collect(),
+            collision: results.iter().map(|d| d.collision).collect(),
+            level: results.iter().map(|d| d.level as i64).collect(),
+            link: results
+                .iter()
+                .map(|d| if d.object == ObjectRef::None { -1 } else { d.link as i64 })
+                .collect(),
+            obstacle: idx(|o| if let ObjectRef::Obstacle(i) = o { Some(*i) } else { None }),
+            human: idx(|o| if let ObjectRef::Human { human, .. } = o { Some(*human) } else { None }),
+            region: idx(|o| if let ObjectRef::Human { region, .. } = o { Some(*region) } else { None }),
+            other_link: idx(|o| if let ObjectRef::Link(i) = o { Some(*i) } else { None }),
+            object_id: results.iter().map(|d| object_id(&d.object, env)).collect(),
+            labels: object_labels(env),
+        }
+    }
+
+    fn into_dict<'py>(self, py: Python<'py>, b: &QBatch, robot: &Robot) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("distance", array(py, self.distance, b, &[])?)?;
+        d.set_item("collision", shaped(py, self.collision, b)?)?;
+        for (key, col) in [
+            ("level", self.level),
+            ("link", self.link),
+            ("obstacle", self.obstacle),
+            ("human", self.human),
+            ("region", self.region),
+            ("other_link", self.other_link),
+        ] {
+            d.set_item(key, shaped(py, col, b)?)?;
+        }
+        let link_names: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
+        if b.single {
+            let id = self.object_id.first().copied().unwrap_or(-1);
+            d.set_item(
+                "label",
+                usize::try_from(id).ok().and_then(|i| self.labels.get(i).cloned()).unwrap_or_default(),
+            )?;
+        }
+        d.set_item("object_id", shaped(py, self.object_id, b)?)?;
+        d.set_item("labels", self.labels)?;
+        d.set_item("link_names", link_names)?;
+        Ok(d)
+    }
+}
+
+/// Labels of every object, in `object_id` order: obstacles, then each person's regions, then links.
+fn object_labels(env: &Environment) -> Vec<String> {
+    let mut out: Vec<String> = env.obstacles.iter().map(|o| o.name.clone()).collect();
+    for h in &env.humans {
+        out.extend(h.regions.iter().map(|r| format!("{}/{}", h.name, r.name)));
+    }
+    out
+}
+
+fn object_id(object: &ObjectRef, env: &Environment) -> i64 {
+    match *object {
+        ObjectRef::None => -1,
+        ObjectRef::Obstacle(i) => i as i64,
+        ObjectRef::Human { human, region } => {
+            let before: usize = env.humans[..human].iter().map(|h| h.regions.len()).sum();
+            (env.obstacles.len() + before + region) as i64
+        }
+        ObjectRef::Link(i) => -2 - i as i64,
+    }
+}
+
+fn shaped<'py, T: numpy::Element>(
+    py: Python<'py>,
+    data: Vec<T>,
+    b: &QBatch,
+) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
+    let shape: Vec<usize> = if b.single { Vec::new() } else { vec![b.n] };
+    PyArray1::from_vec(py, data).reshape(shape)
+}
+
+
+impl CoreScene {
+    fn query<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        excluded_regions: Vec<(usize, String)>,
+        query: DistanceQuery,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let b = q_batch(q, self.robot.dof(), "q")?;
+        let (robot, geometry, env) = (self.robot.clone(), self.geometry.clone(), self.environment.clone());
+        let ex = Excluded::from_list(excluded_regions);
+        let values = &b.values;
+        let results = detached(py, || distance_batch(&robot, &geometry, &env, &ex, values, query))?;
+        Columns::new(&results, &env).into_dict(py, &b, &robot)
+    }
+}
+
+#[pymethods]
+impl CoreScene {
+    /// A scene from a robot, obstacles [(name, [(kind, values)])] and people
+    /// [(name, regions, com, points)], with `levels` levels per hierarchy and capsules of
+    /// `link_radius` [m] along links without collision geometry; `link_spheres` (one list of
+    /// [x, y, z, r] per link, link frame [m]) replaces the generated robot hierarchies.
+    #[new]
+    #[pyo3(signature = (robot, obstacles = Vec::new(), humans = Vec::new(), levels = safeplan::geometry::tree_settings::DEFAULT_LEVELS, link_radius = safeplan::geometry::tree_settings::DEFAULT_LINK_RADIUS, link_spheres = None))]
+    fn new(
+        robot: &PyRobot,
+        obstacles: Vec<ObjectArgs>,
+        humans: Vec<HumanArgs>,
+        levels: usize,
+        link_radius: f64,
+        link_spheres: Option<Vec<Vec<[f64; 4]>>>,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let settings = TreeSettings { levels, link_radius };
+            settings.validate()?;
+            let obstacles = obstacles
+                .iter()
+                .map(|(name, s)| Obstacle::from_shapes(name.clone(), &shapes(s, name)?, &settings))
+                .collect::<Result<Vec<_>, Error>>()?;
+            let humans = humans.iter().map(|h| human(h, &settings)).collect::<Result<Vec<_>, Error>>()?;
+            let environment = Environment::new(obstacles, humans)?;
+            let geometry = geometry(&robot.inner, &settings, link_spheres)?;
+            Ok(CoreScene {
+                robot: robot.inner.clone(),
+                geometry: Arc::new(geometry),
+                environment: Arc::new(environment),
+            })
+        })
+    }
+
+    /// Robot-environment distance by branch and bound: a dict of "distance" [m], "collision",
+    /// "level", "link", "obstacle", "human", "region" (-1 where not applicable) and "label";
+    /// `excluded` lists (human index, region name) pairs that are not obstacles.
+    #[pyo3(signature = (q, excluded = Vec::new()))]
+    fn distance<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        excluded: Vec<(usize, String)>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.query(py, q, excluded, DistanceQuery::Hierarchical)
+    }
+
+    /// The same as `distance`, by brute force over the finest balls (the reference).
+    #[pyo3(signature = (q, excluded = Vec::new()))]
+    fn distance_brute_force<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        excluded: Vec<(usize, String)>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.query(py, q, excluded, DistanceQuery::BruteForce)
+    }
+
+    /// Distance between non-adjacent links (`self_pairs`); "other_link" names the second link.
+    fn self_distance<'py>(
+        &self,
+        py: Python<'py>,
+        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.query(py, q, Vec::new(), DistanceQuery::SelfDistance)
+    }
+
+    /// Balls of every link at `level` for one configuration, world frame: (M, 4) [x y z r]
+    /// and the link index of each row.
+    #[pyo3(signature = (q, level = 0))]
+    fn link_spheres<'py>(
+        &self,
+        py: Python<'py>,
+        q: Vec<f64>,
+        level: usize,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Vec<usize>)> {
+        guard(|| self.robot.check_q(&q, "q"))?;
+        let mut frames = Frames::new(&self.robot);
+        forward_kinematics_into(&self.robot, &q, &mut frames);
+        let (mut rows, mut links) = (Vec::new(), Vec::new());
+        for (l, tree) in self.geometry.links.iter().enumerate() {
+            let Some(tree) = tree else { continue };
+            for n in tree.level(level) {
+                let c = frames.links[l + 1].transform_point(n.center);
+                rows.extend_from_slice(&[c[0], c[1], c[2], n.radius]);
+                links.push(l);
+            }
+        }
+        Ok((balls(py, rows)?, links))
+    }
+
+    /// Balls of every obstacle and body region at `level`, world frame: (M, 4) [x y z r] and
+    /// a label per row ("table", "person/right_hand").
+    #[pyo3(signature = (level = 0))]
+    fn object_spheres<'py>(
+        &self,
+        py: Python<'py>,
+        level: usize,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Vec<String>)> {
+        let env = &self.environment;
+        let mut trees: Vec<(String, &SphereTree)> =
+            env.obstacles.iter().map(|o| (o.name.clone(), &o.tree)).collect();
+        for h in &env.humans {
+            trees.extend(h.regions.iter().map(|r| (format!("{}/{}", h.name, r.name), &r.tree)));
+        }
+        let (mut rows, mut labels) = (Vec::new(), Vec::new());
+        for (label, tree) in trees {
+            for n in tree.level(level) {
+                rows.extend_from_slice(&[n.center[0], n.center[1], n.center[2], n.radius]);
+                labels.push(label.clone());
+            }
+        }
+        Ok((balls(py, rows)?, labels))
+    }
+
+    /// Link names, base to tip.
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.geometry.link_names.clone()
+    }
+
+    /// Obstacle names.
+    #[getter]
+    fn obstacle_names(&self) -> Vec<String> {
+        self.environment.obstacles.iter().map(|o| o.name.clone()).collect()
+    }
+
+    /// (person name, region names) per person.
+    #[getter]
+    fn human_regions(&self) -> Vec<(String, Vec<String>)> {
+        self.environment
+            .humans
+            .iter()
+            .map(|h| (h.name.clone(), h.regions.iter().map(|r| r.name.clone()).collect()))
+            .collect()
+    }
+
+    /// Link pairs checked by `self_distance`.
+    #[getter]
+    fn self_pairs(&self) -> Vec<(usize, usize)> {
+        self.geometry.self_pairs.clone()
+    }
+
+    /// Deepest level of the robot's hierarchies.
+    #[getter]
+    fn max_level(&self) -> usize {
+        self.geometry.max_level()
+    }
+
+    /// Number of finest balls: (robot, environment).
+    #[getter]
+    fn leaf_counts(&self) -> (usize, usize) {
+        let robot = self.geometry.links.iter().flatten().map(|t| t.leaves().count()).sum();
+        let env = &self.environment;
+        let obstacles: usize = env.obstacles.iter().map(|o| o.tree.leaves().count()).sum();
+        let people: usize = env.humans.iter().flat_map(|h| &h.regions).map(|r| r.tree.leaves().count()).sum();
+        (robot, obstacles + people)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "CoreScene(robot={:?}, obstacles={}, humans={})",
+            self.robot.name,
+            self.environment.obstacles.len(),
+            self.environment.humans.len()
+        )
+    }
+}
+
+fn balls(py: Python<'_>, rows: Vec<f64>) -> PyResult<Bound<'_, PyArrayDyn<f64>>> {
+    let m = rows.len() / 4;
+    PyArray1::from_vec(py, rows).reshape(vec![m, 4])
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<CoreScene>()
 }

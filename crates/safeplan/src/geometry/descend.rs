@@ -129,6 +129,35 @@ pub(crate) fn descend<A: View, B: View>(
     improved
 }
 
+/// The surface distance of two balls when it is below `best` [m]; the square root is taken
+/// only for pairs that pass the squared test |c1 - c2|^2 < (best + r1 + r2)^2.
+#[inline]
+fn closer_than(c1: Vec3, r1: f64, c2: Vec3, r2: f64, best: f64) -> Option<f64> {
+    let reach = best + r1 + r2;
+    if reach <= 0.0 {
+        return None;
+    }
+    let d = [c1[0] - c2[0], c1[1] - c2[1], c1[2] - c2[2]];
+    let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if d2 >= reach * reach {
+        return None;
+    }
+    let distance = ball_distance(c1, r1, c2, r2);
+    (distance < best).then_some(distance)
+}
+
+/// Insertion sort by decreasing distance (ties: decreasing index): children lists are short.
+#[inline]
+fn sort_descending(kids: &mut [(f64, u32)]) {
+    for i in 1..kids.len() {
+        let mut j = i;
+        while j > 0 && (kids[j - 1].0, kids[j - 1].1) < (kids[j].0, kids[j].1) {
+            kids.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
 /// Pushes the children pairs of `task` that may still beat `best`, nearest on top. The side
 /// with the larger ball is split (the other when it is a leaf).
 fn refine<A: View, B: View>(
@@ -146,8 +175,7 @@ fn refine<A: View, B: View>(
         let cb = b.center(task.b as usize);
         for c in na.children() {
             let r = a.node(c).radius;
-            let d = ball_distance(a.center(c), r, cb, nb.radius);
-            if d < best {
+            if let Some(d) = closer_than(a.center(c), r, cb, nb.radius, best) {
                 buf.kids.push((d, c as u32));
             }
         }
@@ -155,14 +183,13 @@ fn refine<A: View, B: View>(
         let ca = a.center(task.a as usize);
         for c in nb.children() {
             let r = b.node(c).radius;
-            let d = ball_distance(ca, na.radius, b.center(c), r);
-            if d < best {
+            if let Some(d) = closer_than(ca, na.radius, b.center(c), r, best) {
                 buf.kids.push((d, c as u32));
             }
         }
     }
     // Farthest first onto the stack, so the nearest pair is examined next.
-    buf.kids.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(y.1.cmp(&x.1)));
+    sort_descending(&mut buf.kids);
     for &(d, c) in &buf.kids {
         let (ta, tb) = if split_a { (c, task.b) } else { (task.a, c) };
         buf.stack.push(Task { a: ta, b: tb, lower_bound: d });

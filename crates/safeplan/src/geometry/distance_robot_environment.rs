@@ -34,12 +34,45 @@ impl Distance {
         Distance { distance: f64::INFINITY, link: 0, object: ObjectRef::None, level: 0, collision: false };
 }
 
-/// A root pair: link `link`'s root against the root of `object`, at surface distance `bound`.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct RootPair {
-    pub bound: f64,
-    pub link: usize,
-    pub object: ObjectRef,
+/// The level-0 balls of one query, as flat arrays: links with geometry (posed) and objects
+/// that count as obstacles, and the surface distance of every (link, object) pair.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Roots {
+    /// Link index, world centre [m] and radius [m] of each link root.
+    pub links: Vec<(usize, Vec3, f64)>,
+    /// Object, centre [m] and radius [m] of each object root.
+    pub objects: Vec<ObjectRef>,
+    pub object_centers: Vec<Vec3>,
+    pub object_radii: Vec<f64>,
+    /// Surface distance of link root i and object root k at `i * objects.len() + k` [m].
+    pub bounds: Vec<f64>,
+}
+
+impl Roots {
+    fn clear(&mut self) {
+        self.links.clear();
+        self.objects.clear();
+        self.object_centers.clear();
+        self.object_radii.clear();
+        self.bounds.clear();
+    }
+
+    /// Fills `bounds` from the link and object roots (a tight loop over flat arrays).
+    fn compute_bounds(&mut self) {
+        for &(_, c, r) in &self.links {
+            self.bounds.extend(
+                self.object_centers
+                    .iter()
+                    .zip(&self.object_radii)
+                    .map(|(oc, or)| ball_distance(c, r, *oc, *or)),
+            );
+        }
+    }
+
+    /// Index of the smallest bound.
+    fn nearest(&self) -> Option<usize> {
+        (0..self.bounds.len()).min_by(|&x, &y| self.bounds[x].total_cmp(&self.bounds[y]))
+    }
 }
 
 /// Reusable buffers of the distance queries (the posed robot balls, the search stack), so
@@ -49,7 +82,9 @@ pub struct DistanceScratch {
     pub(crate) posed: Vec<Vec3>,
     pub(crate) stamp: Vec<u32>,
     pub(crate) epoch: u32,
-    pub(crate) roots: Vec<RootPair>,
+    pub(crate) roots: Roots,
+    /// (bound [m], link i, link j) of the self-distance pairs.
+    pub(crate) pairs: Vec<(f64, usize, usize)>,
     pub(crate) buffers: Buffers,
 }
 
@@ -76,6 +111,12 @@ impl DistanceScratch {
             self.epoch = 1;
         }
         self.roots.clear();
+        self.pairs.clear();
+    }
+
+    /// The posed centre of link `link`'s root.
+    fn link_root(&mut self, geometry: &RobotGeometry, link: usize, tree: &SphereTree, pose: &Pose) -> Vec3 {
+        posed_link(geometry, tree, link, pose, &mut self.posed, &mut self.stamp, self.epoch).center(0)
     }
 }
 
@@ -133,27 +174,24 @@ pub fn robot_distance(
     scratch: &mut DistanceScratch,
 ) -> Distance {
     scratch.begin(geometry);
-    let DistanceScratch { posed, stamp, epoch, roots, buffers } = scratch;
-    let epoch = *epoch;
-    collect_roots(geometry, link_poses, env, excluded, posed, stamp, epoch, roots);
+    collect_roots(geometry, link_poses, env, excluded, scratch);
+    let DistanceScratch { posed, stamp, epoch, roots, buffers, .. } = scratch;
     let mut search = Search::new();
     let mut closest = Distance::NOTHING;
-    let nearest = (0..roots.len()).min_by(|&x, &y| roots[x].bound.total_cmp(&roots[y].bound));
-    let order = nearest.into_iter().chain((0..roots.len()).filter(|&k| Some(k) != nearest));
-    for k in order {
-        let pair = roots[k];
-        if pair.bound >= search.best {
+    let per_link = roots.objects.len();
+    let Some(nearest) = roots.nearest() else { return Distance::NOTHING };
+    // The nearest root pair first, so that `best` is tight before the others are looked at.
+    for k in std::iter::once(nearest).chain(0..roots.bounds.len()) {
+        let bound = roots.bounds[k];
+        if bound >= search.best || (k == nearest && search.best.is_finite()) {
             continue;
         }
-        let (Some(tree), Some(object)) = (geometry.links[pair.link].as_ref(), env.tree(pair.object)) else {
-            continue;
-        };
-        let pose = &link_poses[pair.link];
-        let mut a = posed_link(geometry, tree, pair.link, pose, posed, stamp, epoch);
-        let mut b = Fixed { nodes: object.nodes() };
-        if descend(&mut a, &mut b, pair.bound, &mut search, buffers) {
-            closest.link = pair.link;
-            closest.object = pair.object;
+        let (link, object) = (roots.links[k / per_link].0, roots.objects[k % per_link]);
+        let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else { continue };
+        let mut a = posed_link(geometry, tree, link, &link_poses[link], posed, stamp, *epoch);
+        if descend(&mut a, &mut Fixed { nodes: other.nodes() }, bound, &mut search, buffers) {
+            closest.link = link;
+            closest.object = object;
         }
         if search.collided() {
             break;
@@ -162,28 +200,26 @@ pub fn robot_distance(
     finish(closest, &search)
 }
 
-/// Fills `roots` with every (link, object) root pair and its surface distance.
-#[allow(clippy::too_many_arguments)]
+/// Fills `scratch.roots`: the posed link roots, the object roots and their pair bounds.
 fn collect_roots(
     geometry: &RobotGeometry,
     link_poses: &[Pose],
     env: &Environment,
     excluded: &Excluded,
-    posed: &mut [Vec3],
-    stamp: &mut [u32],
-    epoch: u32,
-    roots: &mut Vec<RootPair>,
+    scratch: &mut DistanceScratch,
 ) {
     for (l, tree) in geometry.links.iter().enumerate() {
         let Some(tree) = tree else { continue };
-        let center = posed_link(geometry, tree, l, &link_poses[l], posed, stamp, epoch).center(0);
-        let radius = tree.root().radius;
-        for_each_object(env, excluded, |object, t| {
-            let root = t.root();
-            let bound = ball_distance(center, radius, root.center, root.radius);
-            roots.push(RootPair { bound, link: l, object });
-        });
+        let center = scratch.link_root(geometry, l, tree, &link_poses[l]);
+        scratch.roots.links.push((l, center, tree.root().radius));
     }
+    let roots = &mut scratch.roots;
+    for_each_object(env, excluded, |object, t| {
+        roots.objects.push(object);
+        roots.object_centers.push(t.root().center);
+        roots.object_radii.push(t.root().radius);
+    });
+    roots.compute_bounds();
 }
 
 /// The `Distance` of a finished search.

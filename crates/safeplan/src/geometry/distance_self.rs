@@ -4,7 +4,7 @@
 use super::ball::Ball;
 use super::descend::{descend, Search, View};
 use super::distance_ball_ball::ball_distance;
-use super::distance_robot_environment::{finish, posed_link, Distance, DistanceScratch, RootPair};
+use super::distance_robot_environment::{finish, posed_link, Distance, DistanceScratch};
 use super::environment::ObjectRef;
 use super::robot_geometry::RobotGeometry;
 use crate::kinematics::{forward_kinematics_into, Frames};
@@ -20,29 +20,28 @@ pub fn self_distance(
     scratch: &mut DistanceScratch,
 ) -> Distance {
     scratch.begin(geometry);
-    let DistanceScratch { posed, stamp, epoch, roots, buffers } = scratch;
+    let DistanceScratch { posed, stamp, epoch, pairs, buffers, .. } = scratch;
     let epoch = *epoch;
     for &(i, j) in &geometry.self_pairs {
         let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
         let ci = posed_link(geometry, ti, i, &link_poses[i], posed, stamp, epoch).center(0);
         let cj = posed_link(geometry, tj, j, &link_poses[j], posed, stamp, epoch).center(0);
         let bound = ball_distance(ci, ti.root().radius, cj, tj.root().radius);
-        roots.push(RootPair { bound, link: i, object: ObjectRef::Link(j) });
+        pairs.push((bound, i, j));
     }
-    roots.sort_by(|x, y| x.bound.total_cmp(&y.bound));
+    pairs.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
     let mut search = Search::new();
     let mut closest = Distance::NOTHING;
-    for pair in roots.iter() {
-        let ObjectRef::Link(j) = pair.object else { continue };
-        if pair.bound >= search.best {
+    for &(bound, i, j) in pairs.iter() {
+        if bound >= search.best {
             break;
         }
-        let (Some(ti), Some(tj)) = (&geometry.links[pair.link], &geometry.links[j]) else { continue };
+        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
         // Link i < j: their node ranges are disjoint, with i's below j's.
         let split = geometry.offset(j);
         let (posed_lo, posed_hi) = posed.split_at_mut(split);
         let (stamp_lo, stamp_hi) = stamp.split_at_mut(split);
-        let mut a = posed_link(geometry, ti, pair.link, &link_poses[pair.link], posed_lo, stamp_lo, epoch);
+        let mut a = posed_link(geometry, ti, i, &link_poses[i], posed_lo, stamp_lo, epoch);
         let end = tj.nodes().len();
         let mut b = super::descend::Posed {
             nodes: tj.nodes(),
@@ -51,9 +50,9 @@ pub fn self_distance(
             stamp: &mut stamp_hi[..end],
             epoch,
         };
-        if descend(&mut a, &mut b, pair.bound, &mut search, buffers) {
-            closest.link = pair.link;
-            closest.object = pair.object;
+        if descend(&mut a, &mut b, bound, &mut search, buffers) {
+            closest.link = i;
+            closest.object = ObjectRef::Link(j);
         }
         if search.collided() {
             break;
