@@ -1,0 +1,243 @@
+//! One joint's rest-to-rest, jerk-limited motion: seven constant-jerk phases (jerk up,
+//! constant acceleration, jerk down, cruise, and the mirror image), so the acceleration is a
+//! trapezoid and each phase is the cubic of eq. 13.
+
+/// Position, velocity and acceleration of one joint [rad, rad/s, rad/s^2] (or [m, ...]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct State {
+    /// Position [rad] or [m].
+    pub p: f64,
+    /// Velocity [rad/s] or [m/s].
+    pub v: f64,
+    /// Acceleration [rad/s^2] or [m/s^2].
+    pub a: f64,
+}
+
+impl State {
+    /// The state after `dt` [s] of constant `jerk` [rad/s^3].
+    #[inline]
+    pub fn advance(&self, jerk: f64, dt: f64) -> State {
+        State {
+            p: self.p + dt * (self.v + dt * (0.5 * self.a + dt * jerk / 6.0)),
+            v: self.v + dt * (self.a + 0.5 * dt * jerk),
+            a: self.a + dt * jerk,
+        }
+    }
+}
+
+/// Number of constant-jerk phases of a rest-to-rest profile.
+pub const PHASES: usize = 7;
+
+/// Bisection steps when stretching a profile to a longer duration (ours: enough to reach the
+/// resolution of f64).
+const STRETCH_STEPS: usize = 200;
+
+/// The limits of one joint: velocity [rad/s], acceleration [rad/s^2], jerk [rad/s^3].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointBounds {
+    /// Largest speed [rad/s].
+    pub velocity: f64,
+    /// Largest acceleration [rad/s^2].
+    pub acceleration: f64,
+    /// Largest jerk [rad/s^3].
+    pub jerk: f64,
+}
+
+impl JointBounds {
+    /// Time to accelerate from rest to `peak` [rad/s] and stop accelerating [s].
+    fn accel_time(&self, peak: f64) -> f64 {
+        let (a, j) = (self.acceleration, self.jerk);
+        if peak * j >= a * a {
+            peak / a + a / j
+        } else {
+            2.0 * (peak / j).sqrt()
+        }
+    }
+
+    /// Duration of a rest-to-rest move of `distance` >= 0 that peaks at `peak` [s].
+    fn duration_at_peak(&self, distance: f64, peak: f64) -> f64 {
+        self.accel_time(peak) + distance / peak
+    }
+
+    /// The highest peak speed a rest-to-rest move of `distance` > 0 can reach [rad/s]: the
+    /// velocity limit, or the speed at which acceleration and deceleration meet.
+    fn fastest_peak(&self, distance: f64) -> f64 {
+        let (v, a, j) = (self.velocity, self.acceleration, self.jerk);
+        if v * self.accel_time(v) <= distance {
+            return v;
+        }
+        // Acceleration limit reached: peak^2 / a + peak a / j = distance.
+        let peak = 0.5 * a * (-a / j + (a * a / (j * j) + 4.0 * distance / a).sqrt());
+        if peak * j >= a * a {
+            peak
+        } else {
+            // Only jerk-limited: 2 peak sqrt(peak / j) = distance.
+            (0.5 * distance * j.sqrt()).powf(2.0 / 3.0)
+        }
+    }
+
+    /// The minimum time of a rest-to-rest move of `distance` [s].
+    pub fn min_time(&self, distance: f64) -> f64 {
+        let d = distance.abs();
+        if d == 0.0 {
+            return 0.0;
+        }
+        self.duration_at_peak(d, self.fastest_peak(d))
+    }
+}
+
+/// A rest-to-rest profile of one joint, starting at position 0 at time 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Duration of each phase [s].
+    pub durations: [f64; PHASES],
+    /// Jerk of each phase [rad/s^3].
+    pub jerks: [f64; PHASES],
+    /// State at the start of each phase, and at the end.
+    pub states: [State; PHASES + 1],
+    /// Total duration [s].
+    pub duration: f64,
+}
+
+impl Profile {
+    /// A joint that does not move.
+    pub fn rest() -> Profile {
+        Profile {
+            durations: [0.0; PHASES],
+            jerks: [0.0; PHASES],
+            states: [State::default(); PHASES + 1],
+            duration: 0.0,
+        }
+    }
+
+    /// The minimum-time profile for `distance` under `bounds`.
+    pub fn fastest(distance: f64, bounds: &JointBounds) -> Profile {
+        let d = distance.abs();
+        if d == 0.0 {
+            return Profile::rest();
+        }
+        Profile::with_peak(distance, bounds.fastest_peak(d), bounds)
+    }
+
+    /// A profile for `distance` that lasts `duration` [s] (not less than the minimum time):
+    /// the same shape with a lower peak speed, found by bisection since the duration falls
+    /// monotonically as the peak rises.
+    pub fn stretched(distance: f64, duration: f64, bounds: &JointBounds) -> Profile {
+        let d = distance.abs();
+        if d == 0.0 {
+            return Profile::rest();
+        }
+        let fastest = bounds.fastest_peak(d);
+        if bounds.duration_at_peak(d, fastest) >= duration {
+            return Profile::with_peak(distance, fastest, bounds);
+        }
+        // At peak = d / duration the cruise alone takes the whole duration: too slow.
+        let (mut slow, mut fast) = (d / duration, fastest);
+        for _ in 0..STRETCH_STEPS {
+            let mid = 0.5 * (slow + fast);
+            if mid <= slow || mid >= fast {
+                break;
+            }
+            if bounds.duration_at_peak(d, mid) > duration {
+                slow = mid;
+            } else {
+                fast = mid;
+            }
+        }
+        Profile::with_peak(distance, fast, bounds)
+    }
+
+    /// The profile for `distance` that cruises at `peak` [rad/s].
+    fn with_peak(distance: f64, peak: f64, bounds: &JointBounds) -> Profile {
+        let d = distance.abs();
+        let sign = distance.signum();
+        let (a, j) = (bounds.acceleration, bounds.jerk);
+        let (ramp, hold) =
+            if peak * j >= a * a { (a / j, peak / a - a / j) } else { ((peak / j).sqrt(), 0.0) };
+        let accel = 2.0 * ramp + hold;
+        let cruise = (d / peak - accel).max(0.0);
+        let durations = [ramp, hold, ramp, cruise, ramp, hold, ramp];
+        let jerks = [j, 0.0, -j, 0.0, -j, 0.0, j].map(|x| sign * x);
+        let mut states = [State::default(); PHASES + 1];
+        for i in 0..PHASES {
+            states[i + 1] = states[i].advance(jerks[i], durations[i]);
+        }
+        // The end is at rest at the target by construction; remove the rounding.
+        states[PHASES] = State { p: distance, v: 0.0, a: 0.0 };
+        Profile { durations, jerks, states, duration: durations.iter().sum() }
+    }
+
+    /// This profile with every position, velocity, acceleration and jerk multiplied by
+    /// `factor`: the same timing, a proportional motion.
+    pub fn scaled(&self, factor: f64) -> Profile {
+        let scale = |s: &State| State { p: s.p * factor, v: s.v * factor, a: s.a * factor };
+        Profile {
+            durations: self.durations,
+            jerks: self.jerks.map(|j| j * factor),
+            states: self.states.each_ref().map(scale),
+            duration: self.duration,
+        }
+    }
+
+    /// The state and the jerk at time `tau` [s] (before the start: rest at 0; after the end:
+    /// rest at the target).
+    pub fn at(&self, tau: f64) -> (State, f64) {
+        if tau <= 0.0 {
+            return (self.states[0], 0.0);
+        }
+        let mut start = 0.0;
+        for i in 0..PHASES {
+            let end = start + self.durations[i];
+            if tau < end {
+                return (self.states[i].advance(self.jerks[i], tau - start), self.jerks[i]);
+            }
+            start = end;
+        }
+        (self.states[PHASES], 0.0)
+    }
+
+    /// Distance still to go at time `tau` [s], as a magnitude.
+    pub fn remaining(&self, tau: f64) -> f64 {
+        (self.states[PHASES].p - self.at(tau).0.p).abs()
+    }
+
+    /// Start time of each phase after the first, and the end [s].
+    pub fn boundaries(&self) -> impl Iterator<Item = f64> + '_ {
+        self.durations.iter().scan(0.0, |t, d| {
+            *t += d;
+            Some(*t)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BOUNDS: JointBounds = JointBounds { velocity: 1.5, acceleration: 5.0, jerk: 50.0 };
+
+    #[test]
+    fn a_long_move_cruises_at_the_velocity_limit() {
+        let p = Profile::fastest(2.0, &BOUNDS);
+        assert!((p.states[3].v - 1.5).abs() < 1e-12);
+        assert!((p.duration - (1.5 / 5.0 + 5.0 / 50.0 + 2.0 / 1.5)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_short_move_never_reaches_the_acceleration_limit() {
+        let p = Profile::fastest(1e-3, &BOUNDS);
+        assert!(p.durations[1] == 0.0 && p.durations[3] == 0.0);
+        assert!(p.states[1].a < 5.0);
+    }
+
+    #[test]
+    fn a_stretched_profile_lasts_the_requested_time_and_ends_at_the_target() {
+        for d in [-0.7, 1e-3, 0.05, 3.0] {
+            let want = BOUNDS.min_time(d) * 1.7;
+            let p = Profile::stretched(d, want, &BOUNDS);
+            assert!((p.duration - want).abs() < 1e-9 * want, "{d}: {} vs {want}", p.duration);
+            let end = p.states[PHASES - 1].advance(p.jerks[PHASES - 1], p.durations[PHASES - 1]);
+            assert!((end.p - d).abs() < 1e-9 && end.v.abs() < 1e-9 && end.a.abs() < 1e-9, "{end:?}");
+        }
+    }
+}
