@@ -1,7 +1,226 @@
-//! Bindings of the engine's trajectory module.
+//! Bindings of the engine's trajectory module: `time_path` and the timed `Trajectory`.
 
+use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use safeplan::trajectory::{time_path, KinematicLimits, Samples, Trajectory, TrajectorySettings};
+use safeplan::Error;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
-    Ok(())
+use crate::convert::{array, detached, guard, to_py_err, QBatch};
+
+/// A timed joint trajectory, piecewise cubic per joint (eq. 13). Built by `_time_path`; use it
+/// through `safeplan.Trajectory`.
+#[pyclass(name = "Trajectory", module = "safeplan._core", frozen)]
+pub struct PyTrajectory {
+    inner: Trajectory,
+}
+
+/// A 2-D array as (rows, cols, row-major values).
+fn matrix(a: PyArrayLikeDyn<'_, f64, AllowTypeChange>, name: &str) -> PyResult<(usize, usize, Vec<f64>)> {
+    match *a.shape() {
+        [rows, cols] => Ok((rows, cols, a.as_array().iter().copied().collect())),
+        ref shape => {
+            Err(to_py_err(Error::input(name, format!("shape {shape:?}"), "expected a 2-D array (N, dof)")))
+        }
+    }
+}
+
+/// An (n, tail...) numpy array from row-major values.
+fn rows<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    n: usize,
+    tail: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    array(py, data, &QBatch { values: Vec::new(), n, single: false }, tail)
+}
+
+impl PyTrajectory {
+    fn samples<'py>(&self, py: Python<'py>, s: Samples) -> PyResult<Bound<'py, PyTuple>> {
+        let (n, dof) = (s.t.len(), self.inner.dof);
+        let t = rows(py, s.t, n, &[])?;
+        let q = rows(py, s.q, n, &[dof])?;
+        let qd = rows(py, s.qd, n, &[dof])?;
+        let qdd = rows(py, s.qdd, n, &[dof])?;
+        let qddd = rows(py, s.qddd, n, &[dof])?;
+        PyTuple::new(py, [t, q, qd, qdd, qddd])
+    }
+}
+
+#[pymethods]
+impl PyTrajectory {
+    /// Times `path` (N, dof) [rad] under the limits [rad/s, rad/s^2, rad/s^3] at speed factor
+    /// `speed` (eq. 14), with the GIL released.
+    #[staticmethod]
+    #[pyo3(name = "_time_path")]
+    #[allow(clippy::too_many_arguments)]
+    fn time_path_py(
+        py: Python<'_>,
+        path: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+        max_velocity: Vec<f64>,
+        max_acceleration: Vec<f64>,
+        max_jerk: Vec<f64>,
+        speed: f64,
+        control_period: f64,
+        tolerance: f64,
+    ) -> PyResult<Self> {
+        let (_, dof, values) = matrix(path, "path")?;
+        let limits = KinematicLimits { max_velocity, max_acceleration, max_jerk };
+        let settings = TrajectorySettings { control_period, tolerance };
+        let inner = detached(py, || time_path(&values, dof, &limits, speed, &settings))?;
+        Ok(PyTrajectory { inner })
+    }
+
+    /// Rebuilds a trajectory from its parts (as `to_json` writes them), validated.
+    #[staticmethod]
+    #[pyo3(name = "_from_parts")]
+    #[allow(clippy::too_many_arguments)]
+    fn from_parts(
+        speed: f64,
+        max_velocity: Vec<f64>,
+        max_acceleration: Vec<f64>,
+        max_jerk: Vec<f64>,
+        control_period: f64,
+        tolerance: f64,
+        knots: Vec<f64>,
+        coefficients: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+        corners: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+        max_deviation: f64,
+    ) -> PyResult<Self> {
+        let (_, dof, corner_values) = matrix(corners, "corners")?;
+        let shape = coefficients.shape().to_vec();
+        if shape.len() != 3 || shape[1] != dof || shape[2] != 4 {
+            return Err(to_py_err(Error::input(
+                "coefficients",
+                format!("shape {shape:?}"),
+                "expected (pieces, dof, 4)",
+            )));
+        }
+        let flat: Vec<f64> = coefficients.as_array().iter().copied().collect();
+        let cubics = flat.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
+        let limits = KinematicLimits { max_velocity, max_acceleration, max_jerk };
+        let settings = TrajectorySettings { control_period, tolerance };
+        guard(|| {
+            Trajectory::from_parts(dof, speed, limits, settings, knots, cubics, corner_values, max_deviation)
+        })
+        .map(|inner| PyTrajectory { inner })
+    }
+
+    /// Number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.dof
+    }
+
+    /// Speed factor k of eq. 14.
+    #[getter]
+    fn speed(&self) -> f64 {
+        self.inner.speed
+    }
+
+    /// Total duration [s].
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+
+    /// Time between samples of `sample()` [s].
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.inner.settings.control_period
+    }
+
+    /// Largest per-joint distance allowed between a path point and the trajectory [rad].
+    #[getter]
+    fn tolerance(&self) -> f64 {
+        self.inner.settings.tolerance
+    }
+
+    /// Upper bound on the per-joint distance from any path point to the trajectory [rad].
+    #[getter]
+    fn max_deviation(&self) -> f64 {
+        self.inner.max_deviation
+    }
+
+    /// Time spent building it [ns].
+    #[getter]
+    fn nanoseconds(&self) -> u64 {
+        self.inner.nanoseconds
+    }
+
+    /// Velocity limits at k = 1 [rad/s].
+    #[getter]
+    fn max_velocity(&self) -> Vec<f64> {
+        self.inner.limits.max_velocity.clone()
+    }
+
+    /// Acceleration limits at k = 1 [rad/s^2].
+    #[getter]
+    fn max_acceleration(&self) -> Vec<f64> {
+        self.inner.limits.max_acceleration.clone()
+    }
+
+    /// Jerk limits at k = 1 [rad/s^3].
+    #[getter]
+    fn max_jerk(&self) -> Vec<f64> {
+        self.inner.limits.max_jerk.clone()
+    }
+
+    /// Start of each piece and the end [s]: (pieces + 1,).
+    #[getter]
+    fn knots<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        rows(py, self.inner.knots.clone(), self.inner.knots.len(), &[])
+    }
+
+    /// b0..b3 of eq. 13 per piece and joint, in the piece's local time: (pieces, dof, 4).
+    #[getter]
+    fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let flat: Vec<f64> = self.inner.coefficients.iter().flatten().copied().collect();
+        rows(py, flat, self.inner.pieces(), &[self.inner.dof, 4])
+    }
+
+    /// The path after repeated and collinear points were merged: (M, dof) [rad].
+    #[getter]
+    fn corners<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.inner.corners.len() / self.inner.dof;
+        rows(py, self.inner.corners.clone(), n, &[self.inner.dof])
+    }
+
+    /// Exact per-joint peaks of |qd|, |qdd|, |qddd|: three lists [rad/s, rad/s^2, rad/s^3].
+    fn peaks(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let p = self.inner.peaks();
+        (p.velocity, p.acceleration, p.jerk)
+    }
+
+    /// (t, q, qd, qdd, qddd) at the times `t` [s]: (N,) and four (N, dof) arrays.
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let times: Vec<f64> = t.as_array().iter().copied().collect();
+        let s = detached(py, || Ok(self.inner.evaluate(&times)))?;
+        self.samples(py, s)
+    }
+
+    /// (t, q, qd, qdd, qddd) every `dt` [s] (the control period when None), end included.
+    #[pyo3(signature = (dt = None))]
+    fn sample<'py>(&self, py: Python<'py>, dt: Option<f64>) -> PyResult<Bound<'py, PyTuple>> {
+        let s = detached(py, || self.inner.sample(dt))?;
+        self.samples(py, s)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Trajectory(dof={}, duration={:.4} s, speed={}, pieces={})",
+            self.inner.dof,
+            self.inner.duration(),
+            self.inner.speed,
+            self.inner.pieces()
+        )
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyTrajectory>()
 }

@@ -54,18 +54,18 @@ impl JointBounds {
         }
     }
 
-    /// Duration of a rest-to-rest move of `distance` >= 0 that peaks at `peak` [s].
-    fn duration_at_peak(&self, distance: f64, peak: f64) -> f64 {
-        self.accel_time(peak) + distance / peak
+    /// The same bounds with acceleration and jerk multiplied by `factor`.
+    pub fn softened(&self, factor: f64) -> JointBounds {
+        JointBounds {
+            velocity: self.velocity,
+            acceleration: self.acceleration * factor,
+            jerk: self.jerk * factor,
+        }
     }
 
-    /// The highest peak speed a rest-to-rest move of `distance` > 0 can reach [rad/s]: the
-    /// velocity limit, or the speed at which acceleration and deceleration meet.
-    fn fastest_peak(&self, distance: f64) -> f64 {
-        let (v, a, j) = (self.velocity, self.acceleration, self.jerk);
-        if v * self.accel_time(v) <= distance {
-            return v;
-        }
+    /// The peak of a symmetric move of `distance` that never cruises (closed form).
+    fn symmetric_peak(&self, distance: f64) -> f64 {
+        let (a, j) = (self.acceleration, self.jerk);
         // Acceleration limit reached: peak^2 / a + peak a / j = distance.
         let peak = 0.5 * a * (-a / j + (a * a / (j * j) + 4.0 * distance / a).sqrt());
         if peak * j >= a * a {
@@ -74,6 +74,64 @@ impl JointBounds {
             // Only jerk-limited: 2 peak sqrt(peak / j) = distance.
             (0.5 * distance * j.sqrt()).powf(2.0 / 3.0)
         }
+    }
+
+    /// The minimum time of a rest-to-rest move of `distance` [s].
+    pub fn min_time(&self, distance: f64) -> f64 {
+        Ends::symmetric(*self).min_time(distance)
+    }
+}
+
+/// The bounds of a move's start (head: accelerating) and end (tail: decelerating); the
+/// velocity limit is the head's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ends {
+    /// Bounds while accelerating from rest.
+    pub head: JointBounds,
+    /// Bounds while decelerating to rest.
+    pub tail: JointBounds,
+}
+
+impl Ends {
+    /// The same bounds at both ends.
+    pub fn symmetric(bounds: JointBounds) -> Ends {
+        Ends { head: bounds, tail: bounds }
+    }
+
+    /// Distance covered while accelerating to `peak` and decelerating from it [rad].
+    fn ramps_distance(&self, peak: f64) -> f64 {
+        0.5 * peak * (self.head.accel_time(peak) + self.tail.accel_time(peak))
+    }
+
+    /// Duration of a rest-to-rest move of `distance` >= 0 that peaks at `peak` [s].
+    fn duration_at_peak(&self, distance: f64, peak: f64) -> f64 {
+        0.5 * (self.head.accel_time(peak) + self.tail.accel_time(peak)) + distance / peak
+    }
+
+    /// The highest peak speed a rest-to-rest move of `distance` > 0 can reach [rad/s]: the
+    /// velocity limit, or the speed at which acceleration and deceleration meet.
+    fn fastest_peak(&self, distance: f64) -> f64 {
+        let v = self.head.velocity;
+        if self.ramps_distance(v) <= distance {
+            return v;
+        }
+        if self.head == self.tail {
+            return self.head.symmetric_peak(distance);
+        }
+        // The ramps' distance rises monotonically with the peak.
+        let (mut lo, mut hi) = (0.0, v);
+        for _ in 0..STRETCH_STEPS {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if self.ramps_distance(mid) <= distance {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
     }
 
     /// The minimum time of a rest-to-rest move of `distance` [s].
@@ -111,7 +169,7 @@ impl Profile {
     }
 
     /// The minimum-time profile for `distance` under `bounds`.
-    pub fn fastest(distance: f64, bounds: &JointBounds) -> Profile {
+    pub fn fastest(distance: f64, bounds: &Ends) -> Profile {
         let d = distance.abs();
         if d == 0.0 {
             return Profile::rest();
@@ -122,7 +180,7 @@ impl Profile {
     /// A profile for `distance` that lasts `duration` [s] (not less than the minimum time):
     /// the same shape with a lower peak speed, found by bisection since the duration falls
     /// monotonically as the peak rises.
-    pub fn stretched(distance: f64, duration: f64, bounds: &JointBounds) -> Profile {
+    pub fn stretched(distance: f64, duration: f64, bounds: &Ends) -> Profile {
         let d = distance.abs();
         if d == 0.0 {
             return Profile::rest();
@@ -148,16 +206,22 @@ impl Profile {
     }
 
     /// The profile for `distance` that cruises at `peak` [rad/s].
-    fn with_peak(distance: f64, peak: f64, bounds: &JointBounds) -> Profile {
+    fn with_peak(distance: f64, peak: f64, bounds: &Ends) -> Profile {
         let d = distance.abs();
         let sign = distance.signum();
-        let (a, j) = (bounds.acceleration, bounds.jerk);
-        let (ramp, hold) =
-            if peak * j >= a * a { (a / j, peak / a - a / j) } else { ((peak / j).sqrt(), 0.0) };
-        let accel = 2.0 * ramp + hold;
-        let cruise = (d / peak - accel).max(0.0);
-        let durations = [ramp, hold, ramp, cruise, ramp, hold, ramp];
-        let jerks = [j, 0.0, -j, 0.0, -j, 0.0, j].map(|x| sign * x);
+        let ramps = |b: &JointBounds| {
+            let (a, j) = (b.acceleration, b.jerk);
+            if peak * j >= a * a {
+                (a / j, peak / a - a / j)
+            } else {
+                ((peak / j).sqrt(), 0.0)
+            }
+        };
+        let ((up, hold_up), (down, hold_down)) = (ramps(&bounds.head), ramps(&bounds.tail));
+        let cruise = (d / peak - 0.5 * (2.0 * up + hold_up + 2.0 * down + hold_down)).max(0.0);
+        let durations = [up, hold_up, up, cruise, down, hold_down, down];
+        let (jh, jt) = (bounds.head.jerk, bounds.tail.jerk);
+        let jerks = [jh, 0.0, -jh, 0.0, -jt, 0.0, jt].map(|x| sign * x);
         let mut states = [State::default(); PHASES + 1];
         for i in 0..PHASES {
             states[i + 1] = states[i].advance(jerks[i], durations[i]);
@@ -214,7 +278,8 @@ impl Profile {
 mod tests {
     use super::*;
 
-    const BOUNDS: JointBounds = JointBounds { velocity: 1.5, acceleration: 5.0, jerk: 50.0 };
+    const JOINT: JointBounds = JointBounds { velocity: 1.5, acceleration: 5.0, jerk: 50.0 };
+    const BOUNDS: Ends = Ends { head: JOINT, tail: JOINT };
 
     #[test]
     fn a_long_move_cruises_at_the_velocity_limit() {
@@ -228,6 +293,17 @@ mod tests {
         let p = Profile::fastest(1e-3, &BOUNDS);
         assert!(p.durations[1] == 0.0 && p.durations[3] == 0.0);
         assert!(p.states[1].a < 5.0);
+    }
+
+    #[test]
+    fn a_softened_tail_ends_at_the_target_at_rest() {
+        let ends = Ends { head: JOINT, tail: JOINT.softened(0.5) };
+        for d in [1e-3, 0.3, 3.0] {
+            let p = Profile::fastest(d, &ends);
+            let end = p.states[PHASES - 1].advance(p.jerks[PHASES - 1], p.durations[PHASES - 1]);
+            assert!((end.p - d).abs() < 1e-9 && end.v.abs() < 1e-9 && end.a.abs() < 1e-9, "{end:?}");
+            assert!((p.duration - ends.min_time(d)).abs() < 1e-9);
+        }
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! One path segment: a rest-to-rest move of all joints from one path point to the next, every
 //! joint stretched to the slowest joint's minimum time (time synchronisation).
 
-use super::profile::{JointBounds, Profile, State};
+use super::profile::{Ends, JointBounds, Profile, State};
 use super::settings::KinematicLimits;
 
 /// A synchronised rest-to-rest move by `delta`, starting at time 0 and position 0.
@@ -15,6 +15,19 @@ pub struct Segment {
     pub duration: f64,
 }
 
+/// Share of the acceleration and jerk limits a softened end of a segment uses (ours: two
+/// overlapping segments then fit the limits together, so neighbours can blend).
+pub const SOFT_SHARE: f64 = 0.5;
+
+/// Which ends of a segment are softened to `SOFT_SHARE` of the acceleration and jerk limits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Softening {
+    /// Soften the acceleration from rest.
+    pub head: bool,
+    /// Soften the deceleration to rest.
+    pub tail: bool,
+}
+
 /// The limits of joint `i`.
 pub fn bounds(limits: &KinematicLimits, i: usize) -> JointBounds {
     JointBounds {
@@ -24,11 +37,18 @@ pub fn bounds(limits: &KinematicLimits, i: usize) -> JointBounds {
     }
 }
 
+/// Head and tail bounds from `bounds` and a softening.
+fn ends(bounds: JointBounds, soft: Softening) -> Ends {
+    let end = |on: bool| if on { bounds.softened(SOFT_SHARE) } else { bounds };
+    Ends { head: end(soft.head), tail: end(soft.tail) }
+}
+
 impl Segment {
     /// The minimum-time synchronised move by `delta`: the slowest joint moves as fast as its
     /// limits allow, the others are stretched to end with it.
-    pub fn synchronized(delta: &[f64], limits: &KinematicLimits) -> Segment {
-        let times: Vec<f64> = delta.iter().enumerate().map(|(i, d)| bounds(limits, i).min_time(*d)).collect();
+    pub fn synchronized(delta: &[f64], limits: &KinematicLimits, soft: Softening) -> Segment {
+        let times: Vec<f64> =
+            delta.iter().enumerate().map(|(i, d)| ends(bounds(limits, i), soft).min_time(*d)).collect();
         let (slowest, duration) =
             times
                 .iter()
@@ -39,7 +59,7 @@ impl Segment {
             .iter()
             .enumerate()
             .map(|(i, d)| {
-                let b = bounds(limits, i);
+                let b = ends(bounds(limits, i), soft);
                 if i == slowest {
                     Profile::fastest(*d, &b)
                 } else {
@@ -53,7 +73,7 @@ impl Segment {
     /// The minimum-time move by `delta` along the straight line in joint space: every joint
     /// moves in proportion (phase synchronisation), one scalar 7-phase profile from 0 to 1
     /// under the tightest of the per-joint limits divided by the joint's displacement.
-    pub fn straight(delta: &[f64], limits: &KinematicLimits) -> Segment {
+    pub fn straight(delta: &[f64], limits: &KinematicLimits, soft: Softening) -> Segment {
         let tightest = |limit: &[f64]| {
             delta
                 .iter()
@@ -74,7 +94,7 @@ impl Segment {
                 duration: 0.0,
             };
         }
-        let s = Profile::fastest(1.0, &unit);
+        let s = Profile::fastest(1.0, &ends(unit, soft));
         let profiles = delta.iter().map(|d| s.scaled(*d)).collect();
         Segment { delta: delta.to_vec(), profiles, duration: s.duration }
     }

@@ -7,6 +7,8 @@
 //!    stretched to the slowest joint's minimum time) between neighbouring path points, and
 //!    along the straight chord (joints in proportion) where a segment stands for collinear
 //!    points, so that those points are passed too;
+//!    this is done twice, once with the ends where segments meet softened to half the
+//!    acceleration and jerk limits (so that neighbours can overlap), and the faster kept;
 //! 4. start each segment as early as the tolerance and the limits allow, overlapping the end
 //!    of the ones before (superposition blending): the sum of rest-to-rest moves is again C2 and
 //!    piecewise cubic, and every candidate overlap is checked exactly against the limits;
@@ -21,7 +23,7 @@
 
 use std::time::Instant;
 
-use super::segment::Segment;
+use super::segment::{Segment, Softening};
 use super::settings::{check_speed, KinematicLimits, TrajectorySettings};
 use super::Trajectory;
 use crate::error::{Error, Result};
@@ -38,6 +40,8 @@ pub const LIMIT_SLACK: f64 = 1e-9;
 /// Bisection steps when searching the earliest admissible start of a segment (ours: resolves
 /// the start to about 1e-9 of the search window).
 const START_SEARCH_STEPS: usize = 30;
+/// Candidate starts scanned between the earliest start and no overlap (ours).
+const START_SCAN: usize = 24;
 /// Knots closer than this are one knot [s] (ours).
 const KNOT_MERGE: f64 = 1e-12;
 
@@ -63,8 +67,14 @@ pub fn time_path(
             "needs at least two distinct points (every point repeats the first)",
         ));
     }
-    let segments = step3_segments(&corners, dof, limits);
-    let placement = step4_place(&segments, limits, settings.tolerance);
+    let mut timing = timed(&corners, dof, limits, settings.tolerance, false);
+    if settings.tolerance > 0.0 && n > 2 {
+        let softened = timed(&corners, dof, limits, settings.tolerance, true);
+        if softened.end < timing.end {
+            timing = softened;
+        }
+    }
+    let (segments, placement) = (timing.segments, timing.placement);
     let (knots, coefficients) = step5_pieces(&corners.points[..dof], &segments, &placement.starts);
     let (knots, coefficients) = step6_scale(knots, coefficients, speed);
     Ok(Trajectory {
@@ -79,6 +89,24 @@ pub fn time_path(
             + if corners.straight.contains(&true) { COLLINEAR_TOLERANCE } else { 0.0 },
         nanoseconds: started.elapsed().as_nanos() as u64,
     })
+}
+
+/// Segments and their placement: steps 3 and 4.
+struct Timing {
+    /// The corner-to-corner moves.
+    segments: Vec<Segment>,
+    /// When each starts.
+    placement: Placement,
+    /// When the last one ends [s].
+    end: f64,
+}
+
+/// Steps 3 and 4, with the ends where segments meet softened or not.
+fn timed(corners: &Corners, dof: usize, limits: &KinematicLimits, tolerance: f64, soften: bool) -> Timing {
+    let segments = step3_segments(corners, dof, limits, soften);
+    let placement = step4_place(&segments, limits, tolerance);
+    let end = placement.starts.iter().zip(&segments).map(|(s, seg)| s + seg.duration).fold(0.0, f64::max);
+    Timing { segments, placement, end }
 }
 
 /// Step 1: shapes, finiteness, limits, speed factor and settings.
@@ -155,19 +183,24 @@ fn on_chord(a: &[f64], b: &[f64], c: &[f64]) -> bool {
 }
 
 /// Step 3: one minimum-time rest-to-rest move per pair of corners: along the chord where it
-/// stands for collinear path points, time-synchronised otherwise.
-fn step3_segments(corners: &Corners, dof: usize, limits: &KinematicLimits) -> Vec<Segment> {
+/// stands for collinear path points, time-synchronised otherwise. With `soften`, the ends
+/// where segments meet use a share of the acceleration and jerk limits, so that neighbours
+/// may overlap without their jerks adding past the limit.
+fn step3_segments(corners: &Corners, dof: usize, limits: &KinematicLimits, soften: bool) -> Vec<Segment> {
     let points = &corners.points;
+    let last = corners.straight.len().saturating_sub(1);
     points
         .chunks_exact(dof)
         .zip(points.chunks_exact(dof).skip(1))
         .zip(&corners.straight)
-        .map(|((a, b), straight)| {
+        .enumerate()
+        .map(|(i, ((a, b), straight))| {
             let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+            let soft = Softening { head: soften && i > 0, tail: soften && i < last };
             if *straight {
-                Segment::straight(&delta, limits)
+                Segment::straight(&delta, limits, soft)
             } else {
-                Segment::synchronized(&delta, limits)
+                Segment::synchronized(&delta, limits, soft)
             }
         })
         .collect()
@@ -236,8 +269,11 @@ fn earliest_within_tolerance(
     hi
 }
 
-/// The earliest start in [from, to] found by bisection at which segment `k` fits the limits
-/// beside the placed ones. `to` (no overlap) always fits; every returned start was checked.
+/// The earliest start in [from, to] at which segment `k` fits the limits beside the placed
+/// ones. Feasibility is not monotone in the start (jerks of the same sign add when only the
+/// tails overlap, and cancel when the overlap is longer), so a scan from the earliest start
+/// finds the first feasible candidate and a bisection refines it towards the one before.
+/// `to` (no overlap) always fits; every returned start was checked.
 fn earliest_within_limits(
     segments: &[Segment],
     starts: &[f64],
@@ -246,10 +282,19 @@ fn earliest_within_limits(
     to: f64,
     limits: &KinematicLimits,
 ) -> f64 {
-    if from >= to || fits(segments, starts, k, from, limits) {
-        return from.min(to);
+    if from >= to {
+        return to;
     }
-    let (mut lo, mut hi) = (from, to);
+    let candidate = |i: usize| from + (to - from) * i as f64 / START_SCAN as f64;
+    let Some(first) =
+        (0..=START_SCAN).find(|i| *i == START_SCAN || fits(segments, starts, k, candidate(*i), limits))
+    else {
+        return to;
+    };
+    if first == 0 || first == START_SCAN {
+        return candidate(first);
+    }
+    let (mut lo, mut hi) = (candidate(first - 1), candidate(first));
     for _ in 0..START_SEARCH_STEPS {
         let mid = 0.5 * (lo + hi);
         if fits(segments, starts, k, mid, limits) {
