@@ -12,6 +12,7 @@ from __future__ import annotations
 from . import robots
 from ._core import Robot, __version__
 from .errors import InputError, ModelError, SafeplanError, SceneError
+from .trajectory import Trajectory, TrajectorySettings, compare_speeds
 
 __all__ = [
     "InputError",
@@ -19,6 +20,9 @@ __all__ = [
     "Robot",
     "SafeplanError",
     "SceneError",
+    "Trajectory",
+    "TrajectorySettings",
+    "compare_speeds",
     "__version__",
     "robots",
 ]

@@ -14,9 +14,10 @@ pub const SPEED_FAST: f64 = 1.0;
 /// controllers; the paper gives none).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.01;
 /// Default distance by which the trajectory may pass beside an intermediate path point [rad]
-/// (ours: half the planner's 0.1 rad grid step, so blending stays inside the cells the search
-/// visited; the paper gives none).
-pub const DEFAULT_TOLERANCE: f64 = 0.05;
+/// (ours: one step of the planner's 0.1 rad grid, so every path point is passed within its
+/// neighbouring grid points; the paper gives none. Half a step blends too little where joints
+/// keep their direction through a corner: durations then exceed TOPP-RA's by up to ~45%.)
+pub const DEFAULT_TOLERANCE: f64 = 0.1;
 
 /// How a path is timed and sampled. Plain data with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
