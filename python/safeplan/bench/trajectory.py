@@ -127,7 +127,7 @@ def _stats(x) -> tuple[float, float, float]:
 
 def bench_ruckig(cases: int, seed: int) -> bool:
     print(f"\nsingle segments vs Ruckig ({cases} per robot, seed {seed}): duration difference [%],")
-    print("time per call [us] (ours: engine time; Ruckig: calculate())")
+    print("time per call [us] (ours: engine time; Ruckig: input setup + calculate() from Python)")
     widths = (10, 10, 10, 10, 12, 12, 12, 12)
     print(
         _row(
