@@ -42,8 +42,6 @@ pub const LIMIT_SLACK: f64 = 1e-9;
 const START_SEARCH_STEPS: usize = 30;
 /// Candidate starts scanned between the earliest start and no overlap (ours).
 const START_SCAN: usize = 24;
-/// Knots closer than this are one knot [s] (ours).
-const KNOT_MERGE: f64 = 1e-12;
 
 /// Times a joint path: `path` is row-major (N, dof) [rad or m]; the result rests at the first
 /// and last point, passes every intermediate point within `settings.tolerance` per joint,
@@ -328,9 +326,10 @@ fn fits(segments: &[Segment], starts: &[f64], k: usize, start: f64, limits: &Kin
     knots.push(window_end);
     knots.sort_by(f64::total_cmp);
     let dof = segments[k].delta.len();
+    // Every interval, however short: the assembled trajectory (step 5) has the same knots.
     knots
         .windows(2)
-        .filter(|w| w[1] - w[0] > KNOT_MERGE)
+        .filter(|w| w[1] > w[0])
         .all(|w| (0..dof).all(|j| interval_fits(&active, j, w[0], w[1], limits)))
 }
 
@@ -372,7 +371,8 @@ fn step5_pieces(first: &[f64], segments: &[Segment], starts: &[f64]) -> (Vec<f64
     knots.push(end);
     knots.retain(|t| *t >= 0.0 && *t <= end);
     knots.sort_by(f64::total_cmp);
-    knots.dedup_by(|b, a| *b - *a <= KNOT_MERGE);
+    // Only exact repeats merge, so that every piece lies inside an interval step 4 checked.
+    knots.dedup();
     if let Some(last) = knots.last_mut() {
         *last = end;
     }
