@@ -13,20 +13,44 @@ from . import robots
 from ._core import Robot, __version__
 from .errors import InputError, ModelError, SafeplanError, SceneError
 from .human import Human
+from .planner import (
+    BestFirstPlanner,
+    CostSettings,
+    PlannerSettings,
+    PlanResult,
+    PotentialFieldPlanner,
+    SafePlanner,
+    Stages,
+)
 from .scene import Box, Capsule, Scene, Sphere, load_scene
+from .task import Segment, TaskPlan, plan_task
+from .trajectory import Trajectory, TrajectorySettings, compare_speeds
 
 __all__ = [
+    "BestFirstPlanner",
     "Box",
     "Capsule",
+    "CostSettings",
     "Human",
     "InputError",
     "ModelError",
+    "PlanResult",
+    "PlannerSettings",
+    "PotentialFieldPlanner",
     "Robot",
+    "SafePlanner",
     "SafeplanError",
     "Scene",
     "SceneError",
+    "Segment",
     "Sphere",
+    "Stages",
+    "TaskPlan",
+    "Trajectory",
+    "TrajectorySettings",
     "__version__",
+    "compare_speeds",
     "load_scene",
+    "plan_task",
     "robots",
 ]
