@@ -174,7 +174,9 @@ class PlanResult:
             "planner": self.planner,
             "status": self.status,
             "waypoints": len(self.path),
-            "path_length_rad": float(np.abs(np.diff(self.path, axis=0)).sum()) if len(self.path) > 1 else 0.0,
+            "path_length_rad": float(np.abs(np.diff(self.path, axis=0)).sum())
+            if len(self.path) > 1
+            else 0.0,
             "max_danger": float(np.max(m["danger"])),
             "mean_danger": float(np.mean(m["danger"])),
             "min_com_distance": float(np.min(m["com_distance"])),
@@ -243,7 +245,9 @@ class _BestFirstBase:
     def _cost_for(self, scene) -> CostSettings:
         cost = self.cost
         if cost.danger_scale is None:
-            cost = replace(cost, danger_scale=PRODUCT_DANGER_SCALE if cost.criterion == "product" else 1.0)
+            cost = replace(
+                cost, danger_scale=PRODUCT_DANGER_SCALE if cost.criterion == "product" else 1.0
+            )
         if cost.criterion == "product" and cost.max_inertia is None:
             return replace(cost, max_inertia=_core.robot_max_inertia(scene.robot))
         return replace(cost, max_inertia=cost.max_inertia or 1.0)
@@ -252,7 +256,7 @@ class _BestFirstBase:
         s = self.settings
         robot = scene.robot
         goal_position, goal_configuration = _goal(goal)
-        excluded = scene.excluded_for(target) if interactive else []
+        excluded = scene.excluded(target) if interactive and target is not None else []
         return _Request(
             method=method,
             start=[float(v) for v in np.asarray(start, dtype=float)],
@@ -278,7 +282,14 @@ class _BestFirstBase:
         )
 
     def plan(
-        self, scene, start, goal, interactive: bool = False, target=None, posture=None, backwards=None
+        self,
+        scene,
+        start,
+        goal,
+        interactive: bool = False,
+        target=None,
+        posture=None,
+        backwards=None,
     ) -> PlanResult:
         """Plans one segment from ``start`` to ``goal`` (a tool position [m] or
         ``{"configuration": q}``). In an interactive segment the person's ``target`` region
@@ -303,17 +314,30 @@ class _BestFirstBase:
             evaluations=raw["evaluations"],
             nanoseconds=raw["nanoseconds"],
             planner=self.name,
-            settings={"cost": asdict(cost), "stages": asdict(self.stages), "planner": asdict(self.settings)},
+            settings={
+                "cost": asdict(cost),
+                "stages": asdict(self.stages),
+                "planner": asdict(self.settings),
+            },
             backwards=raw.get("backwards"),
         )
 
     method = "best_first"
     backwards = False
 
-    def evaluate(self, scene, q, goal, interactive: bool = False, target=None) -> dict[str, np.ndarray]:
+    def evaluate(
+        self, scene, q, goal, interactive: bool = False, target=None
+    ) -> dict[str, np.ndarray]:
         """Every cost term and measure at each configuration of q (N, dof), for plots."""
         cost = self._cost_for(scene)
-        req = self._request(scene, np.asarray(q, float).reshape(-1, scene.robot.dof)[0], goal, interactive, target, self.method)
+        req = self._request(
+            scene,
+            np.asarray(q, float).reshape(-1, scene.robot.dof)[0],
+            goal,
+            interactive,
+            target,
+            self.method,
+        )
         qs = np.asarray(q, dtype=float).reshape(-1, scene.robot.dof)
         return _core.evaluate_terms(scene.core, req, cost, qs.tolist())["metrics"]
 
@@ -342,8 +366,15 @@ class BestFirstPlanner(_BestFirstBase):
 
     name = "best_first_no_danger"
 
-    def __init__(self, weights=(0.7, 0.2, 0.0), settings: PlannerSettings | None = None, cost: CostSettings | None = None):
-        settings = replace(settings or PlannerSettings(), two_stage=False, single_stage=tuple(weights))
+    def __init__(
+        self,
+        weights=(0.7, 0.2, 0.0),
+        settings: PlannerSettings | None = None,
+        cost: CostSettings | None = None,
+    ):
+        settings = replace(
+            settings or PlannerSettings(), two_stage=False, single_stage=tuple(weights)
+        )
         super().__init__(cost or CostSettings(), Stages.table2(), settings)
 
 

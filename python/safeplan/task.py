@@ -85,12 +85,12 @@ def plan_task(planner, scene, start, segments: list[Segment], max_workers: int =
         if before is not None and not before.result().solved:
             result = _not_planned(q0, seg)
         else:
-            goal = scene.resolve_goal(seg.goal) if hasattr(scene, "resolve_goal") else seg.goal
-            target = seg.target if seg.target is not None else (seg.goal if isinstance(seg.goal, str) else None)
+            goal, target = _resolve(scene, seg)
             result = planner.plan(scene, q0, goal, interactive=seg.interactive, target=target)
         plan.ready_at[i] = time.perf_counter() - started
         return result
 
+    segments = _with_departures(list(segments))
     for i, seg in enumerate(segments):
         previous = executor.submit(job, i, seg, previous)
         plan.futures.append(previous)
@@ -98,11 +98,37 @@ def plan_task(planner, scene, start, segments: list[Segment], max_workers: int =
     return plan
 
 
+def _with_departures(segments: list[Segment]) -> list[Segment]:
+    """A segment that leaves an interactive goal starts touching the person's target region,
+    so it keeps that region out of the obstacle set too (the retract after a hand-over)."""
+    out = []
+    for i, seg in enumerate(segments):
+        before = segments[i - 1] if i else None
+        if before is not None and before.interactive and not seg.interactive:
+            target = before.target or (before.goal if isinstance(before.goal, str) else None)
+            seg = Segment(seg.goal, True, target, seg.action, seg.name)
+        out.append(seg)
+    return out
+
+
+def _resolve(scene, seg: Segment):
+    """The goal as a position or configuration, and the region left out when interactive."""
+    if isinstance(seg.goal, str):
+        person = scene.humans[0]
+        return person.point(seg.goal), seg.target or person.target_region(seg.goal)
+    return seg.goal, seg.target
+
+
 def _not_planned(q0: np.ndarray, seg: Segment) -> PlanResult:
     empty = np.zeros(1)
-    metrics = {k: empty.copy() for k in ("cost", "goal", "obstacle", "danger", "posture", "inertia")}
+    metrics = {
+        k: empty.copy() for k in ("cost", "goal", "obstacle", "danger", "posture", "inertia")
+    }
     metrics.update(
-        {k: empty.copy() for k in ("com_distance", "obstacle_distance", "goal_distance", "level", "collision")}
+        {
+            k: empty.copy()
+            for k in ("com_distance", "obstacle_distance", "goal_distance", "level", "collision")
+        }
     )
     metrics["tool"] = np.zeros((1, 3))
     return PlanResult(

@@ -1,0 +1,102 @@
+"""The planners from Python: statuses, metrics, baselines, bad input, multi-segment tasks."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+import safeplan as sp
+
+START = [0.0, 0.2, -0.4, 0.0, 0.0, 0.0]
+
+
+@pytest.fixture(scope="module")
+def scene():
+    robot = sp.robots.puma560()
+    person = sp.Human.seated(position=[1.1, 0.0, -0.66], facing=[-1, 0, 0])
+    table = sp.Box(center=[0.45, -0.55, -0.25], size=[0.4, 0.3, 0.4])
+    return sp.Scene(robot, humans=[person], obstacles=[table])
+
+
+def test_safe_planner_solves_a_handover_without_collision(scene):
+    person = scene.humans[0]
+    res = sp.SafePlanner().plan(
+        scene, START, person.hand_position("right"), interactive=True, target="right_hand"
+    )
+    assert res.solved, res.status
+    assert res.path.shape[1] == 6
+    assert np.all(res.metrics["collision"] == 0)
+    assert np.linalg.norm(res.metrics["tool"][-1] - person.hand_position("right")) <= 0.05 + 1e-9
+    for name in ("danger", "inertia", "com_distance", "obstacle_distance", "level"):
+        assert res.metrics[name].shape == (len(res.path),)
+    assert res.backwards is not None and "reason" in res.backwards
+
+
+def test_baselines_run_on_the_same_scene(scene):
+    goal = scene.humans[0].hand_position("right")
+    plain = sp.BestFirstPlanner().plan(scene, START, goal, interactive=True, target="right_hand")
+    pf = sp.PotentialFieldPlanner().plan(scene, START, goal, interactive=True, target="right_hand")
+    assert plain.solved
+    assert pf.status in ("solved", "local_minimum", "budget_exhausted")
+    assert np.all(pf.metrics["collision"] == 0)
+
+
+def test_bad_input_raises_naming_the_field(scene):
+    goal = scene.humans[0].hand_position("right")
+    with pytest.raises(sp.InputError, match="stage1"):
+        sp.SafePlanner(stages=sp.Stages((0.9, 0.0, 0.1), (0.9, 0.0, 0.1))).plan(scene, START, goal)
+    with pytest.raises(sp.InputError, match="start"):
+        sp.SafePlanner().plan(scene, [0.0, 0.2, -0.4, 0.0, 0.0], goal)
+    with pytest.raises(sp.InputError, match="weights"):
+        sp.BestFirstPlanner(weights=(-1.0, 0.0, 0.0)).plan(scene, START, goal)
+    with pytest.raises(sp.InputError, match="max_time"):
+        sp.SafePlanner(settings=sp.PlannerSettings(max_time=0.0)).plan(scene, START, goal)
+
+
+def test_an_unreachable_goal_is_a_status_not_a_hang(scene):
+    settings = sp.PlannerSettings(max_expansions=2000)
+    res = sp.SafePlanner(settings=settings).plan(scene, START, [5.0, 0.0, 0.0], backwards=False)
+    assert res.status in ("budget_exhausted", "no_path")
+    assert res.expansions <= 2000
+
+
+def test_terms_can_be_evaluated_alone_for_any_q(scene):
+    q = np.array([START, [0.3, 0.5, -0.9, 0.0, 0.0, 0.0]])
+    m = sp.SafePlanner().evaluate(scene, q, scene.humans[0].hand_position("right"))
+    assert m["danger"].shape == (2,)
+    assert np.all(m["danger"] >= 0)
+
+
+def test_result_is_written_as_csv_and_json(scene, tmp_path):
+    res = sp.SafePlanner().plan(
+        scene, START, scene.humans[0].hand_position("right"), interactive=True, target="right_hand"
+    )
+    files = res.write(tmp_path, "segment")
+    assert all(f.exists() for f in files)
+    header = (tmp_path / "segment.csv").read_text().splitlines()[0]
+    assert header.startswith("q1,q2,q3,q4,q5,q6,") and "danger" in header
+
+
+def test_first_segment_of_a_task_is_ready_before_the_last_is_planned(scene):
+    person = scene.humans[0]
+    segments = [
+        sp.Segment(goal=[0.45, -0.35, 0.1], action="grip"),
+        sp.Segment(goal="right_hand", interactive=True, action="release"),
+        sp.Segment(goal={"configuration": START}),
+    ]
+    plan = sp.plan_task(sp.SafePlanner(), scene, START, segments)
+    first = plan.segment(0)
+    got_first = time.perf_counter() - plan.started
+    results = plan.results()
+    assert first.solved and all(r.solved for r in results), [r.status for r in results]
+    assert got_first < plan.ready_at[-1]
+    assert plan.ready_at[0] <= plan.ready_at[1] <= plan.ready_at[2]
+    joined = plan.joined_path()
+    parts = [r.path for r in results]
+    np.testing.assert_array_equal(joined, np.vstack([parts[0], parts[1][1:], parts[2][1:]]))
+    assert (
+        np.linalg.norm(results[1].metrics["tool"][-1] - person.hand_position("right"))
+        <= 0.05 + 1e-9
+    )
