@@ -1,57 +1,101 @@
-//! FK + CoM + I_b for the PUMA560 over a batch, timed in Rust alone (no Python).
-//! `cargo run --release --example bench_kinematics`
+//! FK + CoM + I_b + the inertia measure for the PUMA560 over a batch, timed in Rust alone (no
+//! Python): the lane kernel of `mass_properties_batch` beside the scalar path it replaces.
+//! `cargo run --release --example bench_kinematics` prints median and p90 per configuration;
+//! `-- --callgrind` runs one kernel batch only, for `valgrind --tool=callgrind`.
 
 use safeplan::batch::{mass_properties_batch, MassPropertiesOut};
+use safeplan::inertia::{inertia_measure, mass_properties};
+use safeplan::kinematics::{forward_kinematics_into, Frames};
 use safeplan::robot::builtin::puma560;
+use safeplan::Robot;
 use std::time::Instant;
+
+/// Configurations per batch.
+const N: usize = 100_000;
+/// Timed repetitions of each variant.
+const REPEATS: usize = 15;
 
 fn main() {
     let robot = puma560().expect("built-in model is valid");
-    let n = 100_000;
     let mut state = 12345u64;
-    let q: Vec<f64> = (0..n * 6)
+    let q: Vec<f64> = (0..N * 6)
         .map(|_| {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 5.0
         })
         .collect();
-    let (mut com, mut ib, mut m) = (vec![0.0; 3 * n], vec![0.0; 9 * n], vec![0.0; n]);
-    let mut per = Vec::new();
-    for _ in 0..15 {
-        let t0 = Instant::now();
-        let out = MassPropertiesOut { com: &mut com, base_inertia: &mut ib, measure: &mut m };
-        mass_properties_batch(&robot, &q, out).expect("valid batch");
-        per.push(t0.elapsed().as_nanos() as f64 / n as f64);
+    let mut out = Buffers::new(N);
+    if std::env::args().any(|a| a == "--callgrind") {
+        kernel(&robot, &q, &mut out);
+        println!("one batch of {N}: com[0] = {:?}", &out.com[..3]);
+        return;
     }
-    per.sort_by(f64::total_cmp);
-    let mut frames = safeplan::kinematics::Frames::new(&robot);
-    let t0 = Instant::now();
-    let mut acc = 0.0;
-    for qi in q.chunks_exact(6) {
-        safeplan::kinematics::forward_kinematics_into(&robot, qi, &mut frames);
-        acc += frames.tool.translation[0];
-    }
-    println!("FK only: {:.0} ns ({acc})", t0.elapsed().as_nanos() as f64 / n as f64);
-    let t0 = Instant::now();
-    let mut p = safeplan::math::Pose::IDENTITY;
-    let post = robot.joints[2].post;
-    for _ in 0..n * 6 {
-        p = p.compose(&post);
-    }
+    let kernel_ns = time(|| kernel(&robot, &q, &mut out));
+    let check = out.measure.iter().sum::<f64>();
+    let scalar_ns = time(|| scalar_path(&robot, &q, &mut out));
+    println!("PUMA560, N = {N}, one core ({}), ns per configuration:", machine());
+    println!("{:<44} {:>8} {:>8}", "variant", "median", "p90");
     println!(
-        "compose chain: {:.0} ns per 6 ({:?})",
-        t0.elapsed().as_nanos() as f64 / n as f64,
-        p.translation
+        "{:<44} {:>8.0} {:>8.0}",
+        "scalar path (FK + mass_properties + measure)", scalar_ns.0, scalar_ns.1
     );
-    let t0 = Instant::now();
-    for qi in q.chunks_exact(6) {
-        for v in qi {
-            acc += v.sin_cos().0;
-        }
-    }
-    println!("6 sin_cos: {:.0} ns ({acc})", t0.elapsed().as_nanos() as f64 / n as f64);
-    println!("engine only, batched: median {:.0} ns, p90 {:.0} ns per configuration", per[7], per[13]);
+    println!("{:<44} {:>8.0} {:>8.0}", "mass_properties_batch (lane kernel)", kernel_ns.0, kernel_ns.1);
+    let drift = (out.measure.iter().sum::<f64>() - check).abs();
+    println!("(sum of measures differs by {drift:.1e} between the two)");
 }
 
-#[allow(dead_code)]
-fn fk_only() {}
+struct Buffers {
+    com: Vec<f64>,
+    base_inertia: Vec<f64>,
+    measure: Vec<f64>,
+}
+
+impl Buffers {
+    fn new(n: usize) -> Buffers {
+        Buffers { com: vec![0.0; 3 * n], base_inertia: vec![0.0; 9 * n], measure: vec![0.0; n] }
+    }
+}
+
+fn kernel(robot: &Robot, q: &[f64], out: &mut Buffers) {
+    let o = MassPropertiesOut {
+        com: &mut out.com,
+        base_inertia: &mut out.base_inertia,
+        measure: &mut out.measure,
+    };
+    mass_properties_batch(robot, q, o).expect("valid batch");
+}
+
+fn scalar_path(robot: &Robot, q: &[f64], out: &mut Buffers) {
+    let mut frames = Frames::new(robot);
+    for (i, qi) in q.chunks_exact(robot.dof()).enumerate() {
+        forward_kinematics_into(robot, qi, &mut frames);
+        let mp = mass_properties(robot, &frames);
+        out.com[3 * i..3 * i + 3].copy_from_slice(&mp.com);
+        for r in 0..3 {
+            out.base_inertia[9 * i + 3 * r..9 * i + 3 * r + 3].copy_from_slice(&mp.base_inertia[r]);
+        }
+        out.measure[i] = inertia_measure(robot, &frames, &mp.base_inertia);
+    }
+}
+
+/// (median, p90) over `REPEATS` runs of `f` [ns per configuration].
+fn time(mut f: impl FnMut()) -> (f64, f64) {
+    let mut per: Vec<f64> = (0..REPEATS)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_nanos() as f64 / N as f64
+        })
+        .collect();
+    per.sort_by(f64::total_cmp);
+    (per[REPEATS / 2], per[REPEATS * 9 / 10])
+}
+
+/// The CPU model, from /proc/cpuinfo where there is one.
+fn machine() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = info
+        .lines()
+        .find_map(|l| l.strip_prefix("model name").map(|m| m.trim_start_matches([' ', '\t', ':'])));
+    model.unwrap_or("unknown CPU").to_string()
+}

@@ -36,7 +36,14 @@ pub fn mass_properties(robot: &Robot, frames: &Frames) -> MassProperties {
 
 /// The unit normal v of the sagittal plane in base coordinates, for `InertiaMeasure::Sagittal`.
 pub fn sagittal_normal(frames: &Frames, frame: usize, axis: Vec3) -> Vec3 {
-    let v = mat_vec(&frames.links[frame].rotation, axis);
+    sagittal_normal_in(&frames.links[frame].rotation, axis)
+}
+
+/// The unit normal of the sagittal plane in base coordinates, from the rotation
+/// `base_from_frame` of the frame that carries it and its `axis` in that frame.
+#[inline]
+pub fn sagittal_normal_in(base_from_frame: &Mat3, axis: Vec3) -> Vec3 {
+    let v = mat_vec(base_from_frame, axis);
     scale(1.0 / norm(v), v)
 }
 

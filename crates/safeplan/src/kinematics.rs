@@ -1,7 +1,7 @@
 //! Forward kinematics and Jacobians of a serial chain.
 
 use crate::error::{Error, Result};
-use crate::math::{axis_angle, cross, mat_vec, scale, sub, Pose, Vec3};
+use crate::math::{axis_angle_sin_cos, cross, mat_vec, scale, sin_cos, sub, Pose, Vec3};
 use crate::robot::{Joint, JointKind, Robot};
 
 /// Which parts of a joint's transform are trivial, found once when the robot is built so that
@@ -55,11 +55,11 @@ fn motion(joint: &Joint, value: f64) -> Pose {
     let v = value + joint.offset;
     match joint.kind {
         JointKind::Revolute => {
+            let (s, c) = sin_cos(v);
             if joint.axis == [0.0, 0.0, 1.0] {
-                let (s, c) = v.sin_cos();
                 Pose::from_rotation([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
             } else {
-                Pose::from_rotation(axis_angle(joint.axis, v))
+                Pose::from_rotation(axis_angle_sin_cos(joint.axis, s, c))
             }
         }
         JointKind::Prismatic => Pose::from_translation(scale(v, joint.axis)),
@@ -86,7 +86,7 @@ const BATCHED_SIN_COS: usize = 16;
 pub fn forward_kinematics_into(robot: &Robot, q: &[f64], frames: &mut Frames) {
     let mut sc = [(0.0, 1.0); BATCHED_SIN_COS];
     for ((out, joint), v) in sc.iter_mut().zip(&robot.joints).zip(q) {
-        *out = crate::math::sin_cos(v + joint.offset);
+        *out = sin_cos(v + joint.offset);
     }
     let mut current = Pose::IDENTITY;
     frames.links[0] = current;
@@ -94,7 +94,7 @@ pub fn forward_kinematics_into(robot: &Robot, q: &[f64], frames: &mut Frames) {
         let at_joint = if shape.pre_identity { current } else { current.compose(&joint.pre) };
         frames.joints[i] = at_joint;
         let moved = if shape.revolute_z {
-            let (s, c) = if i < BATCHED_SIN_COS { sc[i] } else { crate::math::sin_cos(q[i] + joint.offset) };
+            let (s, c) = if i < BATCHED_SIN_COS { sc[i] } else { sin_cos(q[i] + joint.offset) };
             compose_rz(&at_joint, c, s)
         } else {
             at_joint.compose(&motion(joint, q[i]))

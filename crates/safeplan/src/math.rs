@@ -133,6 +133,12 @@ pub fn point_mass_inertia(m: f64, c: Vec3) -> Mat3 {
 /// Rotation about the unit axis `k` by `angle` [rad] (Rodrigues).
 pub fn axis_angle(k: Vec3, angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
+    axis_angle_sin_cos(k, s, c)
+}
+
+/// Rotation about the unit axis `k` by the angle whose sine is s and cosine c (Rodrigues).
+#[inline]
+pub fn axis_angle_sin_cos(k: Vec3, s: f64, c: f64) -> Mat3 {
     let v = 1.0 - c;
     let [x, y, z] = k;
     [
@@ -285,22 +291,30 @@ mod tests {
 /// Beyond this |x| [rad], `sin_cos` falls back to the standard library's reduction.
 const FAST_SIN_COS_LIMIT: f64 = 1.0e5;
 
-/// sin and cos of x [rad], about 4x faster than libm's `sincos` for the joint angles of FK,
-/// accurate to a few ulp. Cody-Waite reduction by pi/2 (three parts, fdlibm's constants),
-/// then fdlibm's minimax kernels on [-pi/4, pi/4].
-#[inline]
+// fdlibm's three-part pi/2 for the Cody-Waite reduction.
+#[allow(clippy::excessive_precision)]
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
+#[allow(clippy::excessive_precision)]
+const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+#[allow(clippy::excessive_precision)]
+const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+/// 1.5 * 2^52: adding it rounds to the nearest integer (`f64::round` is a libm call on baseline
+/// x86-64), and the sum's low mantissa bits are that integer modulo 4.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+
+/// Cody-Waite reduction of x [rad]: (r, t) with x = k pi/2 + r, |r| <= pi/4, and
+/// t = k + `ROUNDER`, whose low two mantissa bits are k mod 4 (the quadrant).
+#[inline(always)]
+fn reduce_by_half_pi(x: f64) -> (f64, f64) {
+    let t = x * std::f64::consts::FRAC_2_PI + ROUNDER;
+    let k = t - ROUNDER;
+    (((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T, t)
+}
+
+/// fdlibm's minimax sin and cos of r on [-pi/4, pi/4].
+#[inline(always)]
 #[allow(clippy::excessive_precision)] // fdlibm's constants, digit for digit
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() >= FAST_SIN_COS_LIMIT {
-        return x.sin_cos();
-    }
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
-    // Round to nearest by the 1.5 * 2^52 trick: `f64::round` is a libm call on baseline x86-64.
-    const ROUNDER: f64 = 6_755_399_441_055_744.0;
-    let k = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
-    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
+fn sin_cos_kernel(r: f64) -> (f64, f64) {
     let z = r * r;
     let s = r + r
         * z
@@ -317,12 +331,56 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
                         + z * (-2.755_731_435_139_066_330_35e-07
                             + z * (2.087_572_321_298_174_827_90e-09
                                 + z * -1.135_964_755_778_819_482_65e-11)))));
-    match (k as i64).rem_euclid(4) {
+    (s, c)
+}
+
+/// sin and cos of x [rad], about 4x faster than libm's `sincos` for the joint angles of FK,
+/// accurate to a few ulp. Cody-Waite reduction by pi/2 (three parts, fdlibm's constants),
+/// then fdlibm's minimax kernels on [-pi/4, pi/4].
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= FAST_SIN_COS_LIMIT {
+        return x.sin_cos();
+    }
+    let (r, t) = reduce_by_half_pi(x);
+    let (s, c) = sin_cos_kernel(r);
+    match t.to_bits() & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `sin_cos` of every lane of x [rad], bit for bit, with the quadrant chosen by bit masks
+/// instead of branches so that the loop vectorises (SSE2: no 64-bit compares needed) and random
+/// angles cost no mispredicted branches.
+#[inline(always)]
+pub fn sin_cos_lanes<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
+    const SIGN: u32 = 63;
+    let (mut sin, mut cos) = ([0.0; L], [0.0; L]);
+    for l in 0..L {
+        let (r, t) = reduce_by_half_pi(x[l]);
+        let (s, c) = sin_cos_kernel(r);
+        let quadrant = t.to_bits() & 3;
+        // All ones in odd quadrants, where sin and cos swap.
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let (s, c) = (s.to_bits(), c.to_bits());
+        let (s, c) = ((c & swap) | (s & !swap), (s & swap) | (c & !swap));
+        // sin is negative in quadrants 2 and 3, cos in 1 and 2.
+        sin[l] = f64::from_bits(s ^ ((quadrant >> 1) << SIGN));
+        cos[l] = f64::from_bits(c ^ ((((quadrant + 1) >> 1) & 1) << SIGN));
+    }
+    // NaN and huge |x| take the standard library's path, as in `sin_cos`.
+    let slow = |v: f64| v.is_nan() || v.abs() >= FAST_SIN_COS_LIMIT;
+    if x.iter().any(|v| slow(*v)) {
+        for l in 0..L {
+            if slow(x[l]) {
+                (sin[l], cos[l]) = x[l].sin_cos();
+            }
+        }
+    }
+    (sin, cos)
 }
 
 #[cfg(test)]
@@ -339,5 +397,27 @@ mod sin_cos_tests {
             assert!((s - ws).abs() < 1e-15 && (c - wc).abs() < 1e-15, "x = {x}: {s} {c} vs {ws} {wc}");
         }
         assert!(super::sin_cos(f64::INFINITY).0.is_nan());
+    }
+
+    #[test]
+    fn lane_sin_cos_equals_scalar_sin_cos_bit_for_bit() {
+        let mut state = 7u64;
+        for i in 0..50_000 {
+            let mut x = [0.0; 4];
+            for v in x.iter_mut() {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                *v = if i % 2 == 0 { (u - 0.5) * 20.0 } else { (u - 0.5) * 4.0e5 };
+            }
+            if i == 0 {
+                x = [f64::NAN, f64::INFINITY, -0.0, super::FAST_SIN_COS_LIMIT];
+            }
+            let (s, c) = super::sin_cos_lanes(&x);
+            for l in 0..4 {
+                let (ws, wc) = super::sin_cos(x[l]);
+                assert!(s[l].to_bits() == ws.to_bits() || (s[l].is_nan() && ws.is_nan()), "sin {}", x[l]);
+                assert!(c[l].to_bits() == wc.to_bits() || (c[l].is_nan() && wc.is_nan()), "cos {}", x[l]);
+            }
+        }
     }
 }
