@@ -159,7 +159,7 @@ class DistanceResult:
     link: np.ndarray
     object: Any
     closest: Any
-    raw: dict
+    raw: dict = field(repr=False)
 
 
 def _label(d: dict, object_id: int) -> str:
@@ -454,8 +454,14 @@ class SceneFile:
         return self.scene.humans[i].com.copy()
 
     def excluded(self, segment: int) -> list[tuple[int, str]]:
-        """The regions that are not obstacles in segment ``segment``."""
-        return self.goals[segment]["excluded"]
+        """The (person index, region) pairs that are not obstacles in segment ``segment``."""
+        return self.goals[segment]["excluded"] if 0 <= segment < len(self.goals) else []
+
+    def distance(self, q=None, segment: int = 0) -> DistanceResult:
+        """Robot-environment distance at q (default: the start) with segment ``segment``'s
+        exclusions."""
+        q = self.start if q is None else np.asarray(q, dtype=float)
+        return _result(self.scene.core.distance(q, self.excluded(segment)))
 
 
 class _Fail(Exception):
@@ -600,7 +606,7 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     start = _configuration(robot, model.start, "start")
     goals = [_goal(scene, k, s) for k, s in enumerate(model.task.segments)] if model.task else []
     first = goals[0]["excluded"] if goals else []
-    d = scene.distance(start, first or None)
+    d = _result(scene.core.distance(start, first))
     if bool(d.collision):
         raise _Fail("start", start.tolist(), f"the start configuration is in collision ({d.closest})")
     return SceneFile(path, model, scene, start, goals)

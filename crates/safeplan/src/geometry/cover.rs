@@ -10,6 +10,10 @@ use super::ball::Ball;
 use crate::geometry::Shape;
 use crate::math::{add, mat_vec, norm, scale, sub, Pose, Vec3};
 
+/// Longest over shortest side of a box piece that counts as compact (ours: a 2:1 box is
+/// enveloped by a ball at most 1.5 times its longest half side).
+pub const COMPACT_ASPECT: f64 = 2.0;
+
 /// Part of a primitive, in the frame of the primitive's owner.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Piece {
@@ -53,6 +57,19 @@ impl Piece {
                 Ball::new(scale(0.5, add(*a, *b)), 0.5 * norm(sub(*b, *a)) + radius)
             }
             Piece::Cuboid { pose, half_extents } => Ball::new(pose.translation, norm(*half_extents)),
+        }
+    }
+
+    /// True when the piece is about as thick as it is long, so that its bounding ball fits it
+    /// well: a ball; a capsule piece no longer than its diameter; a box piece whose longest
+    /// side is at most `COMPACT_ASPECT` times its shortest.
+    pub fn is_compact(&self) -> bool {
+        match self {
+            Piece::Ball(_) => true,
+            Piece::Capsule { a, b, radius } => norm(sub(*b, *a)) <= 2.0 * radius,
+            Piece::Cuboid { half_extents: h, .. } => {
+                h[0].max(h[1]).max(h[2]) <= COMPACT_ASPECT * h[0].min(h[1]).min(h[2])
+            }
         }
     }
 

@@ -7,7 +7,7 @@
 
 use super::ball::Ball;
 use super::cover::Piece;
-use super::tree_settings::TreeSettings;
+use super::tree_settings::{TreeSettings, MAX_LEVELS};
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
 use crate::math::{add, distance, scale, Vec3};
@@ -84,7 +84,7 @@ impl SphereTree {
             s.validate(&format!("shapes[{i}]"))?;
         }
         let drafts: Vec<Draft> =
-            shapes.iter().map(|s| draft_piece(&Piece::from_shape(s), settings.levels - 1)).collect();
+            shapes.iter().map(|s| draft_piece(&Piece::from_shape(s), 0, settings.levels)).collect();
         Ok(SphereTree::flatten(merge(drafts)))
     }
 
@@ -150,11 +150,15 @@ impl SphereTree {
     }
 }
 
-fn draft_piece(piece: &Piece, splits_left: usize) -> Draft {
-    let children: Vec<Draft> = if splits_left == 0 {
-        Vec::new()
+/// The draft of `piece` at `level`: split down to `levels` levels, and further (up to
+/// `MAX_LEVELS`) while the piece is still elongated, so thin slabs and long poles get leaves
+/// that fit them.
+fn draft_piece(piece: &Piece, level: usize, levels: usize) -> Draft {
+    let deeper = level + 1 < levels || (!piece.is_compact() && level + 1 < MAX_LEVELS);
+    let children: Vec<Draft> = if deeper {
+        piece.split().iter().map(|p| draft_piece(p, level + 1, levels)).collect()
     } else {
-        piece.split().iter().map(|p| draft_piece(p, splits_left - 1)).collect()
+        Vec::new()
     };
     let ball = enclose(piece.bounding_ball(), &children);
     Draft { ball, children }
@@ -252,6 +256,15 @@ mod tests {
         let tree = SphereTree::from_shapes(&shapes, &settings).unwrap();
         assert_eq!(tree.depth(), settings.levels);
         assert_eq!(tree.leaves().count(), 8 + 1);
+    }
+
+    #[test]
+    fn a_thin_slab_splits_until_its_pieces_are_compact() {
+        let slab = Shape::Cuboid { pose: Pose::IDENTITY, half_extents: [0.55, 0.7, 0.02] };
+        let tree = SphereTree::from_shape(&slab, &TreeSettings::default()).unwrap();
+        assert!(tree.depth() > TreeSettings::default().levels);
+        let overshoot = tree.leaves().map(|n| n.radius - 0.02).fold(0.0, f64::max);
+        assert!(overshoot < 0.02, "{overshoot}");
     }
 
     #[test]

@@ -16,7 +16,9 @@ pub const DEFAULT_LINK_RADIUS: f64 = 0.05;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TreeSettings {
     /// Number of levels, level 0 (one bounding ball) included; primitives are split once per
-    /// level below it. In 1..=`MAX_LEVELS`.
+    /// level below it. A piece still elongated at the last level (a capsule piece longer than
+    /// its diameter, a box piece more than twice as long as thick) goes on splitting, up to
+    /// `MAX_LEVELS`, so thin slabs and long poles get leaves that fit them. In 1..=`MAX_LEVELS`.
     pub levels: usize,
     /// Radius [m] of the capsules generated along links that carry no collision geometry.
     pub link_radius: f64,

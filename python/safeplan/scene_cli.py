@@ -1,0 +1,85 @@
+"""``safeplan check SCENE`` and ``safeplan show SCENE --out PNG``."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from .errors import SafeplanError
+
+
+def _fmt(v) -> str:
+    return "[" + ", ".join(f"{x:.3f}" for x in np.asarray(v, dtype=float).ravel()) + "]"
+
+
+def summary(sf) -> str:
+    """A readable summary of a loaded scene file."""
+    scene, robot = sf.scene, sf.scene.robot
+    n_robot, n_env = scene.core.leaf_counts
+    lines = [
+        f"scene {sf.path}" + (f": {sf.model.name}" if sf.model.name else ""),
+        f"  robot      {robot.name}, {robot.dof} joints, {robot.total_mass:.2f} kg, "
+        f"{sf.model.robot.levels} levels, {n_robot} finest robot balls",
+        f"  start      {_fmt(sf.start)} rad",
+    ]
+    for h in scene.humans:
+        lines.append(f"  person     {h.name}: {h.height:.2f} m, {h.mass:.1f} kg, CoM {_fmt(h.com)} m, {len(h.regions)} regions")
+    for o in scene.obstacles:
+        kinds = ", ".join(type(s).__name__.lower() for s in o.shapes)
+        lines.append(f"  obstacle   {o.name}: {kinds}")
+    lines.append(f"  balls      {n_env} finest balls in the environment")
+    d = sf.distance()
+    lines.append(f"  at start   distance {float(d.distance):.3f} m ({d.closest}), level {int(d.level)}")
+    p = sf.planner
+    lines.append(
+        f"  planner    danger={p.danger}, stage1={p.stage1}, stage2={p.stage2}, "
+        f"threshold={p.threshold}, resolution={p.resolution} rad, budget={p.budget}"
+    )
+    for k, g in enumerate(sf.goals):
+        if "configuration" in g:
+            goal = f"configuration {_fmt(g['configuration'])}"
+        else:
+            goal = f"position {_fmt(g['position'])}" + (f" ({g['person']}.{g['point']})" if "point" in g else "")
+        kind = "interactive" if g["interactive"] else "non-interactive"
+        left_out = ", ".join(f"{scene.humans[i].name}/{r}" for i, r in g["excluded"])
+        lines.append(f"  segment {k}  {goal}, {kind}" + (f" (not obstacles: {left_out})" if left_out else "") + f", then {g['action']}")
+    return "\n".join(lines)
+
+
+def check_main(argv: list[str]) -> int:
+    """Validates scene files and prints a summary of each; 1 when any is invalid."""
+    from .scene import load_scene
+
+    ap = argparse.ArgumentParser(prog="safeplan check", description="validate scene files and summarise them")
+    ap.add_argument("scenes", nargs="+", help="scene files (TOML)")
+    args = ap.parse_args(argv)
+    status = 0
+    for path in args.scenes:
+        try:
+            print(summary(load_scene(path)))
+        except SafeplanError as e:
+            print(f"error: {e}")
+            status = 1
+    return status
+
+
+def show_main(argv: list[str]) -> int:
+    """Draws a scene as the planner sees it (balls at ``--level``) into a PNG."""
+    from .scene import load_scene
+    from .show import draw_scene
+
+    ap = argparse.ArgumentParser(prog="safeplan show", description="draw a scene as the planner sees it")
+    ap.add_argument("scene", help="scene file (TOML)")
+    ap.add_argument("--out", required=True, help="output PNG")
+    ap.add_argument("--level", type=int, default=None, help="hierarchy level to draw (default: the finest)")
+    ap.add_argument("--segment", type=int, default=0, help="task segment whose exclusions to show")
+    args = ap.parse_args(argv)
+    try:
+        sf = load_scene(args.scene)
+        draw_scene(sf, args.out, level=args.level, segment=args.segment)
+    except SafeplanError as e:
+        print(f"error: {e}")
+        return 1
+    print(f"wrote {args.out}")
+    return 0
