@@ -171,7 +171,12 @@ def _reach(shoulder, target, upper, lower, hint, field: str) -> tuple[np.ndarray
     d_vec = target - shoulder
     d = float(np.linalg.norm(d_vec))
     if d > upper + lower or d < abs(upper - lower) or d < 1e-6:
-        _raise(SceneError, field, target.tolist(), f"out of the arm's reach ({d:.3f} m from the shoulder)")
+        _raise(
+            SceneError,
+            field,
+            target.tolist(),
+            f"out of the arm's reach ({d:.3f} m from the shoulder)",
+        )
     e = d_vec / d
     a = (upper**2 - lower**2 + d**2) / (2 * d)
     b = math.sqrt(max(upper**2 - a**2, 0.0))
@@ -282,7 +287,9 @@ class Human:
         mid_sh = (get["left_shoulder"] + get["right_shoulder"]) / 2
         mid_hip = (get["left_hip"] + get["right_hip"]) / 2
         trunk = float(np.linalg.norm(mid_sh - mid_hip))
-        h = _positive(height if height is not None else trunk / (SHOULDER_HEIGHT - HIP_HEIGHT), "height")
+        h = _positive(
+            height if height is not None else trunk / (SHOULDER_HEIGHT - HIP_HEIGHT), "height"
+        )
         up = _unit(mid_sh - mid_hip, "keypoints (shoulders - hips)")
         head = (get["left_ear"] + get["right_ear"]) / 2
         joints = {
@@ -298,7 +305,9 @@ class Human:
             joints[f"{side}_hand_dir"] = _unit(
                 get[f"{side}_wrist"] - get[f"{side}_elbow"], f"keypoints.{side}_wrist"
             )
-        joints["left_dir"] = _unit(get["left_shoulder"] - get["right_shoulder"], "keypoints (shoulders)")
+        joints["left_dir"] = _unit(
+            get["left_shoulder"] - get["right_shoulder"], "keypoints (shoulders)"
+        )
         return cls(joints, height=h, mass=mass, name=name)
 
     @staticmethod
@@ -373,7 +382,9 @@ class Human:
             regions[f"{side}_hand"] = [
                 Capsule(wrist - d * margin, wrist + d * HAND_REACH * HAND * h, self._r("hand"))
             ]
-            regions[f"{side}_thigh"] = [Capsule(j[f"{side}_hip"], j[f"{side}_knee"], self._r("thigh"))]
+            regions[f"{side}_thigh"] = [
+                Capsule(j[f"{side}_hip"], j[f"{side}_knee"], self._r("thigh"))
+            ]
             regions[f"{side}_lower_leg"] = [
                 Capsule(j[f"{side}_knee"], j[f"{side}_ankle"], self._r("lower_leg"))
             ]
@@ -387,7 +398,9 @@ class Human:
         forward = np.cross(left, up)
         rotation = np.column_stack([forward, left, up])
         trunk = float(np.linalg.norm(j["neck_base"] - j["mid_hip"]))
-        waist = j["mid_hip"] + up * trunk * (WAIST_HEIGHT - HIP_HEIGHT) / (SHOULDER_HEIGHT - HIP_HEIGHT)
+        waist = j["mid_hip"] + up * trunk * (WAIST_HEIGHT - HIP_HEIGHT) / (
+            SHOULDER_HEIGHT - HIP_HEIGHT
+        )
         depth = TRUNK_DEPTH * h / REFERENCE_HEIGHT
         shoulder_w = float(np.linalg.norm(j["left_shoulder"] - j["right_shoulder"]))
         torso_h = float(np.linalg.norm(j["neck_base"] - waist))
@@ -395,7 +408,9 @@ class Human:
         pelvis_h = float(np.linalg.norm(waist - pelvis_bottom))
         return {
             "torso": [Box((j["neck_base"] + waist) / 2, (depth, shoulder_w, torso_h), rotation)],
-            "pelvis": [Box((waist + pelvis_bottom) / 2, (depth, HIP_WIDTH * h, pelvis_h), rotation)],
+            "pelvis": [
+                Box((waist + pelvis_bottom) / 2, (depth, HIP_WIDTH * h, pelvis_h), rotation)
+            ],
         }
 
     def _points(self) -> dict[str, np.ndarray]:
@@ -408,7 +423,9 @@ class Human:
         for side in ("right", "left"):
             for part in ("shoulder", "elbow", "wrist", "hip", "knee", "ankle"):
                 pts[f"{side}_{part}"] = j[f"{side}_{part}"]
-            pts[f"{side}_hand"] = j[f"{side}_wrist"] + j[f"{side}_hand_dir"] * 0.5 * HAND_REACH * HAND * h
+            pts[f"{side}_hand"] = (
+                j[f"{side}_wrist"] + j[f"{side}_hand_dir"] * 0.5 * HAND_REACH * HAND * h
+            )
         return {k: np.asarray(v, dtype=float) for k, v in pts.items()}
 
     def segment_masses(self) -> list[tuple[str, float, np.ndarray]]:
@@ -423,12 +440,32 @@ class Human:
         ]
         for s in ("right", "left"):
             out += [
-                (f"{s}_upper_arm", MASS_FRACTION["upper_arm"] * m, along(j[f"{s}_shoulder"], j[f"{s}_elbow"], "upper_arm")),
-                (f"{s}_forearm", MASS_FRACTION["forearm"] * m, along(j[f"{s}_elbow"], j[f"{s}_wrist"], "forearm")),
+                (
+                    f"{s}_upper_arm",
+                    MASS_FRACTION["upper_arm"] * m,
+                    along(j[f"{s}_shoulder"], j[f"{s}_elbow"], "upper_arm"),
+                ),
+                (
+                    f"{s}_forearm",
+                    MASS_FRACTION["forearm"] * m,
+                    along(j[f"{s}_elbow"], j[f"{s}_wrist"], "forearm"),
+                ),
                 (f"{s}_hand", MASS_FRACTION["hand"] * m, p[f"{s}_hand"]),
-                (f"{s}_thigh", MASS_FRACTION["thigh"] * m, along(j[f"{s}_hip"], j[f"{s}_knee"], "thigh")),
-                (f"{s}_shank", MASS_FRACTION["shank"] * m, along(j[f"{s}_knee"], j[f"{s}_ankle"], "shank")),
-                (f"{s}_foot", MASS_FRACTION["foot"] * m, j[f"{s}_ankle"] + forward * FOOT_COM_FORWARD * self.height),
+                (
+                    f"{s}_thigh",
+                    MASS_FRACTION["thigh"] * m,
+                    along(j[f"{s}_hip"], j[f"{s}_knee"], "thigh"),
+                ),
+                (
+                    f"{s}_shank",
+                    MASS_FRACTION["shank"] * m,
+                    along(j[f"{s}_knee"], j[f"{s}_ankle"], "shank"),
+                ),
+                (
+                    f"{s}_foot",
+                    MASS_FRACTION["foot"] * m,
+                    j[f"{s}_ankle"] + forward * FOOT_COM_FORWARD * self.height,
+                ),
             ]
         return out
 
@@ -442,7 +479,12 @@ class Human:
     def point(self, name: str) -> np.ndarray:
         """The named point ``name`` [m] (``points`` lists them: joints, ``right_hand``, ...)."""
         if name not in self.points:
-            _raise(SceneError, "point", name, f"no such point of '{self.name}'; known: {sorted(self.points)}")
+            _raise(
+                SceneError,
+                "point",
+                name,
+                f"no such point of '{self.name}'; known: {sorted(self.points)}",
+            )
         return self.points[name].copy()
 
     def hand_position(self, side: str = "right") -> np.ndarray:
@@ -458,7 +500,14 @@ class Human:
             if point == region or point.startswith(region):
                 return region
         side = "right" if point.startswith("right") else "left"
-        mapping = {"wrist": "hand", "elbow": "forearm", "shoulder": "upper_arm", "knee": "thigh", "ankle": "lower_leg", "hip": "thigh"}
+        mapping = {
+            "wrist": "hand",
+            "elbow": "forearm",
+            "shoulder": "upper_arm",
+            "knee": "thigh",
+            "ankle": "lower_leg",
+            "hip": "thigh",
+        }
         for part, region in mapping.items():
             if point.endswith(part):
                 return f"{side}_{region}"
@@ -474,4 +523,5 @@ class Human:
 
     def __repr__(self) -> str:
         c = ", ".join(f"{x:.3f}" for x in self.com)
-        return f"Human(name={self.name!r}, height={self.height:.2f} m, mass={self.mass:.1f} kg, com=[{c}])"
+        size = f"height={self.height:.2f} m, mass={self.mass:.1f} kg"
+        return f"Human(name={self.name!r}, {size}, com=[{c}])"

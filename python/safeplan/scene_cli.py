@@ -24,13 +24,18 @@ def summary(sf) -> str:
         f"  start      {_fmt(sf.start)} rad",
     ]
     for h in scene.humans:
-        lines.append(f"  person     {h.name}: {h.height:.2f} m, {h.mass:.1f} kg, CoM {_fmt(h.com)} m, {len(h.regions)} regions")
+        lines.append(
+            f"  person     {h.name}: {h.height:.2f} m, {h.mass:.1f} kg, "
+            f"CoM {_fmt(h.com)} m, {len(h.regions)} regions"
+        )
     for o in scene.obstacles:
         kinds = ", ".join(type(s).__name__.lower() for s in o.shapes)
         lines.append(f"  obstacle   {o.name}: {kinds}")
     lines.append(f"  balls      {n_env} finest balls in the environment")
     d = sf.distance()
-    lines.append(f"  at start   distance {float(d.distance):.3f} m ({d.closest}), level {int(d.level)}")
+    lines.append(
+        f"  at start   distance {float(d.distance):.3f} m ({d.closest}), level {int(d.level)}"
+    )
     p = sf.planner
     lines.append(
         f"  planner    danger={p.danger}, stage1={p.stage1}, stage2={p.stage2}, "
@@ -40,10 +45,16 @@ def summary(sf) -> str:
         if "configuration" in g:
             goal = f"configuration {_fmt(g['configuration'])}"
         else:
-            goal = f"position {_fmt(g['position'])}" + (f" ({g['person']}.{g['point']})" if "point" in g else "")
+            goal = f"position {_fmt(g['position'])}" + (
+                f" ({g['person']}.{g['point']})" if "point" in g else ""
+            )
         kind = "interactive" if g["interactive"] else "non-interactive"
         left_out = ", ".join(f"{scene.humans[i].name}/{r}" for i, r in g["excluded"])
-        lines.append(f"  segment {k}  {goal}, {kind}" + (f" (not obstacles: {left_out})" if left_out else "") + f", then {g['action']}")
+        lines.append(
+            f"  segment {k}  {goal}, {kind}"
+            + (f" (not obstacles: {left_out})" if left_out else "")
+            + f", then {g['action']}"
+        )
     return "\n".join(lines)
 
 
@@ -51,9 +62,21 @@ def check_main(argv: list[str]) -> int:
     """Validates scene files and prints a summary of each; 1 when any is invalid."""
     from .scene import load_scene
 
-    ap = argparse.ArgumentParser(prog="safeplan check", description="validate scene files and summarise them")
-    ap.add_argument("scenes", nargs="+", help="scene files (TOML)")
+    ap = argparse.ArgumentParser(
+        prog="safeplan check", description="validate scene files and summarise them"
+    )
+    ap.add_argument("scenes", nargs="*", help="scene files (TOML)")
+    ap.add_argument("--schema", action="store_true", help="print the JSON Schema of scene files")
     args = ap.parse_args(argv)
+    if args.schema:
+        import json
+
+        from .scene import scene_schema
+
+        print(json.dumps(scene_schema(), indent=2))
+        return 0
+    if not args.scenes:
+        ap.error("give at least one scene file")
     status = 0
     for path in args.scenes:
         try:
@@ -69,10 +92,14 @@ def show_main(argv: list[str]) -> int:
     from .scene import load_scene
     from .show import draw_scene
 
-    ap = argparse.ArgumentParser(prog="safeplan show", description="draw a scene as the planner sees it")
+    ap = argparse.ArgumentParser(
+        prog="safeplan show", description="draw a scene as the planner sees it"
+    )
     ap.add_argument("scene", help="scene file (TOML)")
     ap.add_argument("--out", required=True, help="output PNG")
-    ap.add_argument("--level", type=int, default=None, help="hierarchy level to draw (default: the finest)")
+    ap.add_argument(
+        "--level", type=int, default=None, help="hierarchy level to draw (default: the finest)"
+    )
     ap.add_argument("--segment", type=int, default=0, help="task segment whose exclusions to show")
     args = ap.parse_args(argv)
     try:

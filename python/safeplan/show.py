@@ -49,7 +49,9 @@ def draw_scene(sf, out: str | Path, *, level: int | None = None, segment: int = 
     excluded = set()
     if sf.goals and 0 <= segment < len(sf.goals):
         excluded = {f"{scene.humans[i].name}/{r}" for i, r in sf.goals[segment]["excluded"]}
-    items = [(b, "robot") for b in robot_balls] + [(b, _kind(lab, excluded)) for b, lab in zip(env_balls, labels, strict=True)]
+    items = [(b, "robot") for b in robot_balls] + [
+        (b, _kind(lab, excluded)) for b, lab in zip(env_balls, labels, strict=True)
+    ]
 
     fig = plt.figure(figsize=(12, 6))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
