@@ -185,7 +185,6 @@ fn shaped<'py, T: numpy::Element>(
     PyArray1::from_vec(py, data).reshape(shape)
 }
 
-
 impl CoreScene {
     fn query<'py>(
         &self,
