@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import safeplan as sp
 from safeplan.bench.distance import puma_scene
 

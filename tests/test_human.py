@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 import safeplan as sp
 from safeplan.human import COCO17, MASS_FRACTION, REGIONS
 

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+
 import safeplan as sp
 from safeplan.scene import load_scene, scene_schema
 from safeplan.scene_cli import check_main, show_main

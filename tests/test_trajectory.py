@@ -9,6 +9,7 @@ import os
 
 import numpy as np
 import pytest
+
 import safeplan as sp
 from safeplan.bench import trajectory as bench
 

@@ -53,9 +53,8 @@ def main(argv: list[str]) -> int:
     planner = planner_from(sf.planner, args.planner)
     plan = plan_task(planner, sf.scene, sf.start, segments_from(sf))
     summaries = []
-    print(
-        f"{'segment':<10} {'status':<17} {'waypoints':>9} {'expansions':>10} {'ms':>8} {'max DC':>8} {'min D_O':>8}"
-    )
+    head = ("segment", "status", "waypoints", "expansions", "ms", "max DC", "min D_O")
+    print("{:<10} {:<17} {:>9} {:>10} {:>8} {:>8} {:>8}".format(*head))
     for k, res in enumerate(plan):
         res.write(args.out, f"segment{k + 1}")
         s = res.summary()

@@ -7,8 +7,9 @@ use safeplan::cost::{CostSettings, DangerCriterion, DangerSettings, Weights};
 use safeplan::geometry::Excluded;
 use safeplan::ik::{solve_all, IkGoal, IkSettings};
 use safeplan::planning::{
-    evaluate, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards, BackwardsReport, Goal, Neighbourhood, PlanResult, PlannerSettings,
-    Posture, PotentialFieldSettings, Problem, SmoothingSettings, Stages, Waypoint,
+    evaluate, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards, BackwardsReport, Goal,
+    Neighbourhood, PlanResult, PlannerSettings, Posture, PotentialFieldSettings, Problem, SmoothingSettings,
+    Stages, Waypoint,
 };
 use safeplan::Error;
 
@@ -44,7 +45,11 @@ impl CostArgs {
             other => return Err(Error::input("danger", other, "expected 'product' or 'sum'")),
         };
         let cost = CostSettings {
-            danger: DangerSettings { criterion, min_distance: self.min_distance, max_distance: self.max_distance },
+            danger: DangerSettings {
+                criterion,
+                min_distance: self.min_distance,
+                max_distance: self.max_distance,
+            },
             influence_distance: self.influence_distance,
             danger_scale: self.danger_scale,
             posture_weight: self.posture_weight,
@@ -113,13 +118,19 @@ impl RequestArgs {
         let neighbourhood = match self.neighbourhood.as_str() {
             "full" => Neighbourhood::Full,
             "axis" => Neighbourhood::Axis,
-            other => return Err(Error::input("neighbourhood", other, "expected 'full' (3^n - 1) or 'axis' (2n)")),
+            other => {
+                return Err(Error::input("neighbourhood", other, "expected 'full' (3^n - 1) or 'axis' (2n)"))
+            }
         };
         Ok(PlannerSettings {
             resolution: self.resolution,
             neighbourhood,
             active_joints: Some(self.active_joints),
-            stages: Stages { stage1: weights(self.stage1), stage2: weights(self.stage2), threshold: self.threshold },
+            stages: Stages {
+                stage1: weights(self.stage1),
+                stage2: weights(self.stage2),
+                threshold: self.threshold,
+            },
             two_stage: self.two_stage,
             single_stage: self.single_stage.map(weights),
             max_expansions: self.max_expansions,
@@ -168,17 +179,27 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, dof: usize) -> PyResult<Boun
 /// with status, path (N, dof), metrics (named arrays per waypoint), stage2_index,
 /// expansions, evaluations and nanoseconds.
 #[pyfunction]
-fn plan<'py>(py: Python<'py>, scene: PyRef<'py, PyCoreScene>, request: RequestArgs, cost: CostArgs) -> PyResult<Bound<'py, PyDict>> {
+fn plan<'py>(
+    py: Python<'py>,
+    scene: PyRef<'py, PyCoreScene>,
+    request: RequestArgs,
+    cost: CostArgs,
+) -> PyResult<Bound<'py, PyDict>> {
     let scene_ref: &PyCoreScene = &scene;
     let mass = scene_ref.robot.total_mass;
     let dof = scene_ref.robot.dof();
-    let (problem, cost, settings) = guard(|| Ok((request.problem(scene_ref)?, cost.build(mass)?, request.settings()?)))?;
+    let (problem, cost, settings) =
+        guard(|| Ok((request.problem(scene_ref)?, cost.build(mass)?, request.settings()?)))?;
     let smoothing = SmoothingSettings { check_step: request.check_step, output_step: request.resolution };
     let (result, report) = detached(py, || match request.method.as_str() {
-        "best_first" => {
-            plan_best_first(&problem, &request.start, &cost, &settings, request.smoothing.then_some(&smoothing))
-                .map(|r| (r, None))
-        }
+        "best_first" => plan_best_first(
+            &problem,
+            &request.start,
+            &cost,
+            &settings,
+            request.smoothing.then_some(&smoothing),
+        )
+        .map(|r| (r, None)),
         "backwards" => plan_with_backwards(
             &problem,
             &request.start,
@@ -192,7 +213,9 @@ fn plan<'py>(py: Python<'py>, scene: PyRef<'py, PyCoreScene>, request: RequestAr
             let pf = PotentialFieldSettings { max_iterations: settings.max_expansions, ..Default::default() };
             plan_potential_field(&problem, &request.start, &cost, &pf).map(|r| (r, None))
         }
-        other => Err(Error::input("method", other, "expected 'best_first', 'backwards' or 'potential_field'")),
+        other => {
+            Err(Error::input("method", other, "expected 'best_first', 'backwards' or 'potential_field'"))
+        }
     })?;
     let d = result_dict(py, result, dof)?;
     if let Some(b) = report {
@@ -217,6 +240,7 @@ fn report_dict<'py>(py: Python<'py>, b: &BackwardsReport) -> PyResult<Bound<'py,
     Ok(d)
 }
 
+#[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
 /// Every distinct IK solution for a tool position [m] (and orientation, a 3x3 rotation),
 /// moving the first `joints` joints from `reference`: a list of configurations.
 #[pyfunction]
@@ -246,7 +270,8 @@ fn evaluate_terms<'py>(
     q: Vec<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scene_ref: &PyCoreScene = &scene;
-    let (problem, cost) = guard(|| Ok((request.problem(scene_ref)?, cost.build(scene_ref.robot.total_mass)?)))?;
+    let (problem, cost) =
+        guard(|| Ok((request.problem(scene_ref)?, cost.build(scene_ref.robot.total_mass)?)))?;
     let flat: Vec<f64> = q.into_iter().flatten().collect();
     let wps = detached(py, || evaluate(&problem, &flat, &cost))?;
     let d = PyDict::new(py);

@@ -73,7 +73,12 @@ def main(argv: list[str]) -> int:
     rows.append((f"safeplan, batched ({BATCH:,} per call)", *_stats(batch)))
     pin_work = _pinocchio()
     if pin_work is not None:
-        rows.append(("Pinocchio crba WORLD, Python loop", *_stats(_time_single(pin_work, qs[: args.singles]))))
+        rows.append(
+            (
+                "Pinocchio crba WORLD, Python loop",
+                *_stats(_time_single(pin_work, qs[: args.singles])),
+            )
+        )
     else:
         rows.append(("Pinocchio (not installed)", float("nan"), float("nan")))
     print(f"FK + CoM + I_b, PUMA560, per configuration, one thread. Machine: {machine()}")
