@@ -38,7 +38,7 @@ impl Default for PotentialFieldSettings {
     fn default() -> Self {
         PotentialFieldSettings {
             attractive_gain: 1.0,
-            repulsive_gain: 1e-3,
+            repulsive_gain: 1e-4,
             max_step: 0.02,
             gradient_step: 1e-4,
             max_iterations: 20_000,
