@@ -1,0 +1,269 @@
+"""Figures and the HTML page of ``safeplan demo``: frame sequences of the arm beside the person,
+inertia and CoM distance per waypoint (Figs. 7, 9), danger along each path, one GIF per plan,
+and a self-contained ``index.html`` (images are relative files; nothing is fetched).
+
+Every file is written whole or not at all (a temporary file, then ``os.replace``).
+"""
+
+from __future__ import annotations
+
+import html
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+#: Bones of the person's stick figure, as pairs of ``Human.points`` names.
+BONES = (
+    ("head", "neck"),
+    ("neck", "pelvis"),
+    ("neck", "right_shoulder"),
+    ("neck", "left_shoulder"),
+    ("right_shoulder", "right_elbow"),
+    ("right_elbow", "right_wrist"),
+    ("right_wrist", "right_hand"),
+    ("left_shoulder", "left_elbow"),
+    ("left_elbow", "left_wrist"),
+    ("left_wrist", "left_hand"),
+    ("pelvis", "right_hip"),
+    ("pelvis", "left_hip"),
+    ("right_hip", "right_knee"),
+    ("right_knee", "right_ankle"),
+    ("left_hip", "left_knee"),
+    ("left_knee", "left_ankle"),
+)
+#: Panels in a frame sequence, frames in a GIF, and the GIF's frame time [s] (ours).
+SEQUENCE_PANELS = 4
+GIF_FRAMES = 12
+GIF_FRAME_SECONDS = 0.25
+DPI = 80
+
+
+def atomic_path(path: Path, write) -> Path:
+    """Calls ``write(tmp_path)`` and moves the result to ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _save(fig, path: Path) -> Path:
+    atomic_path(path, lambda tmp: fig.savefig(tmp, dpi=DPI, format="png"))
+    plt.close(fig)
+    return path
+
+
+# ----- drawing ----------------------------------------------------------------------------------
+
+
+def _box_edges(box) -> list[np.ndarray]:
+    half = 0.5 * box.size
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    corners = box.center + (signs * half) @ box.rotation.T
+    return [
+        corners[[i, j]]
+        for i in range(8)
+        for j in range(i + 1, 8)
+        if np.count_nonzero(signs[i] != signs[j]) == 1
+    ]
+
+
+def _draw_scene(ax, scene, q, planar: bool, colour: str = "tab:blue") -> None:
+    for person in scene.humans:
+        for a, b in BONES:
+            seg = np.array([person.points[a], person.points[b]])
+            ax.plot(*_coords(seg, planar), color="tab:orange", lw=2)
+        ax.plot(*_coords(person.com[None], planar), "o", color="tab:orange", ms=4)
+    for obstacle in scene.obstacles:
+        for shape in obstacle.shapes:
+            if hasattr(shape, "size"):
+                for edge in _box_edges(shape):
+                    ax.plot(*_coords(edge, planar), color="grey", lw=0.8)
+    origins = scene.robot.forward_kinematics(np.asarray(q, float))[..., :3, 3].reshape(-1, 3)
+    ax.plot(*_coords(origins, planar), "-o", color=colour, lw=3, ms=3)
+
+
+def _coords(points: np.ndarray, planar: bool):
+    pts = np.asarray(points, float).reshape(-1, 3)
+    return (pts[:, 0], pts[:, 1]) if planar else (pts[:, 0], pts[:, 1], pts[:, 2])
+
+
+def _axes(fig, pos, planar: bool, limits):
+    ax = fig.add_subplot(*pos) if planar else fig.add_subplot(*pos, projection="3d")
+    lo, hi = limits
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    if planar:
+        ax.set_aspect("equal")
+    else:
+        ax.set_zlim(lo[2], hi[2])
+        ax.view_init(elev=25, azim=-60)
+        ax.set_box_aspect(hi - lo)
+    ax.tick_params(labelsize=6)
+    return ax
+
+
+def scene_limits(scene, path: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A box [m] around the arm along ``path``, the people and the obstacles."""
+    pts = [scene.robot.forward_kinematics(path)[..., :3, 3].reshape(-1, 3)]
+    pts += [np.array(list(h.points.values())) for h in scene.humans]
+    for obstacle in scene.obstacles:
+        for shape in obstacle.shapes:
+            if hasattr(shape, "size"):
+                pts.append(np.vstack(_box_edges(shape)))
+    allp = np.vstack(pts)
+    return allp.min(axis=0) - 0.1, allp.max(axis=0) + 0.1
+
+
+def _frame_indices(n: int, k: int) -> list[int]:
+    return sorted({int(round(i)) for i in np.linspace(0, n - 1, min(n, k))})
+
+
+def frame_sequence(path_png: Path, scene, path: np.ndarray, title: str, planar: bool) -> Path:
+    """Frames of the arm along ``path`` beside the person (Figs. 5, 6, 8, 10)."""
+    limits = scene_limits(scene, path)
+    idx = _frame_indices(len(path), SEQUENCE_PANELS)
+    fig = plt.figure(figsize=(3.0 * len(idx), 3.2))
+    for k, i in enumerate(idx):
+        ax = _axes(fig, (1, len(idx), k + 1), planar, limits)
+        for j in range(0, i, max(1, len(path) // 12)):
+            origins = scene.robot.forward_kinematics(path[j])[..., :3, 3].reshape(-1, 3)
+            ax.plot(*_coords(origins, planar), color="tab:blue", alpha=0.15, lw=1)
+        _draw_scene(ax, scene, path[i], planar)
+        ax.set_title(f"waypoint {i}/{len(path) - 1}", fontsize=8)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path_png)
+
+
+def animation(path_gif: Path, scene, path: np.ndarray, title: str, planar: bool) -> Path:
+    """A GIF of the arm along ``path`` (few small frames, for speed)."""
+    import imageio.v2 as imageio
+
+    limits = scene_limits(scene, path)
+    frames = []
+    for i in _frame_indices(len(path), GIF_FRAMES):
+        fig = plt.figure(figsize=(3.2, 3.0))
+        ax = _axes(fig, (1, 1, 1), planar, limits)
+        _draw_scene(ax, scene, path[i], planar)
+        ax.set_title(f"{title}  {i}/{len(path) - 1}", fontsize=7)
+        fig.canvas.draw()
+        frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
+        plt.close(fig)
+    if len(frames) == 1:
+        frames.append(frames[0])
+    return atomic_path(
+        path_gif,
+        lambda tmp: imageio.mimsave(tmp, frames, format="GIF", duration=GIF_FRAME_SECONDS, loop=0),
+    )
+
+
+def factor_plot(path_png: Path, series: Sequence[tuple[str, dict]], title: str) -> Path:
+    """Robot inertia and CoM distance per waypoint for each labelled plan (Figs. 7, 9)."""
+    fig, (ax_i, ax_d) = plt.subplots(1, 2, figsize=(8, 3))
+    for label, metrics in series:
+        ax_i.plot(metrics["inertia"], label=label)
+        ax_d.plot(metrics["com_distance"], label=label)
+    ax_i.set(xlabel="waypoint", ylabel="robot inertia [kg m²]", title="inertia")
+    ax_d.set(xlabel="waypoint", ylabel="D_CM [m]", title="CoM distance")
+    for ax in (ax_i, ax_d):
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path_png)
+
+
+def danger_plot(path_png: Path, series: Sequence[tuple[str, np.ndarray]], title: str) -> Path:
+    """The danger criterion along each path, the safe plan beside its baseline."""
+    fig, ax = plt.subplots(figsize=(5, 3))
+    for label, danger in series:
+        x = np.linspace(0, 1, len(danger)) if len(danger) > 1 else [0.0]
+        ax.plot(x, danger, label=label)
+    ax.set(xlabel="fraction of the path (waypoints)", ylabel="danger criterion", title=title)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path_png)
+
+
+def speed_plot(path_png: Path, series: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str):
+    """End-effector speed over time for trajectories (label, t [s], speed [m/s])."""
+    fig, ax = plt.subplots(figsize=(5, 3))
+    for label, t, v in series:
+        ax.plot(t, v, label=label)
+    ax.set(xlabel="t [s]", ylabel="tool speed [m/s]", title=title)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path_png)
+
+
+# ----- HTML -------------------------------------------------------------------------------------
+
+STYLE = """
+body { font-family: sans-serif; margin: 2em; max-width: 1200px; }
+table { border-collapse: collapse; font-size: 0.85em; margin-bottom: 1.5em; }
+th, td { border: 1px solid #bbb; padding: 3px 6px; text-align: right; }
+th { background: #eee; } td.l { text-align: left; }
+img { max-width: 100%; margin: 4px 0; }
+.fail { color: #b00; font-weight: bold; }
+"""
+
+
+def _cell(v) -> str:
+    if isinstance(v, float):
+        return "—" if not np.isfinite(v) else f"{v:.3g}"
+    if v is None:
+        return "—"
+    return html.escape(str(v))
+
+
+def table(rows: Sequence[dict], columns: Sequence[str], table_id: str) -> str:
+    """An HTML table with one row per dict; text columns are left-aligned."""
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
+    body = []
+    for row in rows:
+        cells = []
+        for c in columns:
+            v = row.get(c)
+            cls = ' class="l"' if isinstance(v, str) else ""
+            if c == "status" and v not in ("solved", None):
+                cls = ' class="l fail"'
+            cells.append(f"<td{cls}>{_cell(v)}</td>")
+        body.append(f"<tr>{''.join(cells)}</tr>")
+    return f'<table id="{table_id}"><tr>{head}</tr>\n' + "\n".join(body) + "</table>"
+
+
+def image(src: str, alt: str) -> str:
+    return f'<img src="{html.escape(src)}" alt="{html.escape(alt)}">'
+
+
+def page(title: str, sections: Sequence[tuple[str, str]]) -> str:
+    """A whole HTML document from (heading, html body) pairs."""
+    parts = [f"<h2>{html.escape(h)}</h2>\n{body}" for h, body in sections]
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        f"<title>{html.escape(title)}</title><style>{STYLE}</style></head>\n"
+        f"<body><h1>{html.escape(title)}</h1>\n" + "\n".join(parts) + "\n</body></html>\n"
+    )
+
+
+def write_text(path: Path, text: str) -> Path:
+    def write(tmp):
+        Path(tmp).write_text(text, encoding="utf-8")
+
+    return atomic_path(path, write)

@@ -1,0 +1,76 @@
+"""The demo runs end to end and its page is whole: every image it references exists and decodes,
+the tables are filled, the GIFs animate; optionally, headless Chromium renders it all."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import imageio.v2 as imageio
+import pytest
+
+from safeplan import demo
+
+CHROMIUM = Path("/usr/bin/chromium")
+PLAN_ROWS = ("planar_sum", "planar_product", "puma_safe", "puma_best_first", "puma_backwards")
+EXPERIMENT_ROWS = ("PP-PF", "PP-S", "RR-PF", "RR-S")
+
+
+@pytest.fixture(scope="module")
+def demo_dir(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("demo")
+    assert demo.main(["--out", str(out)]) == 0
+    return out
+
+
+def _images(html: str) -> list[str]:
+    return re.findall(r'<img src="([^"]+)"', html)
+
+
+def test_demo_writes_index_html(demo_dir):
+    assert (demo_dir / "index.html").is_file()
+
+
+def test_every_referenced_image_exists_and_decodes(demo_dir):
+    srcs = _images((demo_dir / "index.html").read_text())
+    assert srcs
+    for src in srcs:
+        frame = imageio.imread(demo_dir / src)
+        assert frame.ndim == 3 and frame.shape[0] > 10 and frame.shape[1] > 10, src
+
+
+def test_tables_have_a_row_per_plan_and_speed(demo_dir):
+    html = (demo_dir / "index.html").read_text()
+    for key in PLAN_ROWS + EXPERIMENT_ROWS:
+        assert f'<td class="l">{key}</td>' in html, key
+    speed_rows = re.search(r'<table id="speeds">(.*?)</table>', html, re.S).group(1)
+    assert speed_rows.count("<tr>") == 1 + 6
+
+
+def test_twelve_trajectories_are_exported(demo_dir):
+    traj = demo_dir / "trajectories"
+    assert len(list(traj.glob("*.csv"))) == 12
+    assert len(list(traj.glob("*.json"))) == 12
+
+
+def test_gifs_decode_with_more_than_one_frame(demo_dir):
+    gifs = [s for s in _images((demo_dir / "index.html").read_text()) if s.endswith(".gif")]
+    assert len(gifs) == len(PLAN_ROWS + EXPERIMENT_ROWS)
+    for gif in gifs:
+        assert len(imageio.mimread(demo_dir / gif)) > 1, gif
+
+
+def test_headless_chromium_renders_every_image_and_the_tables(demo_dir, tmp_path):
+    if not CHROMIUM.exists():
+        pytest.skip(f"{CHROMIUM} is not installed; the lead decides whether CI gets it")
+    cmd = [
+        str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu",
+        "--disable-background-networking", "--no-first-run",
+        f"--user-data-dir={tmp_path / 'profile'}", "--dump-dom",
+        (demo_dir / "index.html").as_uri(),
+    ]  # fmt: skip
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=True).stdout
+    assert sorted(_images(dom)) == sorted(_images((demo_dir / "index.html").read_text()))
+    for key in PLAN_ROWS + EXPERIMENT_ROWS:
+        assert key in dom
