@@ -137,6 +137,10 @@ class _Request:
     self_collision: bool
     posture_center: list[float] | None
     posture_half_width: float
+    pf_attractive_gain: float = 1.0
+    pf_repulsive_gain: float = 1e-4
+    pf_max_step: float = 0.02
+    pf_stall_iterations: int = 300
 
 
 @dataclass
@@ -279,7 +283,11 @@ class _BestFirstBase:
             self_collision=s.self_collision,
             posture_center=None if posture is None else [float(v) for v in posture],
             posture_half_width=s.posture_half_width,
+            **self._extra_request(),
         )
+
+    def _extra_request(self) -> dict:
+        return {}
 
     def plan(
         self,
@@ -379,11 +387,34 @@ class BestFirstPlanner(_BestFirstBase):
 
 
 class PotentialFieldPlanner(_BestFirstBase):
-    """Baseline: Khatib's potential-field planner (Khatib 1986), as in the experiments."""
+    """Baseline: Khatib's potential-field planner (Khatib 1986), as in the experiments.
+
+    attractive_gain, repulsive_gain: gains of the goal (eq. 9 form) and obstacle (eq. 10
+    form, with D_Omin as rho_0) potentials; max_step: the largest joint step per iteration
+    [rad]; stall_iterations: iterations without progress that make a local minimum. All ours.
+    """
 
     name = "potential_field"
     method = "potential_field"
 
-    def __init__(self, settings: PlannerSettings | None = None, cost: CostSettings | None = None):
+    def __init__(
+        self,
+        settings: PlannerSettings | None = None,
+        cost: CostSettings | None = None,
+        *,
+        attractive_gain: float = 1.0,
+        repulsive_gain: float = 1e-4,
+        max_step: float = 0.02,
+        stall_iterations: int = 300,
+    ):
         settings = replace(settings or PlannerSettings(), smoothing=False, max_expansions=20_000)
         super().__init__(cost or CostSettings(), Stages.table2(), settings)
+        self.gains = {
+            "pf_attractive_gain": float(attractive_gain),
+            "pf_repulsive_gain": float(repulsive_gain),
+            "pf_max_step": float(max_step),
+            "pf_stall_iterations": int(stall_iterations),
+        }
+
+    def _extra_request(self) -> dict:
+        return dict(self.gains)

@@ -83,6 +83,10 @@ pub struct RequestArgs {
     self_collision: bool,
     posture_center: Option<Vec<f64>>,
     posture_half_width: f64,
+    pf_attractive_gain: f64,
+    pf_repulsive_gain: f64,
+    pf_max_step: f64,
+    pf_stall_iterations: usize,
 }
 
 fn weights(w: (f64, f64, f64)) -> Weights {
@@ -210,7 +214,14 @@ fn plan<'py>(
         )
         .map(|(r, b)| (r, Some(b))),
         "potential_field" => {
-            let pf = PotentialFieldSettings { max_iterations: settings.max_expansions, ..Default::default() };
+            let pf = PotentialFieldSettings {
+                attractive_gain: request.pf_attractive_gain,
+                repulsive_gain: request.pf_repulsive_gain,
+                max_step: request.pf_max_step,
+                stall_iterations: request.pf_stall_iterations,
+                max_iterations: settings.max_expansions,
+                ..Default::default()
+            };
             plan_potential_field(&problem, &request.start, &cost, &pf).map(|r| (r, None))
         }
         other => {

@@ -65,8 +65,28 @@ pub fn potential_field<L: Landscape>(
     if active == 0 || active > land.dof() {
         return Err(Error::input("active_joints", active, format!("must be in 1..={}", land.dof())));
     }
-    if !(settings.max_step > 0.0 && settings.gradient_step > 0.0 && settings.max_iterations > 0) {
-        return Err(Error::input("potential_field", format!("{settings:?}"), "steps and budget must be > 0"));
+    for (name, v) in [
+        ("potential_field.attractive_gain", settings.attractive_gain),
+        ("potential_field.repulsive_gain", settings.repulsive_gain),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(Error::input(name, v, "gains must be finite and >= 0"));
+        }
+    }
+    for (name, v) in [
+        ("potential_field.max_step", settings.max_step),
+        ("potential_field.gradient_step", settings.gradient_step),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::input(name, v, "must be > 0 [rad]"));
+        }
+    }
+    if settings.max_iterations == 0 || settings.stall_iterations == 0 {
+        return Err(Error::input(
+            "potential_field.max_iterations",
+            settings.max_iterations,
+            "budgets must be > 0",
+        ));
     }
     let clock = Instant::now();
     let mut q = start.to_vec();
