@@ -227,6 +227,20 @@ def _atomic_write(path: Path, text: str) -> Path:
     return path
 
 
+_MAX_INERTIA: dict[int, tuple[object, float]] = {}
+
+
+def _max_inertia(robot) -> float:
+    """I_max of eq. 5 for ``robot``: its largest inertia over seeded samples, computed once per
+    robot object (robots are immutable)."""
+    key = id(robot)
+    hit = _MAX_INERTIA.get(key)
+    if hit is None or hit[0] is not robot:
+        hit = (robot, _core.robot_max_inertia(robot))
+        _MAX_INERTIA[key] = hit
+    return hit[1]
+
+
 def _goal(goal) -> tuple[tuple[float, float, float] | None, list[float] | None]:
     if isinstance(goal, dict):
         if "position" in goal:
@@ -253,7 +267,7 @@ class _BestFirstBase:
                 cost, danger_scale=PRODUCT_DANGER_SCALE if cost.criterion == "product" else 1.0
             )
         if cost.criterion == "product" and cost.max_inertia is None:
-            return replace(cost, max_inertia=_core.robot_max_inertia(scene.robot))
+            return replace(cost, max_inertia=_max_inertia(scene.robot))
         return replace(cost, max_inertia=cost.max_inertia or 1.0)
 
     def _request(self, scene, start, goal, interactive, target, method, posture=None) -> _Request:

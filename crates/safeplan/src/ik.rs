@@ -32,6 +32,8 @@ pub struct IkSettings {
     pub distinct: f64,
     /// Seed of the random starts.
     pub seed: u64,
+    /// Stop after this many starts in a row found nothing new (once something was found).
+    pub patience: usize,
 }
 
 impl Default for IkSettings {
@@ -43,6 +45,7 @@ impl Default for IkSettings {
             damping: 1e-3,
             distinct: 1e-4,
             seed: 7,
+            patience: 300,
         }
     }
 }
@@ -66,7 +69,12 @@ pub fn solve_all(
     let mut frames = Frames::new(robot);
     let mut state = settings.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
     let mut found: Vec<Vec<f64>> = Vec::new();
+    let mut since_new = 0;
     for start in 0..=settings.starts {
+        if !found.is_empty() && since_new >= settings.patience {
+            break;
+        }
+        since_new += 1;
         let mut q = reference.to_vec();
         if start > 0 {
             for (i, j) in robot.joints.iter().enumerate().take(joints) {
@@ -81,6 +89,7 @@ pub fn solve_all(
             let sol = canonical(robot, sol);
             if !found.iter().any(|f| same(robot, f, &sol, settings.distinct)) {
                 found.push(sol);
+                since_new = 0;
             }
         }
     }

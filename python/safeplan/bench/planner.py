@@ -1,0 +1,186 @@
+"""``safeplan bench planner``: planning time and expansions of the safe planner on PUMA560
+segments, beside OMPL's RRT* on the same problem with the same danger cost (the motion cost
+is the danger integrated along each motion; validity is collision-freedom), given the same
+time, and the resulting paths' maximum and mean danger for both.
+
+OMPL's Python bindings (the ``ompl`` package) do not expose T-RRT, and a Python override of
+``StateCostIntegralObjective.stateCost`` is never called, so the objective subclasses
+``OptimizationObjective`` and overrides ``motionCost``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import safeplan as sp
+from safeplan import _core
+from safeplan.bench import machine
+
+START = np.array([0.0, 0.2, -0.4, 0.0, 0.0, 0.0])
+REVERSED = np.array([0.0, 2.9, -2.7, 0.0, 0.0, 0.0])
+#: Interpolation step when measuring a path's danger [rad] (a quarter of the grid).
+MEASURE_STEP = 0.025
+#: The hand-over target: not an obstacle in these interactive segments.
+TARGET = "right_hand"
+
+
+def _scene():
+    robot = sp.robots.puma560()
+    person = sp.Human.seated(position=[1.1, 0.0, -0.66], facing=[-1, 0, 0])
+    table = sp.Box(center=[0.45, -0.55, -0.25], size=[0.4, 0.3, 0.4])
+    return sp.Scene(robot, humans=[person], obstacles=[table])
+
+
+def _dense(path: np.ndarray) -> np.ndarray:
+    out = [path[0]]
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        n = max(1, int(np.ceil(np.abs(b - a).max() / MEASURE_STEP)))
+        out.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
+    return np.asarray(out)
+
+
+def _danger(planner, scene, path, goal) -> tuple[float, float, bool]:
+    m = planner.evaluate(scene, _dense(path), goal, interactive=True, target=TARGET)
+    return float(m["danger"].max()), float(m["danger"].mean()), bool(m["collision"].any())
+
+
+def _ompl(scene, planner, start, goal_q, goal, seconds):
+    """RRT* over the 3 gross joints with the danger integral as motion cost."""
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_WARN)
+
+    robot = scene.robot
+    lim = robot.limits
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    for i in range(3):
+        bounds.setLow(i, lim["lower"][i])
+        bounds.setHigh(i, lim["upper"][i])
+    space.setBounds(bounds)
+    space.setLongestValidSegmentFraction(MEASURE_STEP / (2 * np.pi))
+    si = ob.SpaceInformation(space)
+    full = start.copy()
+
+    def q_of(state):
+        q = full.copy()
+        q[:3] = [state[0], state[1], state[2]]
+        return q
+
+    def valid(state):
+        return not bool(scene.distance(q_of(state), TARGET).collision)
+
+    def danger_of(qs):
+        return planner.evaluate(scene, np.atleast_2d(qs), goal)["danger"]
+
+    class DangerObjective(ob.OptimizationObjective):
+        def __init__(self, si):
+            super().__init__(si)
+
+        def stateCost(self, s):
+            return ob.Cost(float(danger_of(q_of(s))[0]))
+
+        def motionCost(self, s1, s2):
+            a, b = q_of(s1), q_of(s2)
+            length = float(np.abs(b - a).max())
+            mid = danger_of(0.5 * (a + b))[0]
+            return ob.Cost(length * (1e-3 + float(mid)))
+
+    si.setStateValidityChecker(valid)
+    si.setup()
+    pdef = ob.ProblemDefinition(si)
+    s0, s1 = space.allocState(), space.allocState()
+    for i in range(3):
+        s0[i], s1[i] = float(start[i]), float(goal_q[i])
+    pdef.setStartAndGoalStates(s0, s1)
+    pdef.setOptimizationObjective(DangerObjective(si))
+    rrt = og.RRTstar(si)
+    rrt.setProblemDefinition(pdef)
+    rrt.setup()
+    t0 = time.perf_counter()
+    solved = rrt.solve(seconds)
+    elapsed = time.perf_counter() - t0
+    if not solved or not pdef.hasExactSolution():
+        return None, elapsed
+    path = pdef.getSolutionPath()
+    qs = np.array([q_of(path.getState(i)) for i in range(path.getStateCount())])
+    return qs, elapsed
+
+
+def _goal_configuration(planner, scene, start, goal):
+    sols = _core.ik_solutions(scene.robot, [float(v) for v in goal], list(map(float, start)), 3)
+    free = [q for q in sols if not bool(scene.distance(q, TARGET).collision)]
+    if not free:
+        return None
+    dangers = [planner.evaluate(scene, q, goal)["danger"][0] for q in free]
+    return np.asarray(free[int(np.argmin(dangers))])
+
+
+def _ompl_row(name, scene, planner, start, goal_q, goal, budget) -> None:
+    label = f"OMPL RRT* ({budget:.2f} s)"
+    try:
+        qs, elapsed = (None, 0.0)
+        if goal_q is not None:
+            qs, elapsed = _ompl(scene, planner, start, goal_q, goal, budget)
+    except ImportError:
+        print(f"{name:<36} {'OMPL (not installed)':<24}")
+        return
+    if qs is None:
+        print(f"{name:<36} {label:<24} {'no solution':<16} {elapsed * 1e3:>9.1f}")
+        return
+    dmax, dmean, hit = _danger(planner, scene, qs, goal)
+    status = "solved" + (" (collides)" if hit else "")
+    print(
+        f"{name:<36} {label:<24} {status:<16} {elapsed * 1e3:>9.1f} "
+        f"{'':>8} {'':>10} {dmax:>8.4f} {dmean:>8.4f}"
+    )
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="safeplan bench planner")
+    parser.add_argument("--runs", type=int, default=7, help="repetitions of each safeplan plan")
+    parser.add_argument(
+        "--ompl-factors",
+        default="1,40",
+        help="OMPL's time as multiples of our median planning time, comma-separated",
+    )
+    args = parser.parse_args(argv)
+    scene = _scene()
+    hand = scene.humans[0].hand_position("right")
+    problems = [
+        ("hand-over from START", START, hand),
+        ("hand-over, reversed start (Fig. 10)", REVERSED, hand),
+    ]
+    planner = sp.SafePlanner()
+    print(f"PUMA560 segments, one thread. Machine: {machine()}")
+    head = (
+        "problem",
+        "planner",
+        "status",
+        "median ms",
+        "p90 ms",
+        "expansions",
+        "max DC",
+        "mean DC",
+    )
+    print("{:<36} {:<24} {:<16} {:>9} {:>8} {:>10} {:>8} {:>8}".format(*head))
+    for name, start, goal in problems:
+        times, res = [], None
+        for _ in range(args.runs):
+            res = planner.plan(scene, start, goal, interactive=True, target="right_hand")
+            times.append(res.nanoseconds * 1e-6)
+        med, p90 = float(np.median(times)), float(np.percentile(times, 90))
+        dmax, dmean, _ = _danger(planner, scene, res.path, goal)
+        print(
+            f"{name:<36} {'safeplan (safe)':<24} {res.status:<16} {med:>9.1f} {p90:>8.1f} "
+            f"{res.expansions:>10} {dmax:>8.4f} {dmean:>8.4f}"
+        )
+        goal_q = _goal_configuration(planner, scene, start, goal)
+        for factor in (float(f) for f in args.ompl_factors.split(",")):
+            _ompl_row(name, scene, planner, start, goal_q, goal, max(med * 1e-3 * factor, 0.02))
+    return 0
