@@ -80,7 +80,11 @@ pub fn q_batch(q: PyArrayLikeDyn<'_, f64, AllowTypeChange>, dof: usize, name: &s
             )))
         }
     };
-    let values: Vec<f64> = q.as_array().iter().copied().collect();
+    // A C-contiguous array is copied in one go; others element by element.
+    let values: Vec<f64> = match q.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => q.as_array().iter().copied().collect(),
+    };
     Ok(QBatch { values, n, single })
 }
 
