@@ -100,3 +100,23 @@ def test_first_segment_of_a_task_is_ready_before_the_last_is_planned(scene):
         np.linalg.norm(results[1].metrics["tool"][-1] - person.hand_position("right"))
         <= 0.05 + 1e-9
     )
+
+
+def test_joints_outside_the_search_hold_a_given_tool_orientation(scene):
+    robot = scene.robot
+    # Carry something level: keep the tool orientation it has at the start.
+    down = robot.forward_kinematics(START)[-1, :3, :3]
+    goal = [0.45, -0.35, 0.15]
+    res = sp.SafePlanner().plan(scene, START, goal, orientation=down)
+    assert res.solved, res.status
+    # Near the goal the forearm pitches so far that the orientation needs q5 beyond its limit:
+    # those waypoints keep the last wrist values (and say so).
+    assert res.orientation_held is not None and sum(res.orientation_held) >= 0.7 * len(res.path)
+    assert res.orientation_held[0]  # the start already has it
+    frames = robot.forward_kinematics(res.path)
+    for k, held in enumerate(res.orientation_held):
+        if held:
+            np.testing.assert_allclose(frames[k, -1, :3, :3], down, atol=1e-6)
+    assert np.all(res.metrics["collision"] == 0)
+    with pytest.raises(sp.InputError, match="orientation"):
+        sp.SafePlanner().plan(scene, START, goal, orientation=np.eye(3) * 2)

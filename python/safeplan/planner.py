@@ -141,6 +141,7 @@ class _Request:
     pf_repulsive_gain: float = 1e-4
     pf_max_step: float = 0.02
     pf_stall_iterations: int = 300
+    hold_orientation: list[list[float]] | None = None
 
 
 @dataclass
@@ -163,6 +164,7 @@ class PlanResult:
     planner: str = ""
     settings: dict = field(default_factory=dict)
     backwards: dict | None = None
+    orientation_held: list[bool] | None = None
 
     @property
     def solved(self) -> bool:
@@ -312,6 +314,7 @@ class _BestFirstBase:
         target=None,
         posture=None,
         backwards=None,
+        orientation=None,
     ) -> PlanResult:
         """Plans one segment from ``start`` to ``goal`` (a tool position [m] or
         ``{"configuration": q}``). In an interactive segment the person's ``target`` region
@@ -319,13 +322,22 @@ class _BestFirstBase:
 
         backwards: use the combined backwards-forwards search of Sec. 4 (Fig. 4), which itself
         searches backwards only when the goal lies within the obstacles' influence distance.
-        None = the planner's default (the safe planner: yes, for position goals)."""
+        None = the planner's default (the safe planner: yes, for position goals).
+
+        orientation: a 3x3 tool rotation (base_from_tool) that the joints outside the search
+        hold along the path, solved per waypoint after the search (Sec. 3); without it they
+        keep their start values. ``result.orientation_held`` says where it was held."""
         cost = self._cost_for(scene)
         method = self.method
         use_back = self.backwards if backwards is None else backwards
         if use_back and method == "best_first" and not isinstance(goal, dict):
             method = "backwards"
         req = self._request(scene, start, goal, interactive, target, method, posture)
+        if orientation is not None:
+            rot = np.asarray(orientation, dtype=float)
+            if rot.shape != (3, 3) or not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6):
+                _raise(InputError, "orientation", rot.tolist(), "expected a 3x3 rotation matrix")
+            req.hold_orientation = rot.tolist()
         raw = _core.plan(scene.core, req, cost)
         return PlanResult(
             status=raw["status"],
@@ -342,6 +354,7 @@ class _BestFirstBase:
                 "planner": asdict(self.settings),
             },
             backwards=raw.get("backwards"),
+            orientation_held=raw.get("orientation_held"),
         )
 
     method = "best_first"

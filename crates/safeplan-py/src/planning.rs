@@ -7,9 +7,9 @@ use safeplan::cost::{CostSettings, DangerCriterion, DangerSettings, Weights};
 use safeplan::geometry::Excluded;
 use safeplan::ik::{solve_all, IkGoal, IkSettings};
 use safeplan::planning::{
-    evaluate, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards, BackwardsReport, Goal,
-    Neighbourhood, PlanResult, PlannerSettings, Posture, PotentialFieldSettings, Problem, SmoothingSettings,
-    Stages, Waypoint,
+    evaluate, hold_orientation, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards,
+    BackwardsReport, Goal, Neighbourhood, PlanResult, PlannerSettings, Posture, PotentialFieldSettings,
+    Problem, SmoothingSettings, Stages, Waypoint,
 };
 use safeplan::Error;
 
@@ -87,6 +87,7 @@ pub struct RequestArgs {
     pf_repulsive_gain: f64,
     pf_max_step: f64,
     pf_stall_iterations: usize,
+    hold_orientation: Option<[[f64; 3]; 3]>,
 }
 
 fn weights(w: (f64, f64, f64)) -> Weights {
@@ -195,21 +196,42 @@ fn plan<'py>(
     let (problem, cost, settings) =
         guard(|| Ok((request.problem(scene_ref)?, cost.build(mass)?, request.settings()?)))?;
     let smoothing = SmoothingSettings { check_step: request.check_step, output_step: request.resolution };
-    let (result, report) = detached(py, || match request.method.as_str() {
-        "best_first" => plan_best_first(
-            &problem,
-            &request.start,
-            &cost,
-            &settings,
-            request.smoothing.then_some(&smoothing),
-        )
-        .map(|r| (r, None)),
+    let (result, report, held) = detached(py, || {
+        let (mut result, report) = plan_with(&request, &problem, &cost, &settings, &smoothing)?;
+        let held = match &request.hold_orientation {
+            Some(r) => Some(hold_orientation(&problem, &mut result, r, &cost, &settings)?),
+            None => None,
+        };
+        Ok((result, report, held))
+    })?;
+    let d = result_dict(py, result, dof)?;
+    if let Some(b) = report {
+        d.set_item("backwards", report_dict(py, &b)?)?;
+    }
+    d.set_item("orientation_held", held)?;
+    Ok(d)
+}
+
+type Planned = (PlanResult, Option<BackwardsReport>);
+
+fn plan_with(
+    request: &RequestArgs,
+    problem: &Problem,
+    cost: &CostSettings,
+    settings: &PlannerSettings,
+    smoothing: &SmoothingSettings,
+) -> Result<Planned, Error> {
+    match request.method.as_str() {
+        "best_first" => {
+            plan_best_first(problem, &request.start, cost, settings, request.smoothing.then_some(smoothing))
+                .map(|r| (r, None))
+        }
         "backwards" => plan_with_backwards(
-            &problem,
+            problem,
             &request.start,
-            &cost,
-            &settings,
-            request.smoothing.then_some(&smoothing),
+            cost,
+            settings,
+            request.smoothing.then_some(smoothing),
             &IkSettings::default(),
         )
         .map(|(r, b)| (r, Some(b))),
@@ -222,17 +244,12 @@ fn plan<'py>(
                 max_iterations: settings.max_expansions,
                 ..Default::default()
             };
-            plan_potential_field(&problem, &request.start, &cost, &pf).map(|r| (r, None))
+            plan_potential_field(problem, &request.start, cost, &pf).map(|r| (r, None))
         }
         other => {
             Err(Error::input("method", other, "expected 'best_first', 'backwards' or 'potential_field'"))
         }
-    })?;
-    let d = result_dict(py, result, dof)?;
-    if let Some(b) = report {
-        d.set_item("backwards", report_dict(py, &b)?)?;
     }
-    Ok(d)
 }
 
 fn report_dict<'py>(py: Python<'py>, b: &BackwardsReport) -> PyResult<Bound<'py, PyDict>> {

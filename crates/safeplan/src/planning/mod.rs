@@ -7,6 +7,7 @@
 pub mod backwards;
 pub mod best_first;
 pub mod landscape;
+pub mod orientation;
 pub mod plan;
 pub mod potential_field;
 pub mod result;
@@ -17,6 +18,7 @@ pub mod smoothing;
 pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};
 pub use best_first::best_first;
 pub use landscape::{Landscape, Sample};
+pub use orientation::hold_orientation;
 pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use result::{PlanResult, Status, Waypoint};
