@@ -85,6 +85,10 @@ pub fn q_batch(q: PyArrayLikeDyn<'_, f64, AllowTypeChange>, dof: usize, name: &s
         Ok(s) => s.to_vec(),
         Err(_) => q.as_array().iter().copied().collect(),
     };
+    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+        let field = if single { format!("{name}[{i}]") } else { format!("{name}[{}][{}]", i / dof, i % dof) };
+        return Err(to_py_err(Error::input(field, values[i], "joint values must be finite")));
+    }
     Ok(QBatch { values, n, single })
 }
 

@@ -77,6 +77,17 @@ pub fn from_urdf(
     for node in root.children().filter(|n| n.has_tag_name("joint")) {
         joints.push(parse_joint(&node)?);
     }
+    for j in &joints {
+        for (role, l) in [("parent", j.parent), ("child", j.child)] {
+            if !links.contains_key(l) {
+                return Err(Error::model(
+                    format!("urdf.joint[{}].{role}", j.name),
+                    l,
+                    "no such link in the URDF",
+                ));
+            }
+        }
+    }
     for l in [base, tip] {
         if !links.contains_key(l) {
             return Err(Error::model("urdf.link", l, "no such link in the URDF"));
