@@ -51,6 +51,10 @@ def test_bad_input_raises_naming_the_field(scene):
         sp.SafePlanner().plan(scene, [0.0, 0.2, -0.4, 0.0, 0.0], goal)
     with pytest.raises(sp.InputError, match="weights"):
         sp.BestFirstPlanner(weights=(-1.0, 0.0, 0.0)).plan(scene, START, goal)
+    with pytest.raises(sp.InputError, match="threshold"):
+        sp.SafePlanner(stages=sp.Stages.table2(threshold=1.5)).plan(scene, START, goal)
+    with pytest.raises(sp.InputError, match="threshold"):
+        sp.SafePlanner(stages=sp.Stages.table2(threshold=0.0)).plan(scene, START, goal)
     with pytest.raises(sp.InputError, match="max_time"):
         sp.SafePlanner(settings=sp.PlannerSettings(max_time=0.0)).plan(scene, START, goal)
 

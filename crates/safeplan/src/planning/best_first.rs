@@ -249,6 +249,14 @@ pub fn best_first<L: Landscape>(
 ) -> Result<PlanResult> {
     settings.validate(landscape.dof())?;
     cost.validate()?;
+    let product = matches!(cost.danger.criterion, crate::cost::DangerCriterion::Product { .. });
+    if settings.two_stage && product && settings.stages.threshold > 1.0 {
+        return Err(Error::input(
+            "stages.threshold",
+            settings.stages.threshold,
+            "the product criterion lies in [0, 1] for safe configurations (Sec. 2.1.2): the threshold must be in (0, 1]",
+        ));
+    }
     if start.len() != landscape.dof() || start.iter().any(|v| !v.is_finite()) {
         return Err(Error::input(
             "start",
