@@ -126,35 +126,11 @@ fn same(robot: &Robot, a: &[f64], b: &[f64], tol: f64) -> bool {
     })
 }
 
-/// The rotation vector (axis * angle) of R [rad].
-fn rotation_log(r: &Mat3) -> Vec3 {
-    let c = ((r[0][0] + r[1][1] + r[2][2] - 1.0) * 0.5).clamp(-1.0, 1.0);
-    let angle = c.acos();
-    let v = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]];
-    let s = angle.sin();
-    if s.abs() < 1e-9 {
-        if angle < 1.0 {
-            return [0.5 * v[0], 0.5 * v[1], 0.5 * v[2]];
-        }
-        // Near pi: the axis from the diagonal.
-        let axis = [
-            ((r[0][0] + 1.0) * 0.5).max(0.0).sqrt(),
-            ((r[1][1] + 1.0) * 0.5).max(0.0).sqrt(),
-            ((r[2][2] + 1.0) * 0.5).max(0.0).sqrt(),
-        ];
-        let sx = if r[0][1] + r[1][0] < 0.0 { -1.0 } else { 1.0 };
-        let sz = if r[0][2] + r[2][0] < 0.0 { -1.0 } else { 1.0 };
-        return [angle * axis[0], angle * sx * axis[1], angle * sz * axis[2]];
-    }
-    let k = angle / (2.0 * s);
-    [k * v[0], k * v[1], k * v[2]]
-}
-
 fn error(goal: &IkGoal, frames: &Frames) -> Vec<f64> {
     let p = sub(goal.position, frames.tool.translation);
     let mut e = vec![p[0], p[1], p[2]];
     if let Some(r) = goal.orientation {
-        let w = rotation_log(&mat_mul(&r, &transpose(&frames.tool.rotation)));
+        let w = crate::math::rotation_log(&mat_mul(&r, &transpose(&frames.tool.rotation)));
         e.extend_from_slice(&w);
     }
     e

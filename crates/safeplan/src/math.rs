@@ -276,6 +276,26 @@ mod tests {
     }
 
     #[test]
+    fn rotation_log_inverts_axis_angle_up_to_a_half_turn() {
+        for (axis, angle) in [
+            ([0.0, 0.0, 1.0], 0.3),
+            ([0.6, 0.0, 0.8], 3.0),
+            ([0.0, 0.6, 0.8], std::f64::consts::PI),
+            ([1.0, 0.0, 0.0], 1e-12),
+        ] {
+            let r = axis_angle(axis, angle);
+            let w = rotation_log(&r);
+            let n = norm(w);
+            let back = if n > 0.0 { axis_angle(scale(1.0 / n, w), n) } else { IDENTITY };
+            for a in 0..3 {
+                for b in 0..3 {
+                    assert!((back[a][b] - r[a][b]).abs() < 1e-12, "{axis:?} {angle}: {w:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn pose_inverse_composes_to_identity() {
         let p = Pose::new(rpy(0.1, 0.2, 0.3), [1.0, -2.0, 0.5]);
         let i = p.compose(&p.inverse());
@@ -287,6 +307,38 @@ mod tests {
         }
     }
 }
+
+/// The rotation vector (axis * angle) of R [rad], accurate up to and at a half turn.
+pub fn rotation_log(r: &Mat3) -> Vec3 {
+    let c = ((r[0][0] + r[1][1] + r[2][2] - 1.0) * 0.5).clamp(-1.0, 1.0);
+    // v = 2 sin(angle) a, the antisymmetric part of R; atan2 keeps the angle accurate near
+    // a half turn, where acos(c) loses half the digits.
+    let v = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]];
+    let angle = (0.5 * norm(v)).atan2(c);
+    if angle < 1e-6 {
+        return [0.5 * v[0], 0.5 * v[1], 0.5 * v[2]];
+    }
+    if angle < LOG_SYMMETRIC_BRANCH {
+        let k = angle / (2.0 * angle.sin());
+        return [k * v[0], k * v[1], k * v[2]];
+    }
+    // Near a half turn sin(angle) is small: a a^T = ((R + R^T)/2 - cos(angle) E) / (1 - cos(angle)),
+    // read off the column of its largest diagonal entry; the sign of a comes from v.
+    let m = |i: usize, j: usize| (0.5 * (r[i][j] + r[j][i]) - if i == j { c } else { 0.0 }) / (1.0 - c);
+    let p = (0..3).max_by(|&x, &y| m(x, x).total_cmp(&m(y, y))).unwrap_or(0);
+    let ap = m(p, p).max(0.0).sqrt();
+    let mut axis = [0.0; 3];
+    for (j, a) in axis.iter_mut().enumerate() {
+        *a = if j == p { ap } else { m(p, j) / ap };
+    }
+    if dot(axis, v) < 0.0 {
+        axis = scale(-1.0, axis);
+    }
+    scale(angle, axis)
+}
+
+/// Above this angle [rad] `rotation_log` reads the axis from the symmetric part of R.
+const LOG_SYMMETRIC_BRANCH: f64 = 2.5;
 
 /// Beyond this |x| [rad], `sin_cos` falls back to the standard library's reduction.
 const FAST_SIN_COS_LIMIT: f64 = 1.0e5;

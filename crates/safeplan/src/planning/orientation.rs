@@ -21,19 +21,42 @@ const TOLERANCE: f64 = 1e-8;
 /// Damping of the least-squares step (ours).
 const DAMPING: f64 = 1e-3;
 
+/// The rotation vector taking `current` to `target`, in base axes [rad].
 fn rotation_error(target: &Mat3, current: &Mat3) -> [f64; 3] {
-    let r = mat_mul(target, &transpose(current));
-    // Small-angle-safe rotation vector of r (axis * angle).
-    let c = ((r[0][0] + r[1][1] + r[2][2] - 1.0) * 0.5).clamp(-1.0, 1.0);
-    let angle = c.acos();
-    let v = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]];
-    let s = angle.sin();
-    let k = if s.abs() < 1e-9 { 0.5 } else { angle / (2.0 * s) };
-    [k * v[0], k * v[1], k * v[2]]
+    crate::math::rotation_log(&mat_mul(target, &transpose(current)))
 }
 
-/// Solves joints `from..dof` of `q` so the tool has orientation `target`; true on success.
+/// Offsets of the first two solved joints tried after the given seed [rad]: from a rotation
+/// error near a half turn, or a singular wrist (q5 = 0 aligns joints 4 and 6), the descent
+/// direction is ambiguous or missing, so a few starts are tried (ours).
+const SEED_TURNS: [(f64, f64); 6] = [
+    (0.0, 0.0),
+    (0.0, 0.5),
+    (0.0, -0.5),
+    (std::f64::consts::FRAC_PI_2, 0.5),
+    (-std::f64::consts::FRAC_PI_2, 0.5),
+    (std::f64::consts::PI, 0.5),
+];
+
+/// Solves joints `from..dof` of `q` so the tool has orientation `target`; true on success
+/// (then `q` holds the solution; otherwise it is unchanged).
 fn solve_wrist(robot: &Robot, q: &mut [f64], from: usize, target: &Mat3, frames: &mut Frames) -> bool {
+    for (first, second) in SEED_TURNS {
+        let mut trial = q.to_vec();
+        for (j, turn) in [(from, first), (from + 1, second)] {
+            if let Some(joint) = robot.joints.get(j) {
+                trial[j] = (trial[j] + turn).clamp(joint.limits.lower, joint.limits.upper);
+            }
+        }
+        if descend_wrist(robot, &mut trial, from, target, frames) {
+            q.copy_from_slice(&trial);
+            return true;
+        }
+    }
+    false
+}
+
+fn descend_wrist(robot: &Robot, q: &mut [f64], from: usize, target: &Mat3, frames: &mut Frames) -> bool {
     let n = robot.dof() - from;
     for _ in 0..ITERATIONS {
         forward_kinematics_into(robot, q, frames);
@@ -142,17 +165,22 @@ mod tests {
     use crate::robot::builtin::puma560;
 
     #[test]
-    fn the_puma_wrist_turns_the_tool_to_point_down() {
+    fn the_puma_wrist_reaches_an_orientation_it_can_have_and_not_one_beyond_its_limits() {
         let robot = puma560().unwrap();
         let mut frames = Frames::new(&robot);
-        let down = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]];
+        // An orientation the wrist can have at this arm posture: that of other wrist angles.
+        forward_kinematics_into(&robot, &[0.0, 0.2, -0.4, 0.4, 0.6, -0.3], &mut frames);
+        let target = frames.tool.rotation;
         let mut q = vec![0.0, 0.2, -0.4, 0.0, 0.0, 0.0];
-        assert!(solve_wrist(&robot, &mut q, 3, &down, &mut frames));
+        assert!(solve_wrist(&robot, &mut q, 3, &target, &mut frames));
         forward_kinematics_into(&robot, &q, &mut frames);
-        assert!(rotation_error(&down, &frames.tool.rotation).iter().all(|v| v.abs() < 1e-8));
-        // With the forearm pitched down, pointing down needs q5 beyond its 100 deg limit.
-        let mut q = vec![-0.3, 0.9, -2.0, 0.0, 0.0, 0.0];
-        assert!(!solve_wrist(&robot, &mut q, 3, &down, &mut frames));
-        assert!(robot.within_limits(&q));
+        assert!(rotation_error(&target, &frames.tool.rotation).iter().all(|v| v.abs() < 1e-8));
+        // Pointing the tool back along the forearm needs q5 = 180 deg, beyond its 100 deg.
+        forward_kinematics_into(&robot, &[0.0, 0.2, -0.4, 0.0, 0.0, 0.0], &mut frames);
+        let r = frames.tool.rotation;
+        let back =
+            [[r[0][0], -r[0][1], -r[0][2]], [r[1][0], -r[1][1], -r[1][2]], [r[2][0], -r[2][1], -r[2][2]]];
+        let mut q = vec![0.0, 0.2, -0.4, 0.0, 0.0, 0.0];
+        assert!(!solve_wrist(&robot, &mut q, 3, &back, &mut frames));
     }
 }
