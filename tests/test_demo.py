@@ -1,5 +1,6 @@
 """The demo runs end to end and its page is whole: every image it references exists and decodes,
-the tables are filled, the GIFs animate; optionally, headless Chromium renders it all."""
+the tables are filled, every result has its verdict, the GIFs animate; optionally, headless
+Chromium renders it all."""
 
 from __future__ import annotations
 
@@ -13,8 +14,14 @@ import pytest
 from safeplan import demo
 
 CHROMIUM = Path("/usr/bin/chromium")
-PLAN_ROWS = ("planar_sum", "planar_product", "puma_safe", "puma_best_first", "puma_backwards")
+PLAN_ROWS = (
+    "planar_sum", "planar_product", "puma_safe", "puma_best_first", "puma_backwards",
+    "puma_forward_only",
+)  # fmt: skip
 EXPERIMENT_ROWS = ("PP-PF", "PP-S", "RR-PF", "RR-S")
+#: Segments per task in examples/scenes/crs_pp.toml and crs_rr.toml.
+SEGMENTS = {"PP": 3, "RR": 2}
+MATCH_TABLES = ("fig7", "fig9", "fig10", "experiments", "trajectories")
 
 
 @pytest.fixture(scope="module")
@@ -40,18 +47,33 @@ def test_every_referenced_image_exists_and_decodes(demo_dir):
         assert frame.ndim == 3 and frame.shape[0] > 10 and frame.shape[1] > 10, src
 
 
+def _table(html: str, table_id: str) -> str:
+    return re.search(rf'<table id="{table_id}">(.*?)</table>', html, re.S).group(1)
+
+
 def test_tables_have_a_row_per_plan_and_speed(demo_dir):
     html = (demo_dir / "index.html").read_text()
     for key in PLAN_ROWS + EXPERIMENT_ROWS:
         assert f'<td class="l">{key}</td>' in html, key
-    speed_rows = re.search(r'<table id="speeds">(.*?)</table>', html, re.S).group(1)
-    assert speed_rows.count("<tr>") == 1 + 6
+    for table_id in ("speeds", "speeds-equal-peaks"):
+        assert _table(html, table_id).count("<tr>") == 1 + 6, table_id
 
 
-def test_twelve_trajectories_are_exported(demo_dir):
-    traj = demo_dir / "trajectories"
-    assert len(list(traj.glob("*.csv"))) == 12
-    assert len(list(traj.glob("*.json"))) == 12
+def test_every_result_says_whether_it_matches_the_paper(demo_dir):
+    html = (demo_dir / "index.html").read_text()
+    for name in MATCH_TABLES:
+        rows = _table(html, f"{name}-matches")
+        verdicts = re.findall(r'<td class="l[^"]*">(yes|no|n/a)</td></tr>', rows)
+        assert verdicts and len(verdicts) == rows.count("<tr>") - 1, name
+
+
+def test_each_of_the_twelve_trajectories_is_exported_one_file_per_segment(demo_dir):
+    folders = sorted((demo_dir / "trajectories").iterdir())
+    assert len(folders) == 12
+    for folder in folders:
+        n = SEGMENTS[folder.name[:2]]
+        assert len(list(folder.glob("segment*.csv"))) == n, folder.name
+        assert len(list(folder.glob("segment*.json"))) == n, folder.name
 
 
 def test_gifs_decode_with_more_than_one_frame(demo_dir):

@@ -18,6 +18,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from .show import _ball  # noqa: E402
 
 #: Bones of the person's stick figure, as pairs of ``Human.points`` names.
 BONES = (
@@ -43,6 +46,8 @@ SEQUENCE_PANELS = 4
 GIF_FRAMES = 12
 GIF_FRAME_SECONDS = 0.25
 DPI = 80
+#: Opacity of the robot's balls in the frame sequences (ours).
+BALL_ALPHA = 0.35
 
 
 def atomic_path(path: Path, write) -> Path:
@@ -81,7 +86,7 @@ def _box_edges(box) -> list[np.ndarray]:
     ]
 
 
-def _draw_scene(ax, scene, q, planar: bool, colour: str = "tab:blue") -> None:
+def _draw_scene(ax, scene, q, planar: bool, colour: str = "tab:blue", balls: bool = False) -> None:
     for person in scene.humans:
         for a, b in BONES:
             seg = np.array([person.points[a], person.points[b]])
@@ -92,8 +97,26 @@ def _draw_scene(ax, scene, q, planar: bool, colour: str = "tab:blue") -> None:
             if hasattr(shape, "size"):
                 for edge in _box_edges(shape):
                     ax.plot(*_coords(edge, planar), color="grey", lw=0.8)
-    origins = scene.robot.forward_kinematics(np.asarray(q, float))[..., :3, 3].reshape(-1, 3)
-    ax.plot(*_coords(origins, planar), "-o", color=colour, lw=3, ms=3)
+            elif hasattr(shape, "a"):
+                seg = np.array([shape.a, shape.b])
+                ax.plot(*_coords(seg, planar), color="grey", lw=2, alpha=0.6)
+    q = np.asarray(q, float)
+    if balls:
+        _draw_balls(ax, scene, q, planar, colour)
+    origins = scene.robot.forward_kinematics(q)[..., :3, 3].reshape(-1, 3)
+    ax.plot(*_coords(origins, planar), "-o", color="k" if balls else colour, lw=1 if balls else 3,
+            ms=2 if balls else 3)  # fmt: skip
+
+
+def _draw_balls(ax, scene, q: np.ndarray, planar: bool, colour: str) -> None:
+    """The robot as the planner sees it: its balls at the finest level of the hierarchy."""
+    core = scene.core
+    robot_balls, _ = core.link_spheres(q, core.max_level)
+    for b in robot_balls:
+        if planar:
+            ax.add_patch(Circle((b[0], b[1]), b[3], color=colour, alpha=BALL_ALPHA, lw=0))
+        else:
+            _ball(ax, b[:3], b[3], colour, BALL_ALPHA)
 
 
 def _coords(points: np.ndarray, planar: bool):
@@ -132,18 +155,26 @@ def _frame_indices(n: int, k: int) -> list[int]:
     return sorted({int(round(i)) for i in np.linspace(0, n - 1, min(n, k))})
 
 
-def frame_sequence(path_png: Path, scene, path: np.ndarray, title: str, planar: bool) -> Path:
-    """Frames of the arm along ``path`` beside the person (Figs. 5, 6, 8, 10)."""
+def frame_sequence(
+    path_png: Path, scene, path: np.ndarray, title: str, planar: bool, stops=None
+) -> Path:
+    """Frames of the arm along ``path`` beside the person (Figs. 5, 6, 8, 10): the robot's
+    balls as the planner sees them, over faint earlier poses. stops: (waypoint, label) pairs
+    to show instead of evenly spaced frames (a task's grip and release points)."""
     limits = scene_limits(scene, path)
-    idx = _frame_indices(len(path), SEQUENCE_PANELS)
-    fig = plt.figure(figsize=(3.0 * len(idx), 3.2))
-    for k, i in enumerate(idx):
-        ax = _axes(fig, (1, len(idx), k + 1), planar, limits)
+    frames = (
+        [(0, "start"), *stops]
+        if stops
+        else [(i, "") for i in _frame_indices(len(path), SEQUENCE_PANELS)]
+    )
+    fig = plt.figure(figsize=(3.0 * len(frames), 3.2))
+    for k, (i, label) in enumerate(frames):
+        ax = _axes(fig, (1, len(frames), k + 1), planar, limits)
         for j in range(0, i, max(1, len(path) // 12)):
             origins = scene.robot.forward_kinematics(path[j])[..., :3, 3].reshape(-1, 3)
             ax.plot(*_coords(origins, planar), color="tab:blue", alpha=0.15, lw=1)
-        _draw_scene(ax, scene, path[i], planar)
-        ax.set_title(f"waypoint {i}/{len(path) - 1}", fontsize=8)
+        _draw_scene(ax, scene, path[i], planar, balls=True)
+        ax.set_title(f"waypoint {i}/{len(path) - 1} {label}".rstrip(), fontsize=8)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return _save(fig, path_png)
@@ -158,7 +189,7 @@ def animation(path_gif: Path, scene, path: np.ndarray, title: str, planar: bool)
     for i in _frame_indices(len(path), GIF_FRAMES):
         fig = plt.figure(figsize=(3.2, 3.0))
         ax = _axes(fig, (1, 1, 1), planar, limits)
-        _draw_scene(ax, scene, path[i], planar)
+        _draw_scene(ax, scene, path[i], planar, balls=True)
         ax.set_title(f"{title}  {i}/{len(path) - 1}", fontsize=7)
         fig.canvas.draw()
         frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
@@ -221,6 +252,7 @@ th, td { border: 1px solid #bbb; padding: 3px 6px; text-align: right; }
 th { background: #eee; } td.l { text-align: left; }
 img { max-width: 100%; margin: 4px 0; }
 .fail { color: #b00; font-weight: bold; }
+.yes { color: #070; font-weight: bold; }
 """
 
 
@@ -243,6 +275,8 @@ def table(rows: Sequence[dict], columns: Sequence[str], table_id: str) -> str:
             cls = ' class="l"' if isinstance(v, str) else ""
             if c == "status" and v not in ("solved", None):
                 cls = ' class="l fail"'
+            if c == "matches?":
+                cls = {"yes": ' class="l yes"', "no": ' class="l fail"'}.get(v, cls)
             cells.append(f"<td{cls}>{_cell(v)}</td>")
         body.append(f"<tr>{''.join(cells)}</tr>")
     return f'<table id="{table_id}"><tr>{head}</tr>\n' + "\n".join(body) + "</table>"
