@@ -36,7 +36,10 @@ REVERSED_START = (0.0, 2.9, -2.7, 0.0, 0.0, 0.0)
 PRODUCT_THRESHOLD = 0.05
 #: Potential-field settings of the experiments (ours). With the default attractive gain 1.0
 #: the field stalls 7 cm short of PP's place point; 2.0 reaches every pick and place point.
-PF_GAINS = {"attractive_gain": 2.0, "repulsive_gain": 1e-4, "max_step": 0.02}
+#: Ours: the potential field reaches every task point with this attraction; its dense descent is
+#: shortcut by the same smoother as the safe paths before timing, as both planners hand path
+#: points to the trajectory generator (Sec. 6.1.1).
+PF_GAINS = {"attractive_gain": 2.0, "repulsive_gain": 1e-4, "max_step": 0.02, "smooth": True}
 #: "Significantly reducing the robot's inertia" (Fig. 9), read as: by more than this (ours).
 SIGNIFICANT_INERTIA_DROP = 0.05
 #: "The peak speeds ... are the same" (Sec. 6.1.1), read as: within this fraction (ours).

@@ -433,8 +433,9 @@ class PotentialFieldPlanner(_BestFirstBase):
         repulsive_gain: float = 1e-4,
         max_step: float = 0.02,
         stall_iterations: int = 300,
+        smooth: bool = False,
     ):
-        settings = replace(settings or PlannerSettings(), smoothing=False, max_expansions=20_000)
+        settings = replace(settings or PlannerSettings(), smoothing=smooth, max_expansions=20_000)
         super().__init__(cost or CostSettings(), Stages.table2(), settings)
         self.gains = {
             "pf_attractive_gain": float(attractive_gain),

@@ -244,7 +244,8 @@ fn plan_with(
                 max_iterations: settings.max_expansions,
                 ..Default::default()
             };
-            plan_potential_field(problem, &request.start, cost, &pf).map(|r| (r, None))
+            plan_potential_field(problem, &request.start, cost, &pf, request.smoothing.then_some(smoothing))
+                .map(|r| (r, None))
         }
         other => {
             Err(Error::input("method", other, "expected 'best_first', 'backwards' or 'potential_field'"))

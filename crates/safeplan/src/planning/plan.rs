@@ -79,16 +79,27 @@ fn smooth_result(
     Ok(())
 }
 
-/// Khatib's potential-field planner on the same scene and cost code.
+/// Khatib's potential-field planner on the same scene and cost code; with `smoothing`, its
+/// dense descent is shortcut by the same smoother as the grid paths (same bounds).
 pub fn plan_potential_field(
     problem: &Problem,
     start: &[f64],
     cost: &CostSettings,
     settings: &PotentialFieldSettings,
+    smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
     let mut land = SceneLandscape::new(problem);
     check_start(problem, &mut land, start)?;
     let mut r = potential_field(&mut land, start, cost, settings, problem.active_joints)?;
+    if let Some(sm) = smoothing {
+        let clock = std::time::Instant::now();
+        let samples: Vec<Sample> = r.waypoints.iter().map(|w| w.sample).collect();
+        let (path, all) = smooth(&mut land, cost, &r.path, &samples, sm)?;
+        let weights = Weights::new(settings.attractive_gain, settings.repulsive_gain, 0.0);
+        r.waypoints = all.iter().map(|s| Waypoint::new(cost, &weights, *s)).collect();
+        r.path = path;
+        r.nanoseconds += clock.elapsed().as_nanos() as u64;
+    }
     r.evaluations = land.samples;
     Ok(r)
 }
