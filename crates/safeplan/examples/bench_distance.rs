@@ -1,0 +1,150 @@
+//! FK + `robot_distance` for the PUMA560 against a seated person (14 regions) and a table,
+//! timed in Rust alone (no Python), beside brute force: the scene of `safeplan bench distance`.
+//! `cargo run --release --example bench_distance` prints median and p90 per configuration;
+//! `-- --callgrind` runs one hierarchical batch only, for `valgrind --tool=callgrind`.
+//!
+//! The person is `sp.Human.seated(position=[1.15, 0.1, -0.66], facing=[-1, 0, 0],
+//! right_hand=[0.7, 0.25, 0.05])` as the Python package builds it (its regions' primitives,
+//! printed by `Human._core_args()`, rounded to 0.1 mm); the table is the bench's box.
+
+use safeplan::geometry::{
+    robot_distance, robot_distance_brute_force, Distance, DistanceScratch, Environment, Excluded, Human,
+    HumanRegion, Obstacle, RobotGeometry, Shape, TreeSettings,
+};
+use safeplan::kinematics::{forward_kinematics_into, Frames};
+use safeplan::math::{Mat3, Pose, Vec3};
+use safeplan::robot::builtin::puma560;
+use safeplan::Robot;
+use std::time::Instant;
+
+/// Configurations per hierarchical batch.
+const N: usize = 20_000;
+/// Configurations per brute-force batch.
+const N_BRUTE: usize = 500;
+/// Timed repetitions of each variant.
+const REPEATS: usize = 15;
+/// Seed of the random configurations (ours).
+const SEED: u64 = 20240611;
+/// The person's torso and pelvis boxes face -x: their axes are the world's turned about z by pi.
+const FACING_MINUS_X: Mat3 = [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn main() {
+    let robot = puma560().expect("built-in model is valid");
+    let settings = TreeSettings::default();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).expect("valid geometry");
+    let env = scene(&settings);
+    let q = configurations(&robot, N);
+    let mut out = Vec::with_capacity(N);
+    if std::env::args().any(|a| a == "--callgrind") {
+        batch(&robot, &geometry, &env, &q, robot_distance, &mut out);
+        let collisions = out.iter().filter(|d| d.collision).count();
+        println!("one batch of {N}: {collisions} in collision");
+        return;
+    }
+    let fast = time(N, || batch(&robot, &geometry, &env, &q, robot_distance, &mut out));
+    let fast_out = out.clone();
+    let slow = time(N_BRUTE, || {
+        batch(&robot, &geometry, &env, &q[..N_BRUTE * 6], robot_distance_brute_force, &mut out)
+    });
+    let worst = fast_out.iter().zip(&out).map(|(a, b)| (a.distance - b.distance).abs()).fold(0.0, f64::max);
+    let flags = fast_out.iter().zip(&out).all(|(a, b)| a.collision == b.collision);
+    println!("PUMA560 vs a seated person and a table, one core ({}), ns per configuration:", machine());
+    println!("{:<28} {:>8} {:>8} {:>8}", "query (FK included)", "configs", "median", "p90");
+    println!("{:<28} {:>8} {:>8.0} {:>8.0}", "robot_distance", N, fast.0, fast.1);
+    println!("{:<28} {:>8} {:>8.0} {:>8.0}", "robot_distance_brute_force", N_BRUTE, slow.0, slow.1);
+    println!("max |difference| on {N_BRUTE}: {worst:.1e} m; collision flags agree: {flags}");
+}
+
+type Query = fn(&RobotGeometry, &[Pose], &Environment, &Excluded, &mut DistanceScratch) -> Distance;
+
+fn batch(
+    robot: &Robot,
+    geometry: &RobotGeometry,
+    env: &Environment,
+    q: &[f64],
+    query: Query,
+    out: &mut Vec<Distance>,
+) {
+    out.clear();
+    let mut frames = Frames::new(robot);
+    let mut scratch = DistanceScratch::new(geometry);
+    let excluded = Excluded::none();
+    for qi in q.chunks_exact(robot.dof()) {
+        forward_kinematics_into(robot, qi, &mut frames);
+        out.push(query(geometry, &frames.links[1..], env, &excluded, &mut scratch));
+    }
+}
+
+fn scene(settings: &TreeSettings) -> Environment {
+    let table =
+        Shape::Cuboid { pose: Pose::from_translation([0.55, -0.65, -0.38]), half_extents: [0.3, 0.3, 0.28] };
+    let table = Obstacle::from_shapes("table", &[table], settings).expect("valid table");
+    let region =
+        |name: &str, shape: Shape| HumanRegion::from_shapes(name, &[shape], settings).expect("valid region");
+    let capsule = |a: Vec3, b: Vec3, radius: f64| Shape::Capsule { a, b, radius };
+    let boxed = |center: Vec3, half_extents: Vec3| Shape::Cuboid {
+        pose: Pose::new(FACING_MINUS_X, center),
+        half_extents,
+    };
+    let regions = vec![
+        region("head", Shape::Sphere { center: [1.15, 0.1, 0.5888], radius: 0.115 }),
+        region("neck", capsule([1.15, 0.1, 0.384], [1.15, 0.1, 0.475], 0.06)),
+        region("torso", boxed([1.15, 0.1, 0.2107], [0.11, 0.175, 0.1732])),
+        region("pelvis", boxed([1.15, 0.1, -0.06], [0.11, 0.1671, 0.0975])),
+        region("right_upper_arm", capsule([1.15, 0.275, 0.384], [1.0005, 0.3507, 0.105], 0.05)),
+        region("left_upper_arm", capsule([1.15, -0.075, 0.384], [1.15, -0.075, 0.0585], 0.05)),
+        region("right_forearm", capsule([1.0005, 0.3507, 0.105], [0.8552, 0.302, 0.0784], 0.04)),
+        region("left_forearm", capsule([1.15, -0.075, 0.0585], [0.9945, -0.075, 0.0585], 0.04)),
+        region("right_hand", capsule([0.8552, 0.302, 0.0784], [0.6382, 0.2293, 0.0387], 0.045)),
+        region("left_hand", capsule([0.9945, -0.075, 0.0585], [0.7622, -0.075, 0.0585], 0.045)),
+        region("right_thigh", capsule([1.15, 0.1875, -0.12], [0.7213, 0.1875, -0.12], 0.075)),
+        region("left_thigh", capsule([1.15, 0.0125, -0.12], [0.7213, 0.0125, -0.12], 0.075)),
+        region("right_lower_leg", capsule([0.7213, 0.1875, -0.12], [0.7213, 0.1875, -0.5505], 0.055)),
+        region("left_lower_leg", capsule([0.7213, 0.0125, -0.12], [0.7213, 0.0125, -0.5505], 0.055)),
+    ];
+    let person = Human { name: "person".into(), regions, com: [1.0368, 0.1017, 0.0424], points: Vec::new() };
+    Environment::new(vec![table], vec![person]).expect("valid scene")
+}
+
+/// `n` configurations uniform within the joint limits (SplitMix64, seeded).
+fn configurations(robot: &Robot, n: usize) -> Vec<f64> {
+    let mut state = SEED;
+    let mut unit = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .flat_map(|_| {
+            robot
+                .joints
+                .iter()
+                .map(|j| j.limits.lower + (j.limits.upper - j.limits.lower) * unit())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// (median, p90) over `REPEATS` runs of `f` over `n` configurations [ns per configuration].
+fn time(n: usize, mut f: impl FnMut()) -> (f64, f64) {
+    let mut per: Vec<f64> = (0..REPEATS)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_nanos() as f64 / n as f64
+        })
+        .collect();
+    per.sort_by(f64::total_cmp);
+    (per[REPEATS / 2], per[REPEATS * 9 / 10])
+}
+
+/// The CPU model, from /proc/cpuinfo where there is one.
+fn machine() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = info
+        .lines()
+        .find_map(|l| l.strip_prefix("model name").map(|m| m.trim_start_matches([' ', '\t', ':'])));
+    model.unwrap_or("unknown CPU").to_string()
+}
