@@ -87,11 +87,10 @@ impl Search {
     }
 }
 
-/// Reusable buffers of `descend`.
+/// Reusable buffer of `descend`: the stack of node pairs still to examine.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Buffers {
     stack: Vec<Task>,
-    kids: Vec<(f64, u32)>,
 }
 
 /// Descends from the roots of `a` and `b` (whose surface distance is `root_bound` [m]);
@@ -104,9 +103,10 @@ pub(crate) fn descend<A: View, B: View>(
     buf: &mut Buffers,
 ) -> bool {
     let mut improved = false;
-    buf.stack.clear();
-    buf.stack.push(Task { a: 0, b: 0, lower_bound: root_bound });
-    while let Some(task) = buf.stack.pop() {
+    let stack = &mut buf.stack;
+    stack.clear();
+    stack.push(Task { a: 0, b: 0, lower_bound: root_bound });
+    while let Some(task) = stack.pop() {
         if task.lower_bound >= search.best {
             continue;
         }
@@ -124,7 +124,10 @@ pub(crate) fn descend<A: View, B: View>(
         if task.lower_bound < 0.0 {
             search.clear_level = search.clear_level.max(level + 1);
         }
-        refine(a, b, task, &na, &nb, search.best, buf);
+        let base = stack.len();
+        refine(a, b, task, &na, &nb, search.best, stack);
+        // Farthest first, so the nearest pair is on top and examined next.
+        sort_descending(&mut stack[base..]);
     }
     improved
 }
@@ -146,20 +149,23 @@ fn closer_than(c1: Vec3, r1: f64, c2: Vec3, r2: f64, best: f64) -> Option<f64> {
     (distance < best).then_some(distance)
 }
 
-/// Insertion sort by decreasing distance (ties: decreasing index): children lists are short.
+/// Stable insertion sort by decreasing bound: children lists are short.
 #[inline]
-fn sort_descending(kids: &mut [(f64, u32)]) {
-    for i in 1..kids.len() {
+fn sort_descending(tasks: &mut [Task]) {
+    for i in 1..tasks.len() {
+        let task = tasks[i];
         let mut j = i;
-        while j > 0 && (kids[j - 1].0, kids[j - 1].1) < (kids[j].0, kids[j].1) {
-            kids.swap(j - 1, j);
+        while j > 0 && tasks[j - 1].lower_bound < task.lower_bound {
+            tasks[j] = tasks[j - 1];
             j -= 1;
         }
+        tasks[j] = task;
     }
 }
 
-/// Pushes the children pairs of `task` that may still beat `best`, nearest on top. The side
-/// with the larger ball is split (the other when it is a leaf).
+/// Pushes onto `stack` the children pairs of `task` that may still beat `best`. The side with
+/// the larger ball is split (the other when it is a leaf).
+#[inline]
 fn refine<A: View, B: View>(
     a: &mut A,
     b: &mut B,
@@ -167,16 +173,15 @@ fn refine<A: View, B: View>(
     na: &Node,
     nb: &Node,
     best: f64,
-    buf: &mut Buffers,
+    stack: &mut Vec<Task>,
 ) {
-    buf.kids.clear();
     let split_a = !na.is_leaf() && (nb.is_leaf() || na.radius >= nb.radius);
     if split_a {
         let cb = b.center(task.b as usize);
         for c in na.children() {
             let r = a.node(c).radius;
             if let Some(d) = closer_than(a.center(c), r, cb, nb.radius, best) {
-                buf.kids.push((d, c as u32));
+                stack.push(Task { a: c as u32, b: task.b, lower_bound: d });
             }
         }
     } else {
@@ -184,14 +189,8 @@ fn refine<A: View, B: View>(
         for c in nb.children() {
             let r = b.node(c).radius;
             if let Some(d) = closer_than(ca, na.radius, b.center(c), r, best) {
-                buf.kids.push((d, c as u32));
+                stack.push(Task { a: task.a, b: c as u32, lower_bound: d });
             }
         }
-    }
-    // Farthest first onto the stack, so the nearest pair is examined next.
-    sort_descending(&mut buf.kids);
-    for &(d, c) in &buf.kids {
-        let (ta, tb) = if split_a { (c, task.b) } else { (task.a, c) };
-        buf.stack.push(Task { a: ta, b: tb, lower_bound: d });
     }
 }

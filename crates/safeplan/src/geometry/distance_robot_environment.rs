@@ -7,6 +7,7 @@ use super::descend::{descend, Buffers, Fixed, Posed, Search, View};
 use super::distance_ball_ball::ball_distance;
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::robot_geometry::RobotGeometry;
+use super::root_stage::{LinkRoot, RootStage};
 use super::sphere_tree::SphereTree;
 use crate::math::{Pose, Vec3};
 
@@ -34,47 +35,6 @@ impl Distance {
         Distance { distance: f64::INFINITY, link: 0, object: ObjectRef::None, level: 0, collision: false };
 }
 
-/// The level-0 balls of one query, as flat arrays: links with geometry (posed) and objects
-/// that count as obstacles, and the surface distance of every (link, object) pair.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Roots {
-    /// Link index, world centre [m] and radius [m] of each link root.
-    pub links: Vec<(usize, Vec3, f64)>,
-    /// Object, centre [m] and radius [m] of each object root.
-    pub objects: Vec<ObjectRef>,
-    pub object_centers: Vec<Vec3>,
-    pub object_radii: Vec<f64>,
-    /// Surface distance of link root i and object root k at `i * objects.len() + k` [m].
-    pub bounds: Vec<f64>,
-}
-
-impl Roots {
-    fn clear(&mut self) {
-        self.links.clear();
-        self.objects.clear();
-        self.object_centers.clear();
-        self.object_radii.clear();
-        self.bounds.clear();
-    }
-
-    /// Fills `bounds` from the link and object roots (a tight loop over flat arrays).
-    fn compute_bounds(&mut self) {
-        for &(_, c, r) in &self.links {
-            self.bounds.extend(
-                self.object_centers
-                    .iter()
-                    .zip(&self.object_radii)
-                    .map(|(oc, or)| ball_distance(c, r, *oc, *or)),
-            );
-        }
-    }
-
-    /// Index of the smallest bound.
-    fn nearest(&self) -> Option<usize> {
-        (0..self.bounds.len()).min_by(|&x, &y| self.bounds[x].total_cmp(&self.bounds[y]))
-    }
-}
-
 /// Reusable buffers of the distance queries (the posed robot balls, the search stack), so
 /// the hot query never allocates once warmed up. One per thread.
 #[derive(Debug, Clone, Default)]
@@ -82,7 +42,7 @@ pub struct DistanceScratch {
     pub(crate) posed: Vec<Vec3>,
     pub(crate) stamp: Vec<u32>,
     pub(crate) epoch: u32,
-    pub(crate) roots: Roots,
+    pub(crate) roots: RootStage,
     /// (bound [m], link i, link j) of the self-distance pairs.
     pub(crate) pairs: Vec<(f64, usize, usize)>,
     pub(crate) buffers: Buffers,
@@ -178,29 +138,34 @@ pub fn robot_distance(
     let DistanceScratch { posed, stamp, epoch, roots, buffers, .. } = scratch;
     let mut search = Search::new();
     let mut closest = Distance::NOTHING;
-    let per_link = roots.objects.len();
-    let Some(nearest) = roots.nearest() else { return Distance::NOTHING };
-    // The nearest root pair first, so that `best` is tight before the others are looked at.
-    for k in std::iter::once(nearest).chain(0..roots.bounds.len()) {
-        let bound = roots.bounds[k];
-        if bound >= search.best || (k == nearest && search.best.is_finite()) {
-            continue;
-        }
-        let (link, object) = (roots.links[k / per_link].0, roots.objects[k % per_link]);
-        let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else { continue };
-        let mut a = posed_link(geometry, tree, link, &link_poses[link], posed, stamp, *epoch);
-        if descend(&mut a, &mut Fixed { nodes: other.nodes() }, bound, &mut search, buffers) {
-            closest.link = link;
-            closest.object = object;
-        }
-        if search.collided() {
+    // Group pairs nearest first: `best` is tight early and most pairs are pruned unexamined.
+    for i in 0..roots.group_pair_count() {
+        if roots.exhausted(i, search.best) {
             break;
+        }
+        for pair in roots.expand(i, search.best) {
+            if pair.lower_bound >= search.best {
+                break;
+            }
+            let (link, object) = (pair.link, pair.object);
+            let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else {
+                continue;
+            };
+            let mut a = posed_link(geometry, tree, link, &link_poses[link], posed, stamp, *epoch);
+            let mut b = Fixed { nodes: other.nodes() };
+            if descend(&mut a, &mut b, pair.lower_bound, &mut search, buffers) {
+                closest.link = link;
+                closest.object = object;
+            }
+            if search.collided() {
+                return finish(closest, &search);
+            }
         }
     }
     finish(closest, &search)
 }
 
-/// Fills `scratch.roots`: the posed link roots, the object roots and their pair bounds.
+/// Fills `scratch.roots`: the posed link roots and the object roots, in order.
 fn collect_roots(
     geometry: &RobotGeometry,
     link_poses: &[Pose],
@@ -211,15 +176,10 @@ fn collect_roots(
     for (l, tree) in geometry.links.iter().enumerate() {
         let Some(tree) = tree else { continue };
         let center = scratch.link_root(geometry, l, tree, &link_poses[l]);
-        scratch.roots.links.push((l, center, tree.root().radius));
+        scratch.roots.links.push(LinkRoot { link: l, center, radius: tree.root().radius });
     }
-    let roots = &mut scratch.roots;
-    for_each_object(env, excluded, |object, t| {
-        roots.objects.push(object);
-        roots.object_centers.push(t.root().center);
-        roots.object_radii.push(t.root().radius);
-    });
-    roots.compute_bounds();
+    scratch.roots.collect_objects(env, excluded);
+    scratch.roots.order();
 }
 
 /// The `Distance` of a finished search.

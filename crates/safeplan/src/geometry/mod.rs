@@ -8,7 +8,7 @@
 //!
 //! One file per idea: `ball.rs`, `cover.rs` (splitting primitives), `sphere_tree.rs`,
 //! `tree_settings.rs`, `robot_geometry.rs`, `environment.rs` (obstacles, people, exclusions),
-//! `descend.rs` (the branch and bound), `distance_ball_ball.rs`,
+//! `root_stage.rs` (its first level), `descend.rs` (the branch and bound), `distance_ball_ball.rs`,
 //! `distance_robot_environment.rs`, `distance_self.rs`, `distance_batch.rs`.
 
 pub mod ball;
@@ -20,6 +20,7 @@ pub mod distance_robot_environment;
 pub mod distance_self;
 pub mod environment;
 pub mod robot_geometry;
+mod root_stage;
 pub mod shape;
 pub mod sphere_tree;
 pub mod tree_settings;

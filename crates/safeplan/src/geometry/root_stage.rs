@@ -1,0 +1,224 @@
+//! The first level of the robot-environment branch and bound: the posed link roots against
+//! the object roots. Objects are gathered in groups (all obstacles; each person's regions)
+//! with an axis-aligned box around each group's root balls, so a link far from a person is
+//! cleared by one ball-box test instead of one test per body region; within a group, a
+//! squared test against the best distance found discards most regions without a square root.
+//!
+//! Lower bounds, by the hierarchies' containment invariant: the ball-box distance of a link
+//! root and a group box is at most the ball-ball distance of that link root and every object
+//! root of the group, which is at most the distance of every leaf pair below them.
+
+use super::environment::{Environment, Excluded, ObjectRef};
+use super::sphere_tree::SphereTree;
+use crate::math::Vec3;
+use std::ops::Range;
+
+/// The root ball of one posed link.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LinkRoot {
+    /// Link index, as in `RobotGeometry::links`.
+    pub link: usize,
+    /// World centre [m].
+    pub center: Vec3,
+    /// Radius [m].
+    pub radius: f64,
+}
+
+/// A run of objects in `RootStage::objects` and the box around their root balls.
+#[derive(Debug, Clone)]
+struct Group {
+    objects: Range<usize>,
+    /// Lower and upper corners of the box [m] (world frame).
+    lo: Vec3,
+    hi: Vec3,
+}
+
+/// A link root against a group box, with their surface distance [m] (a lower bound).
+#[derive(Debug, Clone, Copy)]
+struct GroupPair {
+    lower_bound: f64,
+    link: u32,
+    group: u32,
+}
+
+/// A link root against an object root, with their surface distance [m] (a lower bound).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RootPair {
+    /// Ball-ball surface distance of the two roots [m].
+    pub lower_bound: f64,
+    /// Link index, as in `RobotGeometry::links`.
+    pub link: usize,
+    /// The object.
+    pub object: ObjectRef,
+}
+
+/// The level-0 balls of one query and the order in which their pairs are examined. Reused
+/// across queries (in `DistanceScratch`), so it allocates only while warming up.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RootStage {
+    /// Posed roots of the links with geometry.
+    pub links: Vec<LinkRoot>,
+    /// Objects that count as obstacles, group by group.
+    pub objects: Vec<ObjectRef>,
+    /// Root centres [m] and radii [m] of `objects`.
+    centers: Vec<Vec3>,
+    radii: Vec<f64>,
+    groups: Vec<Group>,
+    /// Every (link, group) pair, nearest first once `order` ran.
+    group_pairs: Vec<GroupPair>,
+    /// The object pairs of the group pair being examined, nearest first.
+    candidates: Vec<RootPair>,
+}
+
+impl RootStage {
+    /// Forgets the previous query (keeps the buffers).
+    pub fn clear(&mut self) {
+        self.links.clear();
+        self.objects.clear();
+        self.centers.clear();
+        self.radii.clear();
+        self.groups.clear();
+        self.group_pairs.clear();
+        self.candidates.clear();
+    }
+
+    /// Collects the objects of `env` that count as obstacles (all obstacles, and every region
+    /// of every person that `excluded` does not leave out), in groups.
+    pub fn collect_objects(&mut self, env: &Environment, excluded: &Excluded) {
+        let start = self.objects.len();
+        for (i, o) in env.obstacles.iter().enumerate() {
+            self.push_object(ObjectRef::Obstacle(i), &o.tree);
+        }
+        self.close_group(start);
+        for (h, person) in env.humans.iter().enumerate() {
+            let start = self.objects.len();
+            for (r, region) in person.regions.iter().enumerate() {
+                if excluded.is_empty() || !excluded.contains(h, &region.name) {
+                    self.push_object(ObjectRef::Human { human: h, region: r }, &region.tree);
+                }
+            }
+            self.close_group(start);
+        }
+    }
+
+    #[inline]
+    fn push_object(&mut self, object: ObjectRef, tree: &SphereTree) {
+        self.objects.push(object);
+        self.centers.push(tree.root().center);
+        self.radii.push(tree.root().radius);
+    }
+
+    /// Ends the group of the objects from `start` on: the box around their root balls.
+    fn close_group(&mut self, start: usize) {
+        let end = self.objects.len();
+        if start == end {
+            return;
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for (c, r) in self.centers[start..end].iter().zip(&self.radii[start..end]) {
+            for k in 0..3 {
+                // Plain comparisons (not f64::min): the roots are finite, validated at build.
+                if c[k] - r < lo[k] {
+                    lo[k] = c[k] - r;
+                }
+                if c[k] + r > hi[k] {
+                    hi[k] = c[k] + r;
+                }
+            }
+        }
+        self.groups.push(Group { objects: start..end, lo, hi });
+    }
+
+    /// Computes every (link, group) bound and sorts them, nearest first. Call after the
+    /// links and objects are collected.
+    pub fn order(&mut self) {
+        for (l, link) in self.links.iter().enumerate() {
+            for (g, group) in self.groups.iter().enumerate() {
+                let lower_bound = ball_box_distance(link.center, link.radius, group.lo, group.hi);
+                self.group_pairs.push(GroupPair { lower_bound, link: l as u32, group: g as u32 });
+            }
+        }
+        insertion_sort_by_key(&mut self.group_pairs, |p| p.lower_bound);
+    }
+
+    /// Number of (link, group) pairs, each examined by `expand` in order.
+    pub fn group_pair_count(&self) -> usize {
+        self.group_pairs.len()
+    }
+
+    /// The object pairs of the `i`-th nearest (link, group) pair whose root bound is below
+    /// `best` [m], nearest first; none when the group pair's own bound is not below `best`.
+    pub fn expand(&mut self, i: usize, best: f64) -> &[RootPair] {
+        self.candidates.clear();
+        let pair = self.group_pairs[i];
+        if pair.lower_bound >= best {
+            return &self.candidates;
+        }
+        let link = self.links[pair.link as usize];
+        let objects = self.groups[pair.group as usize].objects.clone();
+        for k in objects {
+            let (c, r) = (self.centers[k], self.radii[k]);
+            // |c1 - c2| - r1 - r2 < best  <=>  |c1 - c2|^2 < (best + r1 + r2)^2, for reach > 0.
+            let reach = best + link.radius + r;
+            let d = [link.center[0] - c[0], link.center[1] - c[1], link.center[2] - c[2]];
+            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if reach > 0.0 && d2 < reach * reach {
+                let lower_bound = d2.sqrt() - link.radius - r;
+                self.candidates.push(RootPair { lower_bound, link: link.link, object: self.objects[k] });
+            }
+        }
+        insertion_sort_by_key(&mut self.candidates, |p| p.lower_bound);
+        &self.candidates
+    }
+
+    /// True when no pair has a bound below `best`: every later group pair is pruned too.
+    pub fn exhausted(&self, i: usize, best: f64) -> bool {
+        self.group_pairs[i].lower_bound >= best
+    }
+}
+
+/// Surface distance [m] from the ball (c, r) to the box [lo, hi] (negative inside, down to -r).
+#[inline]
+fn ball_box_distance(c: Vec3, r: f64, lo: Vec3, hi: Vec3) -> f64 {
+    let mut d2 = 0.0;
+    for k in 0..3 {
+        let gap = (lo[k] - c[k]).max(c[k] - hi[k]).max(0.0);
+        d2 += gap * gap;
+    }
+    d2.sqrt() - r
+}
+
+/// Stable insertion sort, ascending by `key`: the lists are short (tens of entries).
+#[inline]
+fn insertion_sort_by_key<T: Copy>(items: &mut [T], key: impl Fn(&T) -> f64) {
+    for i in 1..items.len() {
+        let item = items[i];
+        let k = key(&item);
+        let mut j = i;
+        while j > 0 && key(&items[j - 1]) > k {
+            items[j] = items[j - 1];
+            j -= 1;
+        }
+        items[j] = item;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ball_box_distance_is_the_gap_to_the_nearest_face_less_the_radius() {
+        let (lo, hi) = ([0.0; 3], [1.0; 3]);
+        assert!((ball_box_distance([3.0, 0.5, 0.5], 0.5, lo, hi) - 1.5).abs() < 1e-15);
+        assert!((ball_box_distance([2.0, 2.0, 0.5], 0.0, lo, hi) - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(ball_box_distance([0.5; 3], 0.25, lo, hi), -0.25);
+    }
+
+    #[test]
+    fn insertion_sort_keeps_equal_keys_in_order() {
+        let mut v = [(2.0, 'a'), (1.0, 'b'), (2.0, 'c'), (0.5, 'd')];
+        insertion_sort_by_key(&mut v, |p| p.0);
+        assert_eq!(v.map(|p| p.1), ['d', 'b', 'a', 'c']);
+    }
+}
