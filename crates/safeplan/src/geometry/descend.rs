@@ -12,6 +12,24 @@ pub(crate) trait View {
     fn node(&self, i: usize) -> &Node;
     /// Centre of node `i` in the world frame [m].
     fn center(&mut self, i: usize) -> Vec3;
+    /// Calls `f(child, distance)` for each child of `parent` whose surface distance [m] to the
+    /// ball (`center` [m], `radius` [m]) is below `best` [m].
+    #[inline]
+    fn closer_children(
+        &mut self,
+        parent: &Node,
+        center: Vec3,
+        radius: f64,
+        best: f64,
+        mut f: impl FnMut(u32, f64),
+    ) {
+        for c in parent.children() {
+            let r = self.node(c).radius;
+            if let Some(d) = closer_than(self.center(c), r, center, radius, best) {
+                f(c as u32, d);
+            }
+        }
+    }
 }
 
 /// A hierarchy already in the world frame (obstacles, people).
@@ -27,6 +45,23 @@ impl View for Fixed<'_> {
     #[inline]
     fn center(&mut self, i: usize) -> Vec3 {
         self.nodes[i].center
+    }
+    #[inline]
+    fn closer_children(
+        &mut self,
+        parent: &Node,
+        center: Vec3,
+        radius: f64,
+        best: f64,
+        mut f: impl FnMut(u32, f64),
+    ) {
+        // One bounds check for the run of children, none per child.
+        let Some(children) = self.nodes.get(parent.children()) else { return };
+        for (c, child) in (parent.first_child..).zip(children) {
+            if let Some(d) = closer_than(child.center, child.radius, center, radius, best) {
+                f(c, d);
+            }
+        }
     }
 }
 
@@ -178,19 +213,13 @@ fn refine<A: View, B: View>(
     let split_a = !na.is_leaf() && (nb.is_leaf() || na.radius >= nb.radius);
     if split_a {
         let cb = b.center(task.b as usize);
-        for c in na.children() {
-            let r = a.node(c).radius;
-            if let Some(d) = closer_than(a.center(c), r, cb, nb.radius, best) {
-                stack.push(Task { a: c as u32, b: task.b, lower_bound: d });
-            }
-        }
+        a.closer_children(na, cb, nb.radius, best, |c, d| {
+            stack.push(Task { a: c, b: task.b, lower_bound: d });
+        });
     } else {
         let ca = a.center(task.a as usize);
-        for c in nb.children() {
-            let r = b.node(c).radius;
-            if let Some(d) = closer_than(ca, na.radius, b.center(c), r, best) {
-                stack.push(Task { a: task.a, b: c as u32, lower_bound: d });
-            }
-        }
+        b.closer_children(nb, ca, na.radius, best, |c, d| {
+            stack.push(Task { a: task.a, b: c, lower_bound: d });
+        });
     }
 }

@@ -73,11 +73,6 @@ impl DistanceScratch {
         self.roots.clear();
         self.pairs.clear();
     }
-
-    /// The posed centre of link `link`'s root.
-    fn link_root(&mut self, geometry: &RobotGeometry, link: usize, tree: &SphereTree, pose: &Pose) -> Vec3 {
-        posed_link(geometry, tree, link, pose, &mut self.posed, &mut self.stamp, self.epoch).center(0)
-    }
 }
 
 /// The posed view of link `link`'s hierarchy within the scratch buffers.
@@ -173,10 +168,9 @@ fn collect_roots(
     excluded: &Excluded,
     scratch: &mut DistanceScratch,
 ) {
-    for (l, tree) in geometry.links.iter().enumerate() {
-        let Some(tree) = tree else { continue };
-        let center = scratch.link_root(geometry, l, tree, &link_poses[l]);
-        scratch.roots.links.push(LinkRoot { link: l, center, radius: tree.root().radius });
+    for (l, capsule) in geometry.capsules.iter().enumerate() {
+        let Some(capsule) = capsule else { continue };
+        scratch.roots.links.push(LinkRoot { link: l, capsule: capsule.posed(&link_poses[l]) });
     }
     scratch.roots.collect_objects(env, excluded);
     scratch.roots.order();

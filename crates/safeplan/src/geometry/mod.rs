@@ -7,7 +7,7 @@
 //! bound, refining a pair of balls only where it could still beat the best distance found.
 //!
 //! One file per idea: `ball.rs`, `cover.rs` (splitting primitives), `sphere_tree.rs`,
-//! `tree_settings.rs`, `robot_geometry.rs`, `environment.rs` (obstacles, people, exclusions),
+//! `tree_settings.rs`, `robot_geometry.rs`, `link_capsule.rs`, `environment.rs` (obstacles, people, exclusions),
 //! `root_stage.rs` (its first level), `descend.rs` (the branch and bound), `distance_ball_ball.rs`,
 //! `distance_robot_environment.rs`, `distance_self.rs`, `distance_batch.rs`.
 
@@ -19,6 +19,7 @@ pub mod distance_batch;
 pub mod distance_robot_environment;
 pub mod distance_self;
 pub mod environment;
+mod link_capsule;
 pub mod robot_geometry;
 mod root_stage;
 pub mod shape;

@@ -1,5 +1,6 @@
 //! The robot's sphere hierarchies: one per link, in the link frame.
 
+use super::link_capsule::LinkCapsule;
 use super::sphere_tree::SphereTree;
 use super::tree_settings::TreeSettings;
 use crate::error::{Error, Result};
@@ -26,6 +27,8 @@ pub struct RobotGeometry {
     /// assistant disables "default" collisions).
     pub self_pairs: Vec<(usize, usize)>,
     pub(crate) offsets: Vec<usize>,
+    /// A capsule around each link's leaves (link frame), the first bound of its pairs.
+    pub(crate) capsules: Vec<Option<LinkCapsule>>,
 }
 
 impl RobotGeometry {
@@ -70,7 +73,8 @@ impl RobotGeometry {
         }
         offsets.push(total);
         let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
-        let mut geometry = RobotGeometry { links, link_names, self_pairs: Vec::new(), offsets };
+        let capsules = links.iter().map(|t| t.as_ref().map(LinkCapsule::enclosing)).collect();
+        let mut geometry = RobotGeometry { links, link_names, self_pairs: Vec::new(), offsets, capsules };
         geometry.self_pairs = super::distance_self::pairs_apart_at(&geometry, robot, &robot.home);
         Ok(geometry)
     }

@@ -1,27 +1,54 @@
-//! The first level of the robot-environment branch and bound: the posed link roots against
-//! the object roots. Objects are gathered in groups (all obstacles; each person's regions)
-//! with an axis-aligned box around each group's root balls, so a link far from a person is
-//! cleared by one ball-box test instead of one test per body region; within a group, a
-//! squared test against the best distance found discards most regions without a square root.
+//! The first level of the robot-environment branch and bound: each posed link, bounded by the
+//! capsule around its leaves (`LinkCapsule`), against the object roots. Objects are gathered
+//! in groups (all obstacles; each person's regions) with an axis-aligned box around each
+//! group's root balls, so a link far from a person is cleared by one capsule-box test instead
+//! of one test per body region; within a group, a squared test against the best distance
+//! found discards most regions without a square root.
 //!
-//! Lower bounds, by the hierarchies' containment invariant: the ball-box distance of a link
-//! root and a group box is at most the ball-ball distance of that link root and every object
-//! root of the group, which is at most the distance of every leaf pair below them.
+//! Lower bounds, by the hierarchies' containment invariant: the distance between a link's
+//! capsule and a group box is at most that between the capsule and every object root of the
+//! group, which is at most the distance of every leaf pair below them.
 
 use super::environment::{Environment, Excluded, ObjectRef};
+use super::link_capsule::LinkCapsule;
 use super::sphere_tree::SphereTree;
 use crate::math::Vec3;
 use std::ops::Range;
 
-/// The root ball of one posed link.
+/// The level-0 bound of one posed link.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct LinkRoot {
     /// Link index, as in `RobotGeometry::links`.
     pub link: usize,
+    /// The capsule around the link's leaves, world frame.
+    pub capsule: LinkCapsule,
+}
+
+impl LinkRoot {
+    /// Surface distance [m] from the capsule to the box [lo, hi], bounded below by the gap
+    /// between the box and the capsule's own bounding box.
+    #[inline]
+    fn box_distance(&self, lo: Vec3, hi: Vec3) -> f64 {
+        let (a, axis) = (self.capsule.a, self.capsule.axis);
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let (p, q) = (a[k], a[k] + axis[k]);
+            let (cap_lo, cap_hi) = if p < q { (p, q) } else { (q, p) };
+            let gap = positive_gap(lo[k] - cap_hi, cap_lo - hi[k]);
+            d2 += gap * gap;
+        }
+        d2.sqrt() - self.capsule.radius
+    }
+}
+
+/// An object that counts as an obstacle, with its root ball.
+#[derive(Debug, Clone, Copy)]
+struct ObjectRoot {
+    object: ObjectRef,
     /// World centre [m].
-    pub center: Vec3,
+    center: Vec3,
     /// Radius [m].
-    pub radius: f64,
+    radius: f64,
 }
 
 /// A run of objects in `RootStage::objects` and the box around their root balls.
@@ -52,17 +79,14 @@ pub(crate) struct RootPair {
     pub object: ObjectRef,
 }
 
-/// The level-0 balls of one query and the order in which their pairs are examined. Reused
+/// The level-0 bounds of one query and the order in which their pairs are examined. Reused
 /// across queries (in `DistanceScratch`), so it allocates only while warming up.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct RootStage {
-    /// Posed roots of the links with geometry.
+    /// Posed bounds of the links with geometry.
     pub links: Vec<LinkRoot>,
     /// Objects that count as obstacles, group by group.
-    pub objects: Vec<ObjectRef>,
-    /// Root centres [m] and radii [m] of `objects`.
-    centers: Vec<Vec3>,
-    radii: Vec<f64>,
+    objects: Vec<ObjectRoot>,
     groups: Vec<Group>,
     /// Every (link, group) pair, nearest first once `order` ran.
     group_pairs: Vec<GroupPair>,
@@ -75,8 +99,6 @@ impl RootStage {
     pub fn clear(&mut self) {
         self.links.clear();
         self.objects.clear();
-        self.centers.clear();
-        self.radii.clear();
         self.groups.clear();
         self.group_pairs.clear();
         self.candidates.clear();
@@ -103,9 +125,8 @@ impl RootStage {
 
     #[inline]
     fn push_object(&mut self, object: ObjectRef, tree: &SphereTree) {
-        self.objects.push(object);
-        self.centers.push(tree.root().center);
-        self.radii.push(tree.root().radius);
+        let root = tree.root();
+        self.objects.push(ObjectRoot { object, center: root.center, radius: root.radius });
     }
 
     /// Ends the group of the objects from `start` on: the box around their root balls.
@@ -115,14 +136,14 @@ impl RootStage {
             return;
         }
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        for (c, r) in self.centers[start..end].iter().zip(&self.radii[start..end]) {
+        for o in &self.objects[start..end] {
             for k in 0..3 {
                 // Plain comparisons (not f64::min): the roots are finite, validated at build.
-                if c[k] - r < lo[k] {
-                    lo[k] = c[k] - r;
+                if o.center[k] - o.radius < lo[k] {
+                    lo[k] = o.center[k] - o.radius;
                 }
-                if c[k] + r > hi[k] {
-                    hi[k] = c[k] + r;
+                if o.center[k] + o.radius > hi[k] {
+                    hi[k] = o.center[k] + o.radius;
                 }
             }
         }
@@ -134,7 +155,7 @@ impl RootStage {
     pub fn order(&mut self) {
         for (l, link) in self.links.iter().enumerate() {
             for (g, group) in self.groups.iter().enumerate() {
-                let lower_bound = ball_box_distance(link.center, link.radius, group.lo, group.hi);
+                let lower_bound = link.box_distance(group.lo, group.hi);
                 self.group_pairs.push(GroupPair { lower_bound, link: l as u32, group: g as u32 });
             }
         }
@@ -156,15 +177,14 @@ impl RootStage {
         }
         let link = self.links[pair.link as usize];
         let objects = self.groups[pair.group as usize].objects.clone();
-        for k in objects {
-            let (c, r) = (self.centers[k], self.radii[k]);
-            // |c1 - c2| - r1 - r2 < best  <=>  |c1 - c2|^2 < (best + r1 + r2)^2, for reach > 0.
-            let reach = best + link.radius + r;
-            let d = [link.center[0] - c[0], link.center[1] - c[1], link.center[2] - c[2]];
-            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let capsule = link.capsule;
+        for o in &self.objects[objects] {
+            // |p - axis| - r1 - r2 < best  <=>  |p - axis|^2 < (best + r1 + r2)^2, for reach > 0.
+            let reach = best + capsule.radius + o.radius;
+            let d2 = capsule.axis_distance2(o.center);
             if reach > 0.0 && d2 < reach * reach {
-                let lower_bound = d2.sqrt() - link.radius - r;
-                self.candidates.push(RootPair { lower_bound, link: link.link, object: self.objects[k] });
+                let lower_bound = d2.sqrt() - capsule.radius - o.radius;
+                self.candidates.push(RootPair { lower_bound, link: link.link, object: o.object });
             }
         }
         insertion_sort_by_key(&mut self.candidates, |p| p.lower_bound);
@@ -177,15 +197,20 @@ impl RootStage {
     }
 }
 
-/// Surface distance [m] from the ball (c, r) to the box [lo, hi] (negative inside, down to -r).
+/// The gap along one axis between two intervals, from its two signed candidates [m]; 0 when
+/// they overlap. Plain comparisons (not f64::max): the inputs are finite.
 #[inline]
-fn ball_box_distance(c: Vec3, r: f64, lo: Vec3, hi: Vec3) -> f64 {
-    let mut d2 = 0.0;
-    for k in 0..3 {
-        let gap = (lo[k] - c[k]).max(c[k] - hi[k]).max(0.0);
-        d2 += gap * gap;
+fn positive_gap(below: f64, above: f64) -> f64 {
+    larger(larger(below, above), 0.0)
+}
+
+#[inline]
+fn larger(x: f64, y: f64) -> f64 {
+    if x > y {
+        x
+    } else {
+        y
     }
-    d2.sqrt() - r
 }
 
 /// Stable insertion sort, ascending by `key`: the lists are short (tens of entries).
@@ -208,11 +233,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ball_box_distance_is_the_gap_to_the_nearest_face_less_the_radius() {
+    fn a_capsule_box_distance_is_the_gap_to_the_nearest_face_less_the_radius() {
         let (lo, hi) = ([0.0; 3], [1.0; 3]);
-        assert!((ball_box_distance([3.0, 0.5, 0.5], 0.5, lo, hi) - 1.5).abs() < 1e-15);
-        assert!((ball_box_distance([2.0, 2.0, 0.5], 0.0, lo, hi) - 2f64.sqrt()).abs() < 1e-15);
-        assert_eq!(ball_box_distance([0.5; 3], 0.25, lo, hi), -0.25);
+        let link = |a: Vec3, b: Vec3, radius: f64| LinkRoot {
+            link: 0,
+            capsule: LinkCapsule::from_ends(a, b, radius),
+        };
+        assert!((link([3.0, 0.5, 0.5], [4.0, 0.5, 0.5], 0.5).box_distance(lo, hi) - 1.5).abs() < 1e-15);
+        assert!(
+            (link([2.0, 2.0, 0.5], [2.0, 2.0, 0.5], 0.0).box_distance(lo, hi) - 2f64.sqrt()).abs() < 1e-15
+        );
+        assert_eq!(link([0.5; 3], [3.0; 3], 0.25).box_distance(lo, hi), -0.25);
     }
 
     #[test]
