@@ -12,6 +12,24 @@ pub(crate) trait View {
     fn node(&self, i: usize) -> &Node;
     /// Centre of node `i` in the world frame [m].
     fn center(&mut self, i: usize) -> Vec3;
+    /// Calls `f(child, distance)` for each child of `parent` whose surface distance [m] to the
+    /// ball (`center` [m], `radius` [m]) is below `best` [m].
+    #[inline]
+    fn closer_children(
+        &mut self,
+        parent: &Node,
+        center: Vec3,
+        radius: f64,
+        best: f64,
+        mut f: impl FnMut(u32, f64),
+    ) {
+        for c in parent.children() {
+            let r = self.node(c).radius;
+            if let Some(d) = closer_than(self.center(c), r, center, radius, best) {
+                f(c as u32, d);
+            }
+        }
+    }
 }
 
 /// A hierarchy already in the world frame (obstacles, people).
@@ -27,6 +45,23 @@ impl View for Fixed<'_> {
     #[inline]
     fn center(&mut self, i: usize) -> Vec3 {
         self.nodes[i].center
+    }
+    #[inline]
+    fn closer_children(
+        &mut self,
+        parent: &Node,
+        center: Vec3,
+        radius: f64,
+        best: f64,
+        mut f: impl FnMut(u32, f64),
+    ) {
+        // One bounds check for the run of children, none per child.
+        let Some(children) = self.nodes.get(parent.children()) else { return };
+        for (c, child) in (parent.first_child..).zip(children) {
+            if let Some(d) = closer_than(child.center, child.radius, center, radius, best) {
+                f(c, d);
+            }
+        }
     }
 }
 
@@ -87,11 +122,10 @@ impl Search {
     }
 }
 
-/// Reusable buffers of `descend`.
+/// Reusable buffer of `descend`: the stack of node pairs still to examine.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Buffers {
     stack: Vec<Task>,
-    kids: Vec<(f64, u32)>,
 }
 
 /// Descends from the roots of `a` and `b` (whose surface distance is `root_bound` [m]);
@@ -104,9 +138,10 @@ pub(crate) fn descend<A: View, B: View>(
     buf: &mut Buffers,
 ) -> bool {
     let mut improved = false;
-    buf.stack.clear();
-    buf.stack.push(Task { a: 0, b: 0, lower_bound: root_bound });
-    while let Some(task) = buf.stack.pop() {
+    let stack = &mut buf.stack;
+    stack.clear();
+    stack.push(Task { a: 0, b: 0, lower_bound: root_bound });
+    while let Some(task) = stack.pop() {
         if task.lower_bound >= search.best {
             continue;
         }
@@ -124,7 +159,10 @@ pub(crate) fn descend<A: View, B: View>(
         if task.lower_bound < 0.0 {
             search.clear_level = search.clear_level.max(level + 1);
         }
-        refine(a, b, task, &na, &nb, search.best, buf);
+        let base = stack.len();
+        refine(a, b, task, &na, &nb, search.best, stack);
+        // Farthest first, so the nearest pair is on top and examined next.
+        sort_descending(&mut stack[base..]);
     }
     improved
 }
@@ -146,20 +184,23 @@ fn closer_than(c1: Vec3, r1: f64, c2: Vec3, r2: f64, best: f64) -> Option<f64> {
     (distance < best).then_some(distance)
 }
 
-/// Insertion sort by decreasing distance (ties: decreasing index): children lists are short.
+/// Stable insertion sort by decreasing bound: children lists are short.
 #[inline]
-fn sort_descending(kids: &mut [(f64, u32)]) {
-    for i in 1..kids.len() {
+fn sort_descending(tasks: &mut [Task]) {
+    for i in 1..tasks.len() {
+        let task = tasks[i];
         let mut j = i;
-        while j > 0 && (kids[j - 1].0, kids[j - 1].1) < (kids[j].0, kids[j].1) {
-            kids.swap(j - 1, j);
+        while j > 0 && tasks[j - 1].lower_bound < task.lower_bound {
+            tasks[j] = tasks[j - 1];
             j -= 1;
         }
+        tasks[j] = task;
     }
 }
 
-/// Pushes the children pairs of `task` that may still beat `best`, nearest on top. The side
-/// with the larger ball is split (the other when it is a leaf).
+/// Pushes onto `stack` the children pairs of `task` that may still beat `best`. The side with
+/// the larger ball is split (the other when it is a leaf).
+#[inline]
 fn refine<A: View, B: View>(
     a: &mut A,
     b: &mut B,
@@ -167,31 +208,18 @@ fn refine<A: View, B: View>(
     na: &Node,
     nb: &Node,
     best: f64,
-    buf: &mut Buffers,
+    stack: &mut Vec<Task>,
 ) {
-    buf.kids.clear();
     let split_a = !na.is_leaf() && (nb.is_leaf() || na.radius >= nb.radius);
     if split_a {
         let cb = b.center(task.b as usize);
-        for c in na.children() {
-            let r = a.node(c).radius;
-            if let Some(d) = closer_than(a.center(c), r, cb, nb.radius, best) {
-                buf.kids.push((d, c as u32));
-            }
-        }
+        a.closer_children(na, cb, nb.radius, best, |c, d| {
+            stack.push(Task { a: c, b: task.b, lower_bound: d });
+        });
     } else {
         let ca = a.center(task.a as usize);
-        for c in nb.children() {
-            let r = b.node(c).radius;
-            if let Some(d) = closer_than(ca, na.radius, b.center(c), r, best) {
-                buf.kids.push((d, c as u32));
-            }
-        }
-    }
-    // Farthest first onto the stack, so the nearest pair is examined next.
-    sort_descending(&mut buf.kids);
-    for &(d, c) in &buf.kids {
-        let (ta, tb) = if split_a { (c, task.b) } else { (task.a, c) };
-        buf.stack.push(Task { a: ta, b: tb, lower_bound: d });
+        b.closer_children(nb, ca, na.radius, best, |c, d| {
+            stack.push(Task { a: task.a, b: c, lower_bound: d });
+        });
     }
 }
