@@ -124,3 +124,21 @@ def test_joints_outside_the_search_hold_a_given_tool_orientation(scene):
     assert np.all(res.metrics["collision"] == 0)
     with pytest.raises(sp.InputError, match="orientation"):
         sp.SafePlanner().plan(scene, START, goal, orientation=np.eye(3) * 2)
+
+
+def test_danger_and_distances_along_a_timed_trajectory(scene):
+    goal = scene.humans[0].hand_position("right")
+    planner = sp.SafePlanner()
+    res = planner.plan(scene, START, goal, interactive=True, target="right_hand")
+    traj = sp.Trajectory.from_path(res.path, scene.robot, speed="medium")
+
+    def along(q):
+        m = planner.evaluate(scene, q, goal, interactive=True, target="right_hand")
+        return {k: m[k] for k in ("danger", "inertia", "com_distance", "obstacle_distance")}
+
+    metrics = traj.metrics(evaluate=along, dt=0.05)
+    assert set(metrics.extra) == {"danger", "inertia", "com_distance", "obstacle_distance"}
+    assert len(metrics.extra["danger"]) == len(metrics.t)
+    # Between the waypoints the timed path stays as safe as the planned one, up to blending.
+    assert metrics.extra["obstacle_distance"].min() > 0.0
+    assert metrics.extra["danger"].max() <= 1.1 * res.metrics["danger"].max()
