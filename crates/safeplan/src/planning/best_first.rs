@@ -207,13 +207,8 @@ impl<'a, L: Landscape> Search<'a, L> {
         if s.collision {
             return None;
         }
-        let parent_q = self.q_parent.clone();
-        if !self.landscape.edge_is_free(
-            &parent_q,
-            q,
-            parent.measures.obstacle_distance,
-            s.measures.obstacle_distance,
-        ) {
+        let (a, b) = (parent.measures.obstacle_distance, s.measures.obstacle_distance);
+        if !self.landscape.edge_is_free(&self.q_parent, q, a, b) {
             return None;
         }
         Some(s)
