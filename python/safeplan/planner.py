@@ -434,8 +434,14 @@ class PotentialFieldPlanner(_BestFirstBase):
         max_step: float = 0.02,
         stall_iterations: int = 300,
         smooth: bool = False,
+        goal_tolerance: float = 0.05,
     ):
-        settings = replace(settings or PlannerSettings(), smoothing=smooth, max_expansions=20_000)
+        settings = replace(
+            settings or PlannerSettings(),
+            smoothing=smooth,
+            max_expansions=20_000,
+            goal_tolerance=goal_tolerance,
+        )
         super().__init__(cost or CostSettings(), Stages.table2(), settings)
         self.gains = {
             "pf_attractive_gain": float(attractive_gain),

@@ -21,6 +21,9 @@ pub struct PotentialFieldSettings {
     pub repulsive_gain: f64,
     /// Largest joint step per iteration [rad].
     pub max_step: f64,
+    /// Step per unit gradient [rad per unit potential gradient]: steps shrink as the
+    /// gradient does near the goal, so the descent converges instead of circling it.
+    pub step_gain: f64,
     /// Finite-difference step of the gradient [rad].
     pub gradient_step: f64,
     /// Iteration budget.
@@ -40,6 +43,7 @@ impl Default for PotentialFieldSettings {
             attractive_gain: 1.0,
             repulsive_gain: 1e-4,
             max_step: 0.02,
+            step_gain: 2.0,
             gradient_step: 1e-4,
             max_iterations: 20_000,
             stall_iterations: 300,
@@ -75,6 +79,7 @@ pub fn potential_field<L: Landscape>(
     }
     for (name, v) in [
         ("potential_field.max_step", settings.max_step),
+        ("potential_field.step_gain", settings.step_gain),
         ("potential_field.gradient_step", settings.gradient_step),
     ] {
         if !(v.is_finite() && v > 0.0) {
@@ -170,7 +175,7 @@ fn step<L: Landscape>(
     settings: &PotentialFieldSettings,
     active: usize,
 ) -> Option<(Vec<f64>, Sample)> {
-    let mut scale = settings.max_step / norm;
+    let mut scale = (settings.max_step / norm).min(settings.step_gain);
     for _ in 0..6 {
         let mut next = q.to_vec();
         for j in 0..active {
