@@ -142,3 +142,16 @@ def test_danger_and_distances_along_a_timed_trajectory(scene):
     # Between the waypoints the timed path stays as safe as the planned one, up to blending.
     assert metrics.extra["obstacle_distance"].min() > 0.0
     assert metrics.extra["danger"].max() <= 1.1 * res.metrics["danger"].max()
+
+
+def test_a_seven_dof_arm_plans_over_its_four_gross_motion_joints():
+    robot = sp.robots.panda()
+    assert robot.gross_joints == 4
+    person = sp.Human.seated(position=[1.0, 0.0, -0.6], facing=[-1, 0, 0])
+    table = sp.Box(center=[0.5, 0.0, -0.05], size=[0.6, 1.0, 0.1])
+    scene = sp.Scene(robot, humans=[person], obstacles=[table])
+    goal = person.hand_position("right")
+    res = sp.SafePlanner().plan(scene, robot.q_home, goal, interactive=True, target="right_hand")
+    assert res.solved, res.status
+    np.testing.assert_array_equal(res.path[:, 4:], np.tile(robot.q_home[4:], (len(res.path), 1)))
+    assert np.all(res.metrics["collision"] == 0)
