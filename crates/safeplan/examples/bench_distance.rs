@@ -1,15 +1,19 @@
 //! FK + `robot_distance` for the PUMA560 against a seated person (14 regions) and a table,
 //! timed in Rust alone (no Python), beside brute force: the scene of `safeplan bench distance`.
-//! `cargo run --release --example bench_distance` prints median and p90 per configuration;
-//! `-- --callgrind` runs one hierarchical batch only, for `valgrind --tool=callgrind`.
+//! `cargo run --release --example bench_distance` prints median and p90 per configuration of
+//! `distance_batch` (what the Python binding runs), of one `forward_kinematics_into` +
+//! `robot_distance` call per configuration (what the planner runs), and of brute force;
+//! `-- --callgrind` runs one `distance_batch` only, for `valgrind --tool=callgrind`, and
+//! `-- --callgrind --dump FILE` also writes each configuration's result (distance bits,
+//! object, link, level, collision) to FILE, to compare engine variants bit for bit.
 //!
 //! The person is `sp.Human.seated(position=[1.15, 0.1, -0.66], facing=[-1, 0, 0],
 //! right_hand=[0.7, 0.25, 0.05])` as the Python package builds it (its regions' primitives,
 //! printed by `Human._core_args()`, rounded to 0.1 mm); the table is the bench's box.
 
 use safeplan::geometry::{
-    robot_distance, robot_distance_brute_force, Distance, DistanceScratch, Environment, Excluded, Human,
-    HumanRegion, Obstacle, RobotGeometry, Shape, TreeSettings,
+    distance_batch, robot_distance, robot_distance_brute_force, Distance, DistanceQuery, DistanceScratch,
+    Environment, Excluded, Human, HumanRegion, Obstacle, RobotGeometry, Shape, TreeSettings,
 };
 use safeplan::kinematics::{forward_kinematics_into, Frames};
 use safeplan::math::{Mat3, Pose, Vec3};
@@ -35,29 +39,51 @@ fn main() {
     let env = scene(&settings);
     let q = configurations(&robot, N);
     let mut out = Vec::with_capacity(N);
-    if std::env::args().any(|a| a == "--callgrind") {
-        batch(&robot, &geometry, &env, &q, robot_distance, &mut out);
-        let collisions = out.iter().filter(|d| d.collision).count();
+    let args: Vec<String> = std::env::args().collect();
+    let batched = || {
+        distance_batch(&robot, &geometry, &env, &Excluded::none(), &q, DistanceQuery::Hierarchical)
+            .expect("valid batch")
+    };
+    if args.iter().any(|a| a == "--callgrind") {
+        let results = batched();
+        let collisions = results.iter().filter(|d| d.collision).count();
         println!("one batch of {N}: {collisions} in collision");
+        if let Some(path) = args.iter().position(|a| a == "--dump").and_then(|i| args.get(i + 1)) {
+            std::fs::write(path, dump(&results)).expect("writable dump file");
+        }
         return;
     }
-    let fast = time(N, || batch(&robot, &geometry, &env, &q, robot_distance, &mut out));
+    let mut batch_out = Vec::new();
+    let fast_batch = time(N, || batch_out = batched());
+    let fast = time(N, || calls(&robot, &geometry, &env, &q, robot_distance, &mut out));
+    let same = batch_out == out;
     let fast_out = out.clone();
     let slow = time(N_BRUTE, || {
-        batch(&robot, &geometry, &env, &q[..N_BRUTE * 6], robot_distance_brute_force, &mut out)
+        calls(&robot, &geometry, &env, &q[..N_BRUTE * 6], robot_distance_brute_force, &mut out)
     });
     let worst = fast_out.iter().zip(&out).map(|(a, b)| (a.distance - b.distance).abs()).fold(0.0, f64::max);
     let flags = fast_out.iter().zip(&out).all(|(a, b)| a.collision == b.collision);
     println!("PUMA560 vs a seated person and a table, one core ({}), ns per configuration:", machine());
-    println!("{:<28} {:>8} {:>8} {:>8}", "query (FK included)", "configs", "median", "p90");
-    println!("{:<28} {:>8} {:>8.0} {:>8.0}", "robot_distance", N, fast.0, fast.1);
-    println!("{:<28} {:>8} {:>8.0} {:>8.0}", "robot_distance_brute_force", N_BRUTE, slow.0, slow.1);
+    println!("{:<36} {:>8} {:>8} {:>8}", "query (FK included)", "configs", "median", "p90");
+    println!("{:<36} {:>8} {:>8.0} {:>8.0}", "distance_batch", N, fast_batch.0, fast_batch.1);
+    println!("{:<36} {:>8} {:>8.0} {:>8.0}", "robot_distance, one call each", N, fast.0, fast.1);
+    println!("{:<36} {:>8} {:>8.0} {:>8.0}", "robot_distance_brute_force", N_BRUTE, slow.0, slow.1);
+    println!("batch equals one call each: {same}");
     println!("max |difference| on {N_BRUTE}: {worst:.1e} m; collision flags agree: {flags}");
+}
+
+/// One line per result: distance (as bits), object, link, level, collision.
+fn dump(results: &[Distance]) -> String {
+    let line = |d: &Distance| {
+        format!("{} {:?} {} {} {}\n", d.distance.to_bits(), d.object, d.link, d.level, d.collision)
+    };
+    results.iter().map(line).collect()
 }
 
 type Query = fn(&RobotGeometry, &[Pose], &Environment, &Excluded, &mut DistanceScratch) -> Distance;
 
-fn batch(
+/// `query` once per configuration of `q`, after `forward_kinematics_into`, as the planner runs it.
+fn calls(
     robot: &Robot,
     geometry: &RobotGeometry,
     env: &Environment,

@@ -94,6 +94,29 @@ pub fn mass_properties_batch(robot: &Robot, q: &[f64], out: MassPropertiesOut) -
     Ok(())
 }
 
+/// Calls `f` with `base_from_link` of links 1..=dof (what `&frames.links[1..]` holds after
+/// `forward_kinematics_into`) for every configuration of a flat (N, dof) batch `q` that
+/// `check_batch` accepted, in order. Runs `LANES` configurations at a time through the lane
+/// kernel (poses only) and the last N % `LANES` through `forward_kinematics_into`; both give
+/// the same poses bit for bit.
+pub(crate) fn for_each_link_poses(robot: &Robot, q: &[f64], mut f: impl FnMut(&[Pose])) {
+    let dof = robot.dof();
+    let kernel = lanes::Kernel::new(robot);
+    let mut poses = vec![Pose::IDENTITY; LANES * dof];
+    let mut blocks = q.chunks_exact(LANES * dof);
+    for block in blocks.by_ref() {
+        kernel.link_poses(block, &mut poses);
+        for lane in poses.chunks_exact(dof) {
+            f(lane);
+        }
+    }
+    let mut frames = Frames::new(robot);
+    for qi in blocks.remainder().chunks_exact(dof) {
+        forward_kinematics_into(robot, qi, &mut frames);
+        f(&frames.links[1..]);
+    }
+}
+
 /// One configuration's slots in `MassPropertiesOut`.
 struct Row<'a> {
     com: &'a mut [f64],
@@ -201,6 +224,21 @@ mod lanes {
     struct LanePose {
         rotation: LaneMat3,
         translation: LaneVec3,
+    }
+
+    impl LanePose {
+        /// The pose of one lane.
+        #[inline(always)]
+        fn lane(&self, lane: usize) -> Pose {
+            let mut pose = Pose::IDENTITY;
+            for r in 0..3 {
+                for c in 0..3 {
+                    pose.rotation[r][c] = self.rotation[r][c].0[lane];
+                }
+                pose.translation[r] = self.translation[r].0[lane];
+            }
+            pose
+        }
     }
 
     /// r . c for a constant c, summed left to right as `mat_vec` does, leaving out c_k = 0.
@@ -481,6 +519,21 @@ mod lanes {
             sums
         }
 
+        /// FK alone of `LANES` configurations (`q`: their (LANES, dof) rows): `out[lane * dof
+        /// + i]` := `base_from_link` of link i + 1 in `lane`.
+        pub fn link_poses(&self, q: &[f64], out: &mut [Pose]) {
+            let dof = self.robot.dof();
+            let zero = [Lane::ZERO; 3];
+            let mut pose = LanePose { rotation: LANE_IDENTITY, translation: zero };
+            for (i, step) in self.steps.iter().enumerate() {
+                let value = lanewise!(|l| q[l * dof + i] + step.joint.offset);
+                step.advance(&mut pose, value);
+                for lane in 0..LANES {
+                    out[lane * dof + i] = pose.lane(lane);
+                }
+            }
+        }
+
         /// The robot's CoM in `lane` [m].
         pub fn com(&self, sums: &Sums, lane: usize) -> Vec3 {
             let inv = 1.0 / self.robot.total_mass;
@@ -517,5 +570,26 @@ mod lanes {
                 InertiaMeasure::MaxEigenvalue => max_eigenvalue(base_inertia),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::builtin;
+
+    #[test]
+    fn lane_poses_equal_scalar_forward_kinematics_bit_for_bit() {
+        let robot = builtin::puma560().expect("built-in model is valid");
+        // Seven configurations: three lane blocks and a remainder, angles past half turns.
+        let q: Vec<f64> = (0..7 * robot.dof()).map(|k| -4.0 + 1.37 * k as f64).collect();
+        let mut frames = Frames::new(&robot);
+        let mut rows = q.chunks_exact(robot.dof());
+        for_each_link_poses(&robot, &q, |poses| {
+            let qi = rows.next().expect("one call per configuration");
+            forward_kinematics_into(&robot, qi, &mut frames);
+            assert_eq!(poses, &frames.links[1..]);
+        });
+        assert!(rows.next().is_none());
     }
 }

@@ -6,9 +6,8 @@ use super::distance_robot_environment::{
 use super::distance_self::self_distance;
 use super::environment::{Environment, Excluded};
 use super::robot_geometry::RobotGeometry;
-use crate::batch::check_batch;
+use crate::batch::{check_batch, for_each_link_poses};
 use crate::error::Result;
-use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::robot::Robot;
 
 /// Which distance a batch computes.
@@ -22,7 +21,8 @@ pub enum DistanceQuery {
     SelfDistance,
 }
 
-/// FK and the distance `query` for every configuration of a flat (N, dof) batch `q`.
+/// FK and the distance `query` for every configuration of a flat (N, dof) batch `q`. FK runs
+/// two configurations at a time (`batch::LANES`), giving the poses `forward_kinematics` gives.
 pub fn distance_batch(
     robot: &Robot,
     geometry: &RobotGeometry,
@@ -33,12 +33,9 @@ pub fn distance_batch(
 ) -> Result<Vec<Distance>> {
     let n = check_batch(robot, q)?;
     excluded.validate(env)?;
-    let mut frames = Frames::new(robot);
     let mut scratch = DistanceScratch::new(geometry);
     let mut out = Vec::with_capacity(n);
-    for qi in q.chunks_exact(robot.dof()) {
-        forward_kinematics_into(robot, qi, &mut frames);
-        let poses = &frames.links[1..];
+    for_each_link_poses(robot, q, |poses| {
         out.push(match query {
             DistanceQuery::Hierarchical => robot_distance(geometry, poses, env, excluded, &mut scratch),
             DistanceQuery::BruteForce => {
@@ -46,6 +43,6 @@ pub fn distance_batch(
             }
             DistanceQuery::SelfDistance => self_distance(geometry, poses, &mut scratch),
         });
-    }
+    });
     Ok(out)
 }
