@@ -1,11 +1,12 @@
 //! Distance queries over a batch of N configurations, with one scratch workspace.
 
 use super::distance_robot_environment::{
-    robot_distance, robot_distance_brute_force, Distance, DistanceScratch,
+    robot_distance_among, robot_distance_brute_force, Distance, DistanceScratch,
 };
 use super::distance_self::self_distance;
 use super::environment::{Environment, Excluded};
 use super::robot_geometry::RobotGeometry;
+use super::root_stage::ObjectRoots;
 use crate::batch::{check_batch, for_each_link_poses};
 use crate::error::Result;
 use crate::robot::Robot;
@@ -34,10 +35,13 @@ pub fn distance_batch(
     let n = check_batch(robot, q)?;
     excluded.validate(env)?;
     let mut scratch = DistanceScratch::new(geometry);
+    // The environment is the same for every configuration: its obstacles are gathered once.
+    let mut objects = ObjectRoots::default();
+    objects.collect(env, excluded);
     let mut out = Vec::with_capacity(n);
     for_each_link_poses(robot, q, |poses| {
         out.push(match query {
-            DistanceQuery::Hierarchical => robot_distance(geometry, poses, env, excluded, &mut scratch),
+            DistanceQuery::Hierarchical => robot_distance_among(geometry, poses, env, &objects, &mut scratch),
             DistanceQuery::BruteForce => {
                 robot_distance_brute_force(geometry, poses, env, excluded, &mut scratch)
             }

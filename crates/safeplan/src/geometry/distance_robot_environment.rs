@@ -7,7 +7,7 @@ use super::descend::{descend, Buffers, Fixed, Posed, Search, View};
 use super::distance_ball_ball::ball_distance;
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::robot_geometry::RobotGeometry;
-use super::root_stage::{LinkRoot, RootStage};
+use super::root_stage::{LinkRoot, ObjectRoots, RootStage};
 use super::sphere_tree::SphereTree;
 use crate::math::{Pose, Vec3};
 
@@ -43,6 +43,8 @@ pub struct DistanceScratch {
     pub(crate) stamp: Vec<u32>,
     pub(crate) epoch: u32,
     pub(crate) roots: RootStage,
+    /// The objects of the environment of the current `robot_distance` call.
+    pub(crate) objects: ObjectRoots,
     /// (bound [m], link i, link j) of the self-distance pairs.
     pub(crate) pairs: Vec<(f64, usize, usize)>,
     pub(crate) buffers: Buffers,
@@ -128,8 +130,24 @@ pub fn robot_distance(
     excluded: &Excluded,
     scratch: &mut DistanceScratch,
 ) -> Distance {
+    let mut objects = std::mem::take(&mut scratch.objects);
+    objects.collect(env, excluded);
+    let d = robot_distance_among(geometry, link_poses, env, &objects, scratch);
+    scratch.objects = objects;
+    d
+}
+
+/// `robot_distance` against `objects`, the obstacles of `env` gathered beforehand (once for
+/// a batch of configurations in one environment).
+pub(crate) fn robot_distance_among(
+    geometry: &RobotGeometry,
+    link_poses: &[Pose],
+    env: &Environment,
+    objects: &ObjectRoots,
+    scratch: &mut DistanceScratch,
+) -> Distance {
     scratch.begin(geometry);
-    collect_roots(geometry, link_poses, env, excluded, scratch);
+    collect_roots(geometry, link_poses, objects, scratch);
     let DistanceScratch { posed, stamp, epoch, roots, buffers, .. } = scratch;
     let mut search = Search::new();
     let mut closest = Distance::NOTHING;
@@ -138,7 +156,7 @@ pub fn robot_distance(
         if roots.exhausted(i, search.best) {
             break;
         }
-        for pair in roots.expand(i, search.best) {
+        for pair in roots.expand(objects, i, search.best) {
             if pair.lower_bound >= search.best {
                 break;
             }
@@ -160,20 +178,19 @@ pub fn robot_distance(
     finish(closest, &search)
 }
 
-/// Fills `scratch.roots`: the posed link roots and the object roots, in order.
+/// Fills `scratch.roots`: the posed link roots, and their pairs with the groups of `objects`
+/// in order.
 fn collect_roots(
     geometry: &RobotGeometry,
     link_poses: &[Pose],
-    env: &Environment,
-    excluded: &Excluded,
+    objects: &ObjectRoots,
     scratch: &mut DistanceScratch,
 ) {
     for (l, capsule) in geometry.capsules.iter().enumerate() {
         let Some(capsule) = capsule else { continue };
         scratch.roots.links.push(LinkRoot { link: l, capsule: capsule.posed(&link_poses[l]) });
     }
-    scratch.roots.collect_objects(env, excluded);
-    scratch.roots.order();
+    scratch.roots.order(objects);
 }
 
 /// The `Distance` of a finished search.

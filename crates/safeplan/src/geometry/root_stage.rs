@@ -79,34 +79,22 @@ pub(crate) struct RootPair {
     pub object: ObjectRef,
 }
 
-/// The level-0 bounds of one query and the order in which their pairs are examined. Reused
-/// across queries (in `DistanceScratch`), so it allocates only while warming up.
+/// The objects of an environment that count as obstacles (all obstacles, and every region of
+/// every person that the exclusions do not leave out), in groups, with a box around each
+/// group's root balls: all the root stage needs of the environment. Gathered once per batch
+/// of configurations (`distance_batch`), or once per query (`robot_distance`).
 #[derive(Debug, Clone, Default)]
-pub(crate) struct RootStage {
-    /// Posed bounds of the links with geometry.
-    pub links: Vec<LinkRoot>,
-    /// Objects that count as obstacles, group by group.
+pub(crate) struct ObjectRoots {
+    /// The objects, group by group.
     objects: Vec<ObjectRoot>,
     groups: Vec<Group>,
-    /// Every (link, group) pair, nearest first once `order` ran.
-    group_pairs: Vec<GroupPair>,
-    /// The object pairs of the group pair being examined, nearest first.
-    candidates: Vec<RootPair>,
 }
 
-impl RootStage {
-    /// Forgets the previous query (keeps the buffers).
-    pub fn clear(&mut self) {
-        self.links.clear();
+impl ObjectRoots {
+    /// The objects of `env` less `excluded`, in groups (reuses the buffers).
+    pub fn collect(&mut self, env: &Environment, excluded: &Excluded) {
         self.objects.clear();
         self.groups.clear();
-        self.group_pairs.clear();
-        self.candidates.clear();
-    }
-
-    /// Collects the objects of `env` that count as obstacles (all obstacles, and every region
-    /// of every person that `excluded` does not leave out), in groups.
-    pub fn collect_objects(&mut self, env: &Environment, excluded: &Excluded) {
         let start = self.objects.len();
         for (i, o) in env.obstacles.iter().enumerate() {
             self.push_object(ObjectRef::Obstacle(i), &o.tree);
@@ -149,12 +137,33 @@ impl RootStage {
         }
         self.groups.push(Group { objects: start..end, lo, hi });
     }
+}
 
-    /// Computes every (link, group) bound and sorts them, nearest first. Call after the
-    /// links and objects are collected.
-    pub fn order(&mut self) {
+/// The level-0 bounds of one query and the order in which their pairs are examined. Reused
+/// across queries (in `DistanceScratch`), so it allocates only while warming up.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RootStage {
+    /// Posed bounds of the links with geometry.
+    pub links: Vec<LinkRoot>,
+    /// Every (link, group) pair, nearest first once `order` ran.
+    group_pairs: Vec<GroupPair>,
+    /// The object pairs of the group pair being examined, nearest first.
+    candidates: Vec<RootPair>,
+}
+
+impl RootStage {
+    /// Forgets the previous query (keeps the buffers).
+    pub fn clear(&mut self) {
+        self.links.clear();
+        self.group_pairs.clear();
+        self.candidates.clear();
+    }
+
+    /// Computes every (link, group) bound against the groups of `objects` and sorts them,
+    /// nearest first. Call after the links are collected.
+    pub fn order(&mut self, objects: &ObjectRoots) {
         for (l, link) in self.links.iter().enumerate() {
-            for (g, group) in self.groups.iter().enumerate() {
+            for (g, group) in objects.groups.iter().enumerate() {
                 let lower_bound = link.box_distance(group.lo, group.hi);
                 self.group_pairs.push(GroupPair { lower_bound, link: l as u32, group: g as u32 });
             }
@@ -169,16 +178,17 @@ impl RootStage {
 
     /// The object pairs of the `i`-th nearest (link, group) pair whose root bound is below
     /// `best` [m], nearest first; none when the group pair's own bound is not below `best`.
-    pub fn expand(&mut self, i: usize, best: f64) -> &[RootPair] {
+    /// `objects` are those `order` saw.
+    pub fn expand(&mut self, objects: &ObjectRoots, i: usize, best: f64) -> &[RootPair] {
         self.candidates.clear();
         let pair = self.group_pairs[i];
         if pair.lower_bound >= best {
             return &self.candidates;
         }
         let link = self.links[pair.link as usize];
-        let objects = self.groups[pair.group as usize].objects.clone();
+        let Some(group) = objects.groups.get(pair.group as usize) else { return &self.candidates };
         let capsule = link.capsule;
-        for o in &self.objects[objects] {
+        for o in &objects.objects[group.objects.clone()] {
             // |p - axis| - r1 - r2 < best  <=>  |p - axis|^2 < (best + r1 + r2)^2, for reach > 0.
             let reach = best + capsule.radius + o.radius;
             let d2 = capsule.axis_distance2(o.center);
