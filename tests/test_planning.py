@@ -155,3 +155,16 @@ def test_a_seven_dof_arm_plans_over_its_four_gross_motion_joints():
     assert res.solved, res.status
     np.testing.assert_array_equal(res.path[:, 4:], np.tile(robot.q_home[4:], (len(res.path), 1)))
     assert np.all(res.metrics["collision"] == 0)
+
+
+def test_both_neighbourhoods_solve_and_axis_steps_move_one_joint_at_a_time(scene):
+    goal = [0.45, -0.35, 0.15]
+    full = sp.SafePlanner(settings=sp.PlannerSettings(smoothing=False)).plan(scene, START, goal)
+    axis = sp.SafePlanner(settings=sp.PlannerSettings(neighbourhood="axis", smoothing=False)).plan(
+        scene, START, goal, backwards=False
+    )
+    assert full.solved and axis.solved
+    steps = np.abs(np.diff(axis.path[:, :3], axis=0))
+    assert np.all((steps > 1e-9).sum(axis=1) == 1)
+    with pytest.raises(sp.InputError, match="neighbourhood"):
+        sp.SafePlanner(settings=sp.PlannerSettings(neighbourhood="hex")).plan(scene, START, goal)
