@@ -22,3 +22,11 @@ def test_example_runs(script):
 
 def test_there_are_numbered_examples():
     assert len(EXAMPLES) >= 5
+
+
+def test_the_readme_quickstart_runs(tmp_path, monkeypatch):
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = readme.split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    exec(compile(block, "README.md", "exec"), {})
+    assert (tmp_path / "handover.json").exists()
