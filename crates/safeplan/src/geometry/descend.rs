@@ -3,6 +3,7 @@
 //! below the best leaf distance found so far is never refined.
 
 use super::distance_ball_ball::ball_distance;
+use super::leaf_block::NodeTask;
 use super::sphere_tree::Node;
 use crate::math::{Pose, Vec3};
 
@@ -126,6 +127,8 @@ impl Search {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Buffers {
     stack: Vec<Task>,
+    /// The stack of `leaf_block::descend_to_blocks`.
+    pub nodes: Vec<NodeTask>,
 }
 
 /// Descends from the roots of `a` and `b` (whose surface distance is `root_bound` [m]);

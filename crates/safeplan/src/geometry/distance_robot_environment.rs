@@ -6,6 +6,7 @@ use super::ball::Ball;
 use super::descend::{descend, Buffers, Fixed, Posed, Search, View};
 use super::distance_ball_ball::ball_distance;
 use super::environment::{Environment, Excluded, ObjectRef};
+use super::leaf_block::{descend_to_blocks, Rows};
 use super::robot_geometry::RobotGeometry;
 use super::root_stage::{LinkRoot, ObjectRoots, RootStage};
 use super::sphere_tree::SphereTree;
@@ -21,9 +22,11 @@ pub struct Distance {
     pub link: usize,
     /// Object of the closest pair; `ObjectRef::None` when there is nothing to measure.
     pub object: ObjectRef,
-    /// Decomposition level the query needed (Sec. 2.1.3): the level at which the balls it
-    /// examined were clear of each other (0: the level-0 balls already were); when colliding,
-    /// the level of the overlapping finest balls. Brute force reports the closest pair's level.
+    /// Decomposition level the query needed (Sec. 2.1.3): the level at which the pairs it
+    /// examined were resolved, i.e. found clear of each other (0: the level-0 bounds already
+    /// were). A pair of small hierarchies compared leaf to leaf (`leaf_block`) is resolved at
+    /// its finest level when its bounds overlapped. When colliding, the level of the
+    /// overlapping finest balls. Brute force reports the closest pair's level.
     pub level: usize,
     /// True when finest balls still overlap (distance < 0 before clamping).
     pub collision: bool,
@@ -41,6 +44,10 @@ impl Distance {
 pub struct DistanceScratch {
     pub(crate) posed: Vec<Vec3>,
     pub(crate) stamp: Vec<u32>,
+    /// World centres [m] of the leaves of every link, depth first (`leaf_block`), valid for
+    /// link l where `leaf_stamp[l] == epoch`.
+    pub(crate) leaf_posed: Vec<Vec3>,
+    pub(crate) leaf_stamp: Vec<u32>,
     pub(crate) epoch: u32,
     pub(crate) roots: RootStage,
     /// The objects of the environment of the current `robot_distance` call.
@@ -62,14 +69,21 @@ impl DistanceScratch {
     /// every posed centre of the previous query.
     pub(crate) fn begin(&mut self, geometry: &RobotGeometry) {
         let n = geometry.node_count();
-        if self.posed.len() != n {
+        let leaves = geometry.leaf_count();
+        if self.posed.len() != n
+            || self.leaf_posed.len() != leaves
+            || self.leaf_stamp.len() != geometry.links.len()
+        {
             self.posed = vec![[0.0; 3]; n];
             self.stamp = vec![0; n];
+            self.leaf_posed = vec![[0.0; 3]; leaves];
+            self.leaf_stamp = vec![0; geometry.links.len()];
             self.epoch = 0;
         }
         self.epoch = self.epoch.wrapping_add(1);
         if self.epoch == 0 {
             self.stamp.fill(0);
+            self.leaf_stamp.fill(0);
             self.epoch = 1;
         }
         self.roots.clear();
@@ -148,7 +162,7 @@ pub(crate) fn robot_distance_among(
 ) -> Distance {
     scratch.begin(geometry);
     collect_roots(geometry, link_poses, objects, scratch);
-    let DistanceScratch { posed, stamp, epoch, roots, buffers, .. } = scratch;
+    let DistanceScratch { posed, stamp, leaf_posed, leaf_stamp, epoch, roots, buffers, .. } = scratch;
     let mut search = Search::new();
     let mut closest = Distance::NOTHING;
     // Group pairs nearest first: `best` is tight early and most pairs are pruned unexamined.
@@ -156,7 +170,8 @@ pub(crate) fn robot_distance_among(
         if roots.exhausted(i, search.best) {
             break;
         }
-        for pair in roots.expand(objects, i, search.best) {
+        for k in 0..roots.expand(objects, i, search.best) {
+            let pair = roots.candidate(k);
             if pair.lower_bound >= search.best {
                 break;
             }
@@ -164,9 +179,17 @@ pub(crate) fn robot_distance_among(
             let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else {
                 continue;
             };
-            let mut a = posed_link(geometry, tree, link, &link_poses[link], posed, stamp, *epoch);
-            let mut b = Fixed { nodes: other.nodes() };
-            if descend(&mut a, &mut b, pair.lower_bound, &mut search, buffers) {
+            let pose = &link_poses[link];
+            let improved = if tree.leaf_blocks().spans[0].is_block() {
+                let rows = posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
+                let capsule = &roots.links[pair.slot].capsule;
+                descend_to_blocks(&rows, capsule, other, pair.lower_bound, &mut search, &mut buffers.nodes)
+            } else {
+                let mut a = posed_link(geometry, tree, link, pose, posed, stamp, *epoch);
+                let mut b = Fixed { nodes: other.nodes() };
+                descend(&mut a, &mut b, pair.lower_bound, &mut search, buffers)
+            };
+            if improved {
                 closest.link = link;
                 closest.object = object;
             }
@@ -176,6 +199,30 @@ pub(crate) fn robot_distance_among(
         }
     }
     finish(closest, &search)
+}
+
+/// The leaves of link `link` (whose hierarchy `tree` is one block) posed by `pose`, as the
+/// rows of its blocks; posed once per query (`stamp == epoch` marks it done).
+fn posed_rows<'a>(
+    geometry: &RobotGeometry,
+    tree: &'a SphereTree,
+    link: usize,
+    pose: &Pose,
+    leaf_posed: &'a mut [Vec3],
+    stamp: &mut u32,
+    epoch: u32,
+) -> Rows<'a> {
+    let blocks = tree.leaf_blocks();
+    let count = blocks.x.len();
+    let start = geometry.leaf_offsets[link];
+    let centers = &mut leaf_posed[start..start + count];
+    if *stamp != epoch {
+        for (j, c) in centers.iter_mut().enumerate() {
+            *c = pose.transform_point(blocks.center(j));
+        }
+        *stamp = epoch;
+    }
+    Rows { centers, radius: &blocks.radius, level: &blocks.level, deepest: blocks.spans[0].level }
 }
 
 /// Fills `scratch.roots`: the posed link roots, and their pairs with the groups of `objects`

@@ -8,7 +8,8 @@
 //!
 //! One file per idea: `ball.rs`, `cover.rs` (splitting primitives), `sphere_tree.rs`,
 //! `tree_settings.rs`, `robot_geometry.rs`, `link_capsule.rs`, `environment.rs` (obstacles, people, exclusions),
-//! `root_stage.rs` (its first level), `descend.rs` (the branch and bound), `distance_ball_ball.rs`,
+//! `root_stage.rs` (its first level), `descend.rs` (the branch and bound), `leaf_block.rs`
+//! (small pairs compared leaf to leaf), `distance_ball_ball.rs`,
 //! `distance_robot_environment.rs`, `distance_self.rs`, `distance_batch.rs`.
 
 pub mod ball;
@@ -19,6 +20,7 @@ pub mod distance_batch;
 pub mod distance_robot_environment;
 pub mod distance_self;
 pub mod environment;
+mod leaf_block;
 mod link_capsule;
 pub mod robot_geometry;
 mod root_stage;

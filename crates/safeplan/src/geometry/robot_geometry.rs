@@ -27,6 +27,8 @@ pub struct RobotGeometry {
     /// assistant disables "default" collisions).
     pub self_pairs: Vec<(usize, usize)>,
     pub(crate) offsets: Vec<usize>,
+    /// Index of each link's first leaf in a flat array of all leaves (one past the last at the end).
+    pub(crate) leaf_offsets: Vec<usize>,
     /// A capsule around each link's leaves (link frame), the first bound of its pairs.
     pub(crate) capsules: Vec<Option<LinkCapsule>>,
 }
@@ -72,9 +74,17 @@ impl RobotGeometry {
             total += t.as_ref().map_or(0, |t| t.nodes().len());
         }
         offsets.push(total);
+        let mut leaf_offsets = Vec::with_capacity(links.len() + 1);
+        let mut leaves = 0;
+        for t in &links {
+            leaf_offsets.push(leaves);
+            leaves += t.as_ref().map_or(0, |t| t.leaf_blocks().x.len());
+        }
+        leaf_offsets.push(leaves);
         let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
         let capsules = links.iter().map(|t| t.as_ref().map(LinkCapsule::enclosing)).collect();
-        let mut geometry = RobotGeometry { links, link_names, self_pairs: Vec::new(), offsets, capsules };
+        let mut geometry =
+            RobotGeometry { links, link_names, self_pairs: Vec::new(), offsets, leaf_offsets, capsules };
         geometry.self_pairs = super::distance_self::pairs_apart_at(&geometry, robot, &robot.home);
         Ok(geometry)
     }
@@ -107,6 +117,11 @@ impl RobotGeometry {
     #[inline]
     pub fn offset(&self, link: usize) -> usize {
         self.offsets[link]
+    }
+
+    /// Number of leaves of all hierarchies together.
+    pub(crate) fn leaf_count(&self) -> usize {
+        self.leaf_offsets.last().copied().unwrap_or(0)
     }
 
     /// The deepest level of any link's hierarchy.

@@ -75,6 +75,8 @@ pub(crate) struct RootPair {
     pub lower_bound: f64,
     /// Link index, as in `RobotGeometry::links`.
     pub link: usize,
+    /// Where the link's bound is in `RootStage::links`.
+    pub slot: usize,
     /// The object.
     pub object: ObjectRef,
 }
@@ -176,17 +178,18 @@ impl RootStage {
         self.group_pairs.len()
     }
 
-    /// The object pairs of the `i`-th nearest (link, group) pair whose root bound is below
-    /// `best` [m], nearest first; none when the group pair's own bound is not below `best`.
-    /// `objects` are those `order` saw.
-    pub fn expand(&mut self, objects: &ObjectRoots, i: usize, best: f64) -> &[RootPair] {
+    /// Gathers the object pairs of the `i`-th nearest (link, group) pair whose root bound is
+    /// below `best` [m], nearest first, and returns how many (`candidate` reads them); none
+    /// when the group pair's own bound is not below `best`. `objects` are those `order` saw.
+    pub fn expand(&mut self, objects: &ObjectRoots, i: usize, best: f64) -> usize {
         self.candidates.clear();
         let pair = self.group_pairs[i];
         if pair.lower_bound >= best {
-            return &self.candidates;
+            return 0;
         }
-        let link = self.links[pair.link as usize];
-        let Some(group) = objects.groups.get(pair.group as usize) else { return &self.candidates };
+        let slot = pair.link as usize;
+        let link = self.links[slot];
+        let Some(group) = objects.groups.get(pair.group as usize) else { return 0 };
         let capsule = link.capsule;
         for o in &objects.objects[group.objects.clone()] {
             // |p - axis| - r1 - r2 < best  <=>  |p - axis|^2 < (best + r1 + r2)^2, for reach > 0.
@@ -194,11 +197,17 @@ impl RootStage {
             let d2 = capsule.axis_distance2(o.center);
             if reach > 0.0 && d2 < reach * reach {
                 let lower_bound = d2.sqrt() - capsule.radius - o.radius;
-                self.candidates.push(RootPair { lower_bound, link: link.link, object: o.object });
+                self.candidates.push(RootPair { lower_bound, link: link.link, slot, object: o.object });
             }
         }
         insertion_sort_by_key(&mut self.candidates, |p| p.lower_bound);
-        &self.candidates
+        self.candidates.len()
+    }
+
+    /// The `k`-th pair that the last `expand` gathered.
+    #[inline]
+    pub fn candidate(&self, k: usize) -> RootPair {
+        self.candidates[k]
     }
 
     /// True when no pair has a bound below `best`: every later group pair is pruned too.

@@ -7,6 +7,7 @@
 
 use super::ball::Ball;
 use super::cover::Piece;
+use super::leaf_block::LeafBlocks;
 use super::tree_settings::{TreeSettings, MAX_LEVELS};
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
@@ -51,6 +52,8 @@ impl Node {
 pub struct SphereTree {
     nodes: Vec<Node>,
     depth: usize,
+    /// The leaves depth first, so each node's leaves are one run (for `leaf_block`).
+    blocks: LeafBlocks,
 }
 
 /// A node under construction.
@@ -111,6 +114,11 @@ impl SphereTree {
         &self.nodes
     }
 
+    /// The leaves depth first and each node's run of them.
+    pub(crate) fn leaf_blocks(&self) -> &LeafBlocks {
+        &self.blocks
+    }
+
     /// Number of levels, level 0 included.
     pub fn depth(&self) -> usize {
         self.depth
@@ -146,7 +154,8 @@ impl SphereTree {
             });
             queue.extend(draft.children.into_iter().map(|c| (c, level + 1)));
         }
-        SphereTree { nodes, depth }
+        let blocks = LeafBlocks::new(&nodes);
+        SphereTree { nodes, depth, blocks }
     }
 }
 
