@@ -30,10 +30,12 @@ pub mod tree_settings;
 
 pub use ball::Ball;
 pub use distance_batch::{distance_batch, DistanceQuery};
+pub(crate) use distance_robot_environment::robot_distance_among;
 pub use distance_robot_environment::{robot_distance, robot_distance_brute_force, Distance, DistanceScratch};
 pub use distance_self::{self_distance, self_distance_brute_force};
 pub use environment::{Environment, Excluded, Human, HumanRegion, ObjectRef, Obstacle};
 pub use robot_geometry::RobotGeometry;
+pub(crate) use root_stage::ObjectRoots;
 pub use shape::Shape;
 pub use sphere_tree::{Node, SphereTree};
 pub use tree_settings::TreeSettings;

@@ -93,6 +93,13 @@ pub(crate) struct ObjectRoots {
 }
 
 impl ObjectRoots {
+    /// The objects of `env` less `excluded`, in groups.
+    pub fn gathered(env: &Environment, excluded: &Excluded) -> ObjectRoots {
+        let mut objects = ObjectRoots::default();
+        objects.collect(env, excluded);
+        objects
+    }
+
     /// The objects of `env` less `excluded`, in groups (reuses the buffers).
     pub fn collect(&mut self, env: &Environment, excluded: &Excluded) {
         self.objects.clear();

@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
-use crate::geometry::{robot_distance, self_distance, DistanceScratch, Environment, Excluded, RobotGeometry};
+use crate::geometry::{
+    robot_distance_among, self_distance, DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry,
+};
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::math::{distance, norm, Vec3};
@@ -91,6 +93,8 @@ pub struct SceneLandscape<'a> {
     problem: &'a Problem,
     frames: Frames,
     scratch: DistanceScratch,
+    /// The problem's obstacles (the environment less the excluded regions), gathered once.
+    objects: ObjectRoots,
     reach: Vec<f64>,
     /// Configurations measured so far.
     pub samples: usize,
@@ -103,6 +107,7 @@ impl<'a> SceneLandscape<'a> {
             problem,
             frames: Frames::new(&problem.robot),
             scratch: DistanceScratch::new(&problem.geometry),
+            objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
             samples: 0,
         }
@@ -186,7 +191,9 @@ impl Landscape for SceneLandscape<'_> {
         let com_distance =
             p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
         let poses = &self.frames.links[1..];
-        let mut d = robot_distance(&p.geometry, poses, &p.environment, &p.excluded, &mut self.scratch);
+        // As `robot_distance`, with the obstacles gathered in `new`.
+        let mut d =
+            robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
         if p.self_collision {
             let s = self_distance(&p.geometry, poses, &mut self.scratch);
             if s.collision {
