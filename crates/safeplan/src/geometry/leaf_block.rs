@@ -124,19 +124,31 @@ pub(crate) struct Rows<'a> {
 }
 
 /// Lowers `search.best` to the smallest surface distance between a row ball and a leaf of
-/// `span` of `columns` where that is below it; returns true when it did.
+/// `span` of `columns` (the leaves below `node`) where that is below it; returns true when it did.
 ///
 /// Per row, the smallest squared centre distance d2 to the span bounds the row's distances
 /// from below (sqrt(d2) - r_row - r_max), so most rows are dismissed after one squared test;
 /// where the span's leaves share a radius, that smallest d2 is the row's nearest leaf (the
 /// distance is increasing in d2) and takes the one square root; otherwise the row's pairs are
 /// measured one by one. Each pair's d2 is formed as `ball_distance` forms it.
-pub(crate) fn compare_block(rows: &Rows, columns: &LeafBlocks, span: LeafSpan, search: &mut Search) -> bool {
+pub(crate) fn compare_block(
+    rows: &Rows,
+    node: &Node,
+    columns: &LeafBlocks,
+    span: LeafSpan,
+    search: &mut Search,
+) -> bool {
     let run = span.range();
     let (xs, ys, zs) = (&columns.x[run.clone()], &columns.y[run.clone()], &columns.z[run.clone()]);
     let mut improved = false;
     for (i, c) in rows.centers.iter().enumerate() {
         let row_radius = rows.radius[i];
+        // The node's ball contains the run's leaves: a row clear of it is clear of them all.
+        let node_reach = search.best + row_radius + node.radius;
+        let e = [c[0] - node.center[0], c[1] - node.center[1], c[2] - node.center[2]];
+        if !(node_reach > 0.0 && e[0] * e[0] + e[1] * e[1] + e[2] * e[2] < node_reach * node_reach) {
+            continue;
+        }
         let d2 = nearest_squared(*c, xs, ys, zs);
         let reach = search.best + row_radius + span.max_radius;
         if !(reach > 0.0 && d2 < reach * reach) {
@@ -254,7 +266,7 @@ pub(crate) fn descend_to_blocks(
             if task.lower_bound < 0.0 {
                 search.clear_level = search.clear_level.max(rows.deepest.max(span.level) as usize);
             }
-            improved |= compare_block(rows, blocks, *span, search);
+            improved |= compare_block(rows, node, blocks, *span, search);
             if search.collided() {
                 return true;
             }
@@ -348,7 +360,7 @@ mod tests {
         let (radius, level) = (vec![0.05; 5], vec![3; 5]);
         let rows = Rows { centers: &centers, radius: &radius, level: &level, deepest: 3 };
         let mut search = Search::new();
-        compare_block(&rows, blocks, blocks.spans[0], &mut search);
+        compare_block(&rows, tree.root(), blocks, blocks.spans[0], &mut search);
         let brute = centers
             .iter()
             .flat_map(|c| {
