@@ -57,6 +57,36 @@ fn limits(lower: f64, upper: f64, velocity: f64, acceleration: f64, jerk: f64) -
     JointLimits { lower, upper, max_velocity: velocity, max_acceleration: acceleration, max_jerk: jerk }
 }
 
+/// The per-link tables of a 6-joint revolute arm in standard DH.
+struct ArmTable {
+    /// (a [m], alpha [rad], d [m], theta offset [rad]) per link.
+    dh: [(f64, f64, f64, f64); 6],
+    masses: [f64; 6],
+    coms: [Vec3; 6],
+    inertias: [Mat3; 6],
+    limits: [JointLimits; 6],
+    collision: [Vec<Shape>; 6],
+}
+
+impl ArmTable {
+    fn rows(self) -> Vec<DhRow> {
+        let ArmTable { dh, masses, coms, inertias, limits, collision } = self;
+        collision
+            .into_iter()
+            .enumerate()
+            .map(|(i, shapes)| {
+                let mut row = revolute(dh[i].0, dh[i].1, dh[i].2, dh[i].3);
+                row.mass = masses[i];
+                row.com = coms[i];
+                row.inertia = inertias[i];
+                row.limits = limits[i];
+                row.collision = shapes;
+                row
+            })
+            .collect()
+    }
+}
+
 /// Link lengths of the planar arm [m] (ours: the paper, Sec. 5, gives none; an arm of about
 /// 1 m reach, as drawn in Figs. 5-6).
 pub const PLANAR3_LENGTHS: [f64; 3] = [0.45, 0.35, 0.25];
@@ -102,12 +132,12 @@ pub fn planar3() -> Result<Robot> {
 pub fn puma560() -> Result<Robot> {
     // (a, alpha, d) per link: Corke, puma560.m.
     let dh = [
-        (0.0, FRAC_PI_2, 0.0),
-        (0.4318, 0.0, 0.0),
-        (0.0203, -FRAC_PI_2, 0.15005),
-        (0.0, FRAC_PI_2, 0.4318),
-        (0.0, -FRAC_PI_2, 0.0),
-        (0.0, 0.0, 0.0),
+        (0.0, FRAC_PI_2, 0.0, 0.0),
+        (0.4318, 0.0, 0.0, 0.0),
+        (0.0203, -FRAC_PI_2, 0.15005, 0.0),
+        (0.0, FRAC_PI_2, 0.4318, 0.0),
+        (0.0, -FRAC_PI_2, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0),
     ];
     // Corke, puma560.m.
     let masses = [0.0, 17.4, 4.8, 0.82, 0.34, 0.09];
@@ -143,17 +173,8 @@ pub fn puma560() -> Result<Robot> {
         vec![sphere([0.0, 0.0, 0.0], 0.045)],
         vec![capsule([0.0, 0.0, 0.0], [0.0, 0.0, 0.06], 0.035)],
     ];
-    let rows = (0..6)
-        .map(|i| {
-            let mut row = revolute(dh[i].0, dh[i].1, dh[i].2, 0.0);
-            row.mass = masses[i];
-            row.com = coms[i];
-            row.inertia = inertias[i];
-            row.limits = limits(qlim[i].0 * DEG, qlim[i].1 * DEG, vel[i], acc[i], jerk[i]);
-            row.collision = collision[i].clone();
-            row
-        })
-        .collect::<Vec<_>>();
+    let limits = std::array::from_fn(|i| limits(qlim[i].0 * DEG, qlim[i].1 * DEG, vel[i], acc[i], jerk[i]));
+    let rows = ArmTable { dh, masses, coms, inertias, limits, collision }.rows();
     let options = RobotOptions {
         // z of frame 1 is joint 2's axis: horizontal and normal to the arm's vertical plane.
         inertia_measure: InertiaMeasure::Sagittal { frame: 1, axis: [0.0, 0.0, 1.0] },
@@ -221,17 +242,8 @@ pub fn crs_a465() -> Result<Robot> {
         vec![sphere([0.0, 0.0, 0.0], 0.045)],
         vec![capsule([0.0, 0.0, -0.04], [0.0, 0.0, 0.0], 0.035)],
     ];
-    let rows = (0..6)
-        .map(|i| {
-            let mut row = revolute(dh[i].0, dh[i].1, dh[i].2, dh[i].3);
-            row.mass = masses[i];
-            row.com = coms[i];
-            row.inertia = inertias[i];
-            row.limits = limits(-qlim[i] * DEG, qlim[i] * DEG, vel[i], acc[i], jerk[i]);
-            row.collision = collision[i].clone();
-            row
-        })
-        .collect::<Vec<_>>();
+    let limits = std::array::from_fn(|i| limits(-qlim[i] * DEG, qlim[i] * DEG, vel[i], acc[i], jerk[i]));
+    let rows = ArmTable { dh, masses, coms, inertias, limits, collision }.rows();
     let options = RobotOptions {
         inertia_measure: InertiaMeasure::Sagittal { frame: 1, axis: [0.0, 0.0, 1.0] },
         gross_joints: 3,
