@@ -11,6 +11,8 @@
 //! right_hand=[0.7, 0.25, 0.05])` as the Python package builds it (its regions' primitives,
 //! printed by `Human._core_args()`, rounded to 0.1 mm); the table is the bench's box.
 
+mod common;
+use common::{machine, time};
 use safeplan::geometry::{
     distance_batch, robot_distance, robot_distance_brute_force, Distance, DistanceQuery, DistanceScratch,
     Environment, Excluded, Human, HumanRegion, Obstacle, RobotGeometry, Shape, TreeSettings,
@@ -19,14 +21,11 @@ use safeplan::kinematics::{forward_kinematics_into, Frames};
 use safeplan::math::{Mat3, Pose, Vec3};
 use safeplan::robot::builtin::puma560;
 use safeplan::Robot;
-use std::time::Instant;
 
 /// Configurations per hierarchical batch.
 const N: usize = 20_000;
 /// Configurations per brute-force batch.
 const N_BRUTE: usize = 500;
-/// Timed repetitions of each variant.
-const REPEATS: usize = 15;
 /// Seed of the random configurations (ours).
 const SEED: u64 = 20240611;
 /// The person's torso and pelvis boxes face -x: their axes are the world's turned about z by pi.
@@ -151,26 +150,4 @@ fn configurations(robot: &Robot, n: usize) -> Vec<f64> {
                 .collect::<Vec<_>>()
         })
         .collect()
-}
-
-/// (median, p90) over `REPEATS` runs of `f` over `n` configurations [ns per configuration].
-fn time(n: usize, mut f: impl FnMut()) -> (f64, f64) {
-    let mut per: Vec<f64> = (0..REPEATS)
-        .map(|_| {
-            let t0 = Instant::now();
-            f();
-            t0.elapsed().as_nanos() as f64 / n as f64
-        })
-        .collect();
-    per.sort_by(f64::total_cmp);
-    (per[REPEATS / 2], per[REPEATS * 9 / 10])
-}
-
-/// The CPU model, from /proc/cpuinfo where there is one.
-fn machine() -> String {
-    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = info
-        .lines()
-        .find_map(|l| l.strip_prefix("model name").map(|m| m.trim_start_matches([' ', '\t', ':'])));
-    model.unwrap_or("unknown CPU").to_string()
 }

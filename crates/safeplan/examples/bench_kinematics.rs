@@ -3,17 +3,16 @@
 //! `cargo run --release --example bench_kinematics` prints median and p90 per configuration;
 //! `-- --callgrind` runs one kernel batch only, for `valgrind --tool=callgrind`.
 
+mod common;
+use common::{machine, time};
 use safeplan::batch::{mass_properties_batch, MassPropertiesOut};
 use safeplan::inertia::{inertia_measure, mass_properties};
 use safeplan::kinematics::{forward_kinematics_into, Frames};
 use safeplan::robot::builtin::puma560;
 use safeplan::Robot;
-use std::time::Instant;
 
 /// Configurations per batch.
 const N: usize = 100_000;
-/// Timed repetitions of each variant.
-const REPEATS: usize = 15;
 
 fn main() {
     let robot = puma560().expect("built-in model is valid");
@@ -30,9 +29,9 @@ fn main() {
         println!("one batch of {N}: com[0] = {:?}", &out.com[..3]);
         return;
     }
-    let kernel_ns = time(|| kernel(&robot, &q, &mut out));
+    let kernel_ns = time(N, || kernel(&robot, &q, &mut out));
     let check = out.measure.iter().sum::<f64>();
-    let scalar_ns = time(|| scalar_path(&robot, &q, &mut out));
+    let scalar_ns = time(N, || scalar_path(&robot, &q, &mut out));
     println!("PUMA560, N = {N}, one core ({}), ns per configuration:", machine());
     println!("{:<44} {:>8} {:>8}", "variant", "median", "p90");
     println!(
@@ -76,26 +75,4 @@ fn scalar_path(robot: &Robot, q: &[f64], out: &mut Buffers) {
         }
         out.measure[i] = inertia_measure(robot, &frames, &mp.base_inertia);
     }
-}
-
-/// (median, p90) over `REPEATS` runs of `f` [ns per configuration].
-fn time(mut f: impl FnMut()) -> (f64, f64) {
-    let mut per: Vec<f64> = (0..REPEATS)
-        .map(|_| {
-            let t0 = Instant::now();
-            f();
-            t0.elapsed().as_nanos() as f64 / N as f64
-        })
-        .collect();
-    per.sort_by(f64::total_cmp);
-    (per[REPEATS / 2], per[REPEATS * 9 / 10])
-}
-
-/// The CPU model, from /proc/cpuinfo where there is one.
-fn machine() -> String {
-    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = info
-        .lines()
-        .find_map(|l| l.strip_prefix("model name").map(|m| m.trim_start_matches([' ', '\t', ':'])));
-    model.unwrap_or("unknown CPU").to_string()
 }
