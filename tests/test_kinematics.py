@@ -194,3 +194,15 @@ def test_jacobian_equals_pinocchio_at_the_tool():
         jac = robot.jacobian(q, robot.dof + 1)
         want = pin.computeFrameJacobian(model, data, q, tcp, pin.LOCAL_WORLD_ALIGNED)
         np.testing.assert_allclose(jac, want, atol=TOL)
+
+
+def test_mass_properties_accept_strided_integer_and_empty_batches():
+    robot = sp.robots.puma560()
+    wide = np.random.default_rng(0).uniform(-1, 1, (10, 12))
+    strided = robot.mass_properties(wide[:, ::2])
+    dense = robot.mass_properties(np.ascontiguousarray(wide[:, ::2]))
+    np.testing.assert_array_equal(strided["base_inertia"], dense["base_inertia"])
+    assert robot.mass_properties([0, 1, 0, 0, 0, 0])["inertia"].shape == ()
+    assert robot.mass_properties(np.zeros((0, 6)))["com"].shape == (0, 3)
+    with pytest.raises(sp.InputError):
+        robot.mass_properties(np.zeros((2, 5)))

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn};
+use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::batch::{forward_kinematics_batch, mass_properties_batch, MassPropertiesOut};
@@ -334,23 +334,60 @@ impl PyRobot {
         py: Python<'py>,
         q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let b = self.batch(q)?;
-        let robot = self.inner.clone();
-        let values = &b.values;
-        let (com, inertia, measure) = detached(py, || {
-            let (mut com, mut inertia, mut measure) =
-                (vec![0.0; 3 * b.n], vec![0.0; 9 * b.n], vec![0.0; b.n]);
-            mass_properties_batch(
-                &robot,
-                values,
-                MassPropertiesOut { com: &mut com, base_inertia: &mut inertia, measure: &mut measure },
-            )?;
-            Ok((com, inertia, measure))
-        })?;
+        // A C-contiguous float64 batch is read in place and the results are written straight
+        // into uninitialised numpy arrays: no copies, no zero-filling (the hot batched path).
+        let shape = q.shape().to_vec();
+        let dof = self.inner.dof();
+        let (n, single) = match shape.as_slice() {
+            [d] if *d == dof => (1, true),
+            [n, d] if *d == dof => (*n, false),
+            _ => {
+                return Err(self
+                    .batch(q)
+                    .err()
+                    .unwrap_or_else(|| to_py_err(Error::input("q", "", "bad shape"))))
+            }
+        };
+        let owned;
+        let values: &[f64] = match q.as_slice() {
+            Ok(v) => v,
+            Err(_) => {
+                owned = q.as_array().iter().copied().collect::<Vec<f64>>();
+                &owned
+            }
+        };
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            let field = if single { format!("q[{i}]") } else { format!("q[{}][{}]", i / dof, i % dof) };
+            return Err(to_py_err(Error::input(field, values[i], "joint values must be finite")));
+        }
+        // SAFETY: every element of the three arrays is written by `mass_properties_batch`
+        // before Python can see them (it fills all n rows or returns an error, and on error the
+        // arrays are dropped unread).
+        let com = unsafe { numpy::PyArray2::<f64>::new(py, [n, 3], false) };
+        let inertia = unsafe { numpy::PyArray3::<f64>::new(py, [n, 3, 3], false) };
+        let measure = unsafe { numpy::PyArray1::<f64>::new(py, [n], false) };
+        {
+            let (mut c, mut i, mut m) = (com.readwrite(), inertia.readwrite(), measure.readwrite());
+            let (cs, is, ms) = (c.as_slice_mut()?, i.as_slice_mut()?, m.as_slice_mut()?);
+            let robot = &self.inner;
+            detached(py, || {
+                mass_properties_batch(
+                    robot,
+                    values,
+                    MassPropertiesOut { com: cs, base_inertia: is, measure: ms },
+                )
+            })?;
+        }
         let d = PyDict::new(py);
-        d.set_item("com", array(py, com, &b, &[3])?)?;
-        d.set_item("base_inertia", array(py, inertia, &b, &[3, 3])?)?;
-        d.set_item("inertia", array(py, measure, &b, &[])?)?;
+        if single {
+            d.set_item("com", com.reshape([3])?)?;
+            d.set_item("base_inertia", inertia.reshape([3, 3])?)?;
+            d.set_item("inertia", measure.reshape(Vec::<usize>::new())?)?;
+        } else {
+            d.set_item("com", com)?;
+            d.set_item("base_inertia", inertia)?;
+            d.set_item("inertia", measure)?;
+        }
         Ok(d)
     }
 
