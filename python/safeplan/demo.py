@@ -21,6 +21,7 @@ from tqdm import tqdm
 import safeplan as sp
 
 from . import report
+from .atomic import write_text
 from .scene import SceneFile
 from .trajectory import SPEEDS as SPEED_FACTORS
 from .trajectory import TrajectoryMetrics
@@ -641,8 +642,8 @@ def write_page(out: Path, plans, speed_rows, figs, seconds: float) -> Path:
     ]  # fmt: skip
     summary = {"plans": list(rows.values()), "speeds": paper_rows,
                "speeds_equal_peaks": equal_rows, "matches": claims}  # fmt: skip
-    report.write_text(out / "summary.json", json.dumps(summary, indent=1))
-    return report.write_text(out / "index.html", report.page("safeplan demo", sections))
+    write_text(out / "summary.json", json.dumps(summary, indent=1))
+    return write_text(out / "index.html", report.page("safeplan demo", sections))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -655,7 +656,7 @@ def main(argv: list[str] | None = None) -> int:
     with tqdm(total=2 * 10 + 1, unit="step") as progress:
         plans = simulation_plans(progress) + experiment_plans(progress)
         for p in plans:
-            report.write_text(out / "paths" / f"{p.key}.csv", _path_csv(p))
+            write_text(out / "paths" / f"{p.key}.csv", _path_csv(p))
         progress.set_description("trajectories")
         speed_rows = time_trajectories([p for p in plans if p.key[:2] in ("PP", "RR")], out)
         progress.update()

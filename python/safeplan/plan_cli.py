@@ -8,7 +8,8 @@ import json
 
 import numpy as np
 
-from .planner import PlannerSettings, PotentialFieldPlanner, SafePlanner, Stages, _atomic_write
+from .atomic import write_text
+from .planner import PlannerSettings, PotentialFieldPlanner, SafePlanner, Stages
 from .scene import load_scene
 from .task import Segment, plan_task
 
@@ -66,14 +67,14 @@ def main(argv: list[str]) -> int:
     joined = plan.joined_path()
     rows = [",".join(f"q{i + 1}" for i in range(joined.shape[1]))]
     rows += [",".join(f"{v:.9g}" for v in q) for q in joined]
-    _atomic_write(_out(args.out) / "task.csv", "\n".join(rows) + "\n")
+    write_text(_out(args.out) / "task.csv", "\n".join(rows) + "\n")
     doc = {
         "scene": str(args.scene),
         "solved": plan.solved,
         "segments": summaries,
         "path": np.asarray(joined).tolist(),
     }
-    _atomic_write(_out(args.out) / "task.json", json.dumps(doc, indent=1))
+    write_text(_out(args.out) / "task.json", json.dumps(doc, indent=1))
     print(f"wrote {len(summaries)} segments and the joined task path to {args.out}")
     return 0 if plan.solved else 1
 

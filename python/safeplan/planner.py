@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from . import _core
+from .atomic import write_text
 from .errors import InputError, _raise
 
 __all__ = [
@@ -204,7 +203,7 @@ class PlanResult:
         for i in range(len(self.path)):
             vals = [*self.path[i], *(self.metrics[k][i] for k in scalar), *self.metrics["tool"][i]]
             rows.append(",".join(f"{v:.9g}" for v in vals))
-        csv_path = _atomic_write(out / f"{name}.csv", "\n".join(rows) + "\n")
+        csv_path = write_text(out / f"{name}.csv", "\n".join(rows) + "\n")
         doc = {
             **self.summary(),
             "evaluations": self.evaluations,
@@ -213,20 +212,8 @@ class PlanResult:
             "path": self.path.tolist(),
             "metrics": {k: v.tolist() for k, v in self.metrics.items()},
         }
-        json_path = _atomic_write(out / f"{name}.json", json.dumps(doc, indent=1))
+        json_path = write_text(out / f"{name}.json", json.dumps(doc, indent=1))
         return [csv_path, json_path]
-
-
-def _atomic_write(path: Path, text: str) -> Path:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
 
 
 _MAX_INERTIA: dict[int, tuple[object, float]] = {}

@@ -8,8 +8,6 @@ Every file is written whole or not at all (a temporary file, then ``os.replace``
 from __future__ import annotations
 
 import html
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -20,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
+from .atomic import write_with
 from .show import _ball  # noqa: E402
 
 #: Bones of the person's stick figure, as pairs of ``Human.points`` names.
@@ -50,23 +49,8 @@ DPI = 80
 BALL_ALPHA = 0.35
 
 
-def atomic_path(path: Path, write) -> Path:
-    """Calls ``write(tmp_path)`` and moves the result to ``path``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def _save(fig, path: Path) -> Path:
-    atomic_path(path, lambda tmp: fig.savefig(tmp, dpi=DPI, format="png"))
+    write_with(path, lambda tmp: fig.savefig(tmp, dpi=DPI, format="png"))
     plt.close(fig)
     return path
 
@@ -196,7 +180,7 @@ def animation(path_gif: Path, scene, path: np.ndarray, title: str, planar: bool)
         plt.close(fig)
     if len(frames) == 1:
         frames.append(frames[0])
-    return atomic_path(
+    return write_with(
         path_gif,
         lambda tmp: imageio.mimsave(tmp, frames, format="GIF", duration=GIF_FRAME_SECONDS, loop=0),
     )
@@ -294,10 +278,3 @@ def page(title: str, sections: Sequence[tuple[str, str]]) -> str:
         f"<title>{html.escape(title)}</title><style>{STYLE}</style></head>\n"
         f"<body><h1>{html.escape(title)}</h1>\n" + "\n".join(parts) + "\n</body></html>\n"
     )
-
-
-def write_text(path: Path, text: str) -> Path:
-    def write(tmp):
-        Path(tmp).write_text(text, encoding="utf-8")
-
-    return atomic_path(path, write)

@@ -3,11 +3,11 @@ obstacles at one hierarchy level, in a 3-D view and from above (matplotlib, Agg)
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .atomic import write_with
 
 #: Colours per kind of object (ours).
 COLORS = {"robot": "#1f77b4", "person": "#ff7f0e", "excluded": "#2ca02c", "obstacle": "#7f7f7f"}
@@ -79,16 +79,7 @@ def draw_scene(sf, out: str | Path, *, level: int | None = None, segment: int = 
     top.legend(handles=handles, loc="upper right", fontsize=8)
     fig.suptitle(f"{title}: {scene.robot.name}, balls at level {level} (segment {segment})")
     fig.tight_layout()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".png", dir=out.parent)
     try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=110)
-        os.replace(tmp, out)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        return write_with(out, lambda tmp: fig.savefig(tmp, format="png", dpi=110))
     finally:
         plt.close(fig)
-    return out

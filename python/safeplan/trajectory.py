@@ -21,8 +21,6 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +29,7 @@ import numpy as np
 
 from ._core import Robot
 from ._core import Trajectory as _CoreTrajectory
+from .atomic import write_text
 from .errors import InputError, _raise
 
 __all__ = [
@@ -114,23 +113,6 @@ def _limit_arrays(limits, dof: int) -> tuple[list[float], list[float], list[floa
         arr = np.broadcast_to(np.asarray(value, dtype=float), (dof,))
         out.append([float(v) for v in arr])
     return out[0], out[1], out[2]
-
-
-def _atomic_write(path, text: str) -> Path:
-    """Writes `text` to `path` whole or not at all: a temporary file beside it, then a rename."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(
-        dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}."
-    )
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
 
 
 class Trajectory:
@@ -293,11 +275,11 @@ class Trajectory:
 
     def to_csv(self, path, dt: float | None = None) -> Path:
         """Writes samples as CSV: t, q..., qd..., qdd... with a header naming each column."""
-        return _atomic_write(path, _csv_text(self.sample(dt)))
+        return write_text(path, _csv_text(self.sample(dt)))
 
     def to_json(self, path) -> Path:
         """Writes the exact trajectory (knots, cubic coefficients, limits, settings) as JSON."""
-        return _atomic_write(path, json.dumps(self._json_dict(), indent=1))
+        return write_text(path, json.dumps(self._json_dict(), indent=1))
 
     def to_joint_trajectory(self, path, fmt: str | None = None, dt: float | None = None) -> Path:
         """Writes samples in the field layout of ROS ``trajectory_msgs/JointTrajectory``.
@@ -307,7 +289,7 @@ class Trajectory:
         fmt = _format(path, fmt)
         msg = _joint_trajectory_dict(self.sample(dt))
         text = json.dumps(msg, indent=1) if fmt == "json" else _joint_trajectory_yaml(msg)
-        return _atomic_write(path, text)
+        return write_text(path, text)
 
     @staticmethod
     def read_csv(path) -> Samples:

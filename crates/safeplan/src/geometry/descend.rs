@@ -165,7 +165,7 @@ pub(crate) fn descend<A: View, B: View>(
         let base = stack.len();
         refine(a, b, task, &na, &nb, search.best, stack);
         // Farthest first, so the nearest pair is on top and examined next.
-        sort_descending(&mut stack[base..]);
+        sort_descending(&mut stack[base..], |t| t.lower_bound);
     }
     improved
 }
@@ -187,13 +187,14 @@ fn closer_than(c1: Vec3, r1: f64, c2: Vec3, r2: f64, best: f64) -> Option<f64> {
     (distance < best).then_some(distance)
 }
 
-/// Stable insertion sort by decreasing bound: children lists are short.
+/// Stable insertion sort by decreasing `bound`, so the nearest task is popped last-in first:
+/// children lists are short. Shared by the descent and the leaf-block walk.
 #[inline]
-fn sort_descending(tasks: &mut [Task]) {
+pub(crate) fn sort_descending<T: Copy>(tasks: &mut [T], bound: impl Fn(&T) -> f64) {
     for i in 1..tasks.len() {
         let task = tasks[i];
         let mut j = i;
-        while j > 0 && tasks[j - 1].lower_bound < task.lower_bound {
+        while j > 0 && bound(&tasks[j - 1]) < bound(&task) {
             tasks[j] = tasks[j - 1];
             j -= 1;
         }

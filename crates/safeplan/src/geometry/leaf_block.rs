@@ -277,7 +277,7 @@ pub(crate) fn descend_to_blocks(
         }
         let base = stack.len();
         push_closer_children(capsule, nodes, node, search.best, stack);
-        sort_descending(&mut stack[base..]);
+        super::descend::sort_descending(&mut stack[base..], |t| t.lower_bound);
     }
     improved
 }
@@ -301,20 +301,6 @@ fn push_closer_children(
             let lower_bound = d2.sqrt() - capsule.radius - child.radius;
             stack.push(NodeTask { node: c, lower_bound });
         }
-    }
-}
-
-/// Stable insertion sort by decreasing bound, so the nearest node is popped first.
-#[inline]
-fn sort_descending(tasks: &mut [NodeTask]) {
-    for i in 1..tasks.len() {
-        let task = tasks[i];
-        let mut j = i;
-        while j > 0 && tasks[j - 1].lower_bound < task.lower_bound {
-            tasks[j] = tasks[j - 1];
-            j -= 1;
-        }
-        tasks[j] = task;
     }
 }
 
