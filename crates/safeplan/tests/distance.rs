@@ -75,8 +75,12 @@ fn random_case(rng: &mut Rng, robots: &[Robot]) -> Case {
     let settings = TreeSettings { levels: 1 + rng.below(5), ..TreeSettings::default() };
     let robot = robots[rng.below(robots.len())].clone();
     let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    // One or two primitives per obstacle: a merged hierarchy, one leaf grid per primitive.
     let obstacles = (0..rng.below(4))
-        .map(|i| Obstacle::from_shapes(format!("o{i}"), &[random_shape(rng)], &settings).unwrap())
+        .map(|i| {
+            let shapes: Vec<Shape> = (0..1 + rng.below(2)).map(|_| random_shape(rng)).collect();
+            Obstacle::from_shapes(format!("o{i}"), &shapes, &settings).unwrap()
+        })
         .collect();
     let humans: Vec<Human> =
         (0..rng.below(3)).map(|i| random_human(rng, &format!("h{i}"), &settings)).collect();

@@ -7,6 +7,7 @@ use super::descend::{descend, Buffers, Fixed, Posed, Search, View};
 use super::distance_ball_ball::ball_distance;
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::leaf_block::{descend_to_blocks, Rows};
+use super::leaf_lattice::compare_lattice;
 use super::robot_geometry::RobotGeometry;
 use super::root_stage::{LinkRoot, ObjectRoots, RootStage};
 use super::sphere_tree::SphereTree;
@@ -181,9 +182,38 @@ pub(crate) fn robot_distance_among(
             };
             let pose = &link_poses[link];
             let improved = if tree.leaf_blocks().spans[0].is_block() {
-                let rows = posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
                 let capsule = &roots.links[pair.slot].capsule;
-                descend_to_blocks(&rows, capsule, other, pair.lower_bound, &mut search, &mut buffers.nodes)
+                if other.lattices().is_empty() {
+                    let rows =
+                        posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
+                    descend_to_blocks(
+                        &rows,
+                        capsule,
+                        other,
+                        pair.lower_bound,
+                        &mut search,
+                        &mut buffers.nodes,
+                    )
+                } else {
+                    let mut improved = false;
+                    for lattice in other.lattices() {
+                        let bound = lattice.capsule_bound(capsule);
+                        if bound >= search.best {
+                            continue;
+                        }
+                        let rows =
+                            posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
+                        if bound < 0.0 {
+                            search.clear_level =
+                                search.clear_level.max(rows.deepest.max(lattice.level) as usize);
+                        }
+                        improved |= compare_lattice(&rows, lattice, &mut search);
+                        if search.collided() {
+                            break;
+                        }
+                    }
+                    improved
+                }
             } else {
                 let mut a = posed_link(geometry, tree, link, pose, posed, stamp, *epoch);
                 let mut b = Fixed { nodes: other.nodes() };

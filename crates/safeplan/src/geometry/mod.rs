@@ -9,7 +9,7 @@
 //! One file per idea: `ball.rs`, `cover.rs` (splitting primitives), `sphere_tree.rs`,
 //! `tree_settings.rs`, `robot_geometry.rs`, `link_capsule.rs`, `environment.rs` (obstacles, people, exclusions),
 //! `root_stage.rs` (its first level), `descend.rs` (the branch and bound), `leaf_block.rs`
-//! (small pairs compared leaf to leaf), `distance_ball_ball.rs`,
+//! (small pairs compared leaf to leaf), `leaf_lattice.rs` (the nearest leaf of a grid in O(1)), `distance_ball_ball.rs`,
 //! `distance_robot_environment.rs`, `distance_self.rs`, `distance_batch.rs`.
 
 pub mod ball;
@@ -21,6 +21,7 @@ pub mod distance_robot_environment;
 pub mod distance_self;
 pub mod environment;
 mod leaf_block;
+mod leaf_lattice;
 mod link_capsule;
 pub mod robot_geometry;
 mod root_stage;

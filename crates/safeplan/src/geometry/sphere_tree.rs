@@ -8,6 +8,7 @@
 use super::ball::Ball;
 use super::cover::Piece;
 use super::leaf_block::LeafBlocks;
+use super::leaf_lattice::LeafLattice;
 use super::tree_settings::{TreeSettings, MAX_LEVELS};
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
@@ -54,12 +55,25 @@ pub struct SphereTree {
     depth: usize,
     /// The leaves depth first, so each node's leaves are one run (for `leaf_block`).
     blocks: LeafBlocks,
+    /// The leaves as one grid per primitive (`leaf_lattice`), when every primitive's are one;
+    /// empty otherwise (explicit spheres, a rotation that is not orthonormal).
+    lattices: Vec<LeafLattice>,
 }
 
 /// A node under construction.
 struct Draft {
     ball: Ball,
     children: Vec<Draft>,
+}
+
+impl Draft {
+    fn leaf_count(&self) -> usize {
+        if self.children.is_empty() {
+            1
+        } else {
+            self.children.iter().map(Draft::leaf_count).sum()
+        }
+    }
 }
 
 impl SphereTree {
@@ -88,7 +102,10 @@ impl SphereTree {
         }
         let drafts: Vec<Draft> =
             shapes.iter().map(|s| draft_piece(&Piece::from_shape(s), 0, settings.levels)).collect();
-        Ok(SphereTree::flatten(merge(drafts)))
+        let leaf_counts: Vec<usize> = drafts.iter().map(Draft::leaf_count).collect();
+        let mut tree = SphereTree::flatten(merge(drafts));
+        tree.lattices = tree.detect_lattices(shapes, &leaf_counts);
+        Ok(tree)
     }
 
     /// A hierarchy over balls given explicitly (as in spherized URDFs), as leaves: inner
@@ -117,6 +134,33 @@ impl SphereTree {
     /// The leaves depth first and each node's run of them.
     pub(crate) fn leaf_blocks(&self) -> &LeafBlocks {
         &self.blocks
+    }
+
+    /// The leaves as grids, one per primitive; empty when they are not all grids.
+    pub(crate) fn lattices(&self) -> &[LeafLattice] {
+        &self.lattices
+    }
+
+    /// One lattice per primitive of `shapes`, whose leaves are the consecutive runs of
+    /// `leaf_counts` leaves in depth-first order (`merge` keeps each primitive's subtree
+    /// whole, in order); empty unless every primitive's leaves form a grid.
+    fn detect_lattices(&self, shapes: &[Shape], leaf_counts: &[usize]) -> Vec<LeafLattice> {
+        let b = &self.blocks;
+        let mut start = 0;
+        let mut lattices = Vec::with_capacity(shapes.len());
+        for (shape, &count) in shapes.iter().zip(leaf_counts) {
+            let leaves: Vec<(Vec3, f64, u32)> =
+                (start..start + count).map(|j| (b.center(j), b.radius[j], b.level[j])).collect();
+            start += count;
+            match LeafLattice::detect(shape, &leaves) {
+                Some(l) => lattices.push(l),
+                None => return Vec::new(),
+            }
+        }
+        if start != b.x.len() {
+            return Vec::new();
+        }
+        lattices
     }
 
     /// Number of levels, level 0 included.
@@ -155,7 +199,7 @@ impl SphereTree {
             queue.extend(draft.children.into_iter().map(|c| (c, level + 1)));
         }
         let blocks = LeafBlocks::new(&nodes);
-        SphereTree { nodes, depth, blocks }
+        SphereTree { nodes, depth, blocks, lattices: Vec::new() }
     }
 }
 

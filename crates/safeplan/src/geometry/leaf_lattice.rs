@@ -1,0 +1,296 @@
+//! Leaf lattices: the finest covering of one box or capsule is a regular grid of equal balls
+//! (`cover.rs` halves every piece the same way), so the leaf nearest to a point is found in
+//! O(1), axis by axis, instead of by descending the hierarchy: squared distance is separable in
+//! the grid's own frame, and the nearest grid coordinate along an axis is the point's
+//! coordinate rounded and clamped to the grid.
+//!
+//! Exact, as brute force is: a lattice is kept only when every leaf lies within
+//! `LATTICE_TOLERANCE` of its ideal grid point in an orthonormal frame, and the distance is then
+//! measured to the stored leaf centre, formed as `ball_distance` forms it, so the leaf found is
+//! at most 2 x `LATTICE_TOLERANCE` farther than the nearest one (on a tie within rounding).
+
+use super::descend::Search;
+use super::leaf_block::Rows;
+use super::link_capsule::LinkCapsule;
+use crate::geometry::Shape;
+use crate::math::{cross, dot, norm, scale, sub, Mat3, Vec3, IDENTITY};
+
+/// 2^52: adding and removing it rounds a number in [0, 2^52) to the nearest integer.
+const ROUND: f64 = 4_503_599_627_370_496.0;
+
+/// Largest distance [m] of a leaf centre from its ideal grid point for the grid to be used
+/// (ours: far above the rounding of generated centres, ~1e-15 m; far below the 1e-12 m to
+/// which the query must equal brute force).
+pub(crate) const LATTICE_TOLERANCE: f64 = 2.5e-13;
+
+/// The leaves of one primitive's covering as a grid of `counts` equal balls: leaf (i, j, k) is
+/// centred at `origin + i s0 e0 + j s1 e1 + k s2 e2`, with `e` the rows of `rotation`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LeafLattice {
+    /// Rows: the grid's unit axes in the owner frame (lattice_from_owner rotation).
+    rotation: Mat3,
+    /// Centre of leaf (0, 0, 0), owner frame [m].
+    origin: Vec3,
+    /// 1 / spacing [1/m] per axis; 0 along an axis of one leaf.
+    inverse_spacing: Vec3,
+    /// counts - 1 per axis: the largest grid coordinate.
+    top: Vec3,
+    /// Extent of the leaf centres along each axis [m]: (counts - 1) x spacing.
+    extent: Vec3,
+    /// Leaves per step along each axis, in `leaves` (exact in f64).
+    stride: Vec3,
+    /// Largest leaf radius [m] (they are equal up to rounding).
+    pub radius: f64,
+    /// Level of the leaves in their hierarchy.
+    pub level: u32,
+    /// Leaf centres (owner frame) [m] and radii [m], `[x, y, z, r]`, in grid order.
+    leaves: Vec<[f64; 4]>,
+}
+
+impl LeafLattice {
+    /// The lattice of `leaves` (centre [m], radius [m], level), the finest covering of
+    /// `shape`, when they form a regular grid of equal balls in the shape's frame; else None.
+    pub fn detect(shape: &Shape, leaves: &[(Vec3, f64, u32)]) -> Option<LeafLattice> {
+        let (&(first, radius, level), _) = leaves.split_first()?;
+        // Radii equal up to rounding (halved pieces differ in the last bits); each leaf's own
+        // radius is used in the distance, so the nearest centre is the nearest leaf to within
+        // the spread.
+        if leaves.iter().any(|&(_, r, l)| (r - radius).abs() > LATTICE_TOLERANCE || l != level) {
+            return None;
+        }
+        let rotation = frame(shape)?;
+        let local: Vec<Vec3> = leaves.iter().map(|(c, ..)| mat_rows(&rotation, sub(*c, first))).collect();
+        let tol = LATTICE_TOLERANCE;
+        let mut lo = [0.0; 3];
+        let mut counts = [1usize; 3];
+        let mut spacing = [0.0; 3];
+        for k in 0..3 {
+            let mut values: Vec<f64> = local.iter().map(|p| p[k]).collect();
+            values.sort_by(f64::total_cmp);
+            let mut distinct: Vec<f64> = Vec::new();
+            for v in values {
+                if distinct.last().is_none_or(|last| v - last > 1e3 * tol) {
+                    distinct.push(v);
+                }
+            }
+            lo[k] = distinct[0];
+            counts[k] = distinct.len();
+            if distinct.len() > 1 {
+                spacing[k] = (distinct[distinct.len() - 1] - distinct[0]) / (distinct.len() - 1) as f64;
+            }
+        }
+        if counts.iter().product::<usize>() != leaves.len() {
+            return None;
+        }
+        // The grid's corner leaf: (0, 0, 0).
+        let corner =
+            leaves.iter().zip(&local).find(|(_, p)| (0..3).all(|k| (p[k] - lo[k]).abs() <= 1e3 * tol))?;
+        let origin = corner.0 .0;
+        let stride = [counts[1] * counts[2], counts[2], 1];
+        let n = leaves.len();
+        let mut grid = vec![[f64::NAN; 4]; n];
+        for &(c, r, _) in leaves {
+            let p = mat_rows(&rotation, sub(c, origin));
+            let mut index = 0;
+            for k in 0..3 {
+                let i = if spacing[k] > 0.0 { (p[k] / spacing[k]).round() } else { 0.0 };
+                if !(0.0..counts[k] as f64).contains(&i) || (p[k] - i * spacing[k]).abs() > tol {
+                    return None;
+                }
+                index += i as usize * stride[k];
+            }
+            if !grid[index][0].is_nan() {
+                return None;
+            }
+            grid[index] = [c[0], c[1], c[2], r];
+        }
+        let radius = grid.iter().map(|l| l[3]).fold(0.0, f64::max);
+        let inverse_spacing = [0, 1, 2].map(|k| if spacing[k] > 0.0 { 1.0 / spacing[k] } else { 0.0 });
+        let top = counts.map(|c| (c - 1) as f64);
+        let stride = stride.map(|s| s as f64);
+        let extent = [0, 1, 2].map(|k| (counts[k] - 1) as f64 * spacing[k]);
+        Some(LeafLattice {
+            rotation,
+            origin,
+            inverse_spacing,
+            top,
+            extent,
+            stride,
+            radius,
+            level,
+            leaves: grid,
+        })
+    }
+
+    /// Index (grid order) of the leaf whose centre is nearest to `p` [m] (owner frame).
+    #[inline]
+    fn nearest(&self, p: Vec3) -> usize {
+        let local = mat_rows(&self.rotation, sub(p, self.origin));
+        let mut index = 0.0;
+        for k in 0..3 {
+            // The grid coordinate clamped to [0, counts - 1], then rounded to the nearest
+            // integer by adding and removing 2^52 (no libm call, no conversion per axis).
+            let u = local[k] * self.inverse_spacing[k];
+            let u = if u > 0.0 { u } else { 0.0 };
+            let u = if u < self.top[k] { u } else { self.top[k] };
+            index += ((u + ROUND) - ROUND) * self.stride[k];
+        }
+        index as usize
+    }
+
+    /// Lower bound [m] of the surface distance between any ball inside `capsule` (world =
+    /// owner frame) and any leaf: the gap between the box around the capsule's axis and the
+    /// box of the leaf centres, in the grid's frame, less both radii.
+    #[inline]
+    pub fn capsule_bound(&self, capsule: &LinkCapsule) -> f64 {
+        let a = mat_rows(&self.rotation, sub(capsule.a, self.origin));
+        let axis = mat_rows(&self.rotation, capsule.axis);
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let (p, q) = (a[k], a[k] + axis[k]);
+            let (lo, hi) = if p < q { (p, q) } else { (q, p) };
+            let below = -hi;
+            let above = lo - self.extent[k];
+            let gap = if below > above { below } else { above };
+            let gap = if gap > 0.0 { gap } else { 0.0 };
+            d2 += gap * gap;
+        }
+        d2.sqrt() - capsule.radius - self.radius
+    }
+}
+
+/// Lowers `search.best` to the smallest surface distance between a row ball and a leaf of
+/// `lattice` where that is below it; returns true when it did. One nearest-leaf lookup per row.
+pub(crate) fn compare_lattice(rows: &Rows, lattice: &LeafLattice, search: &mut Search) -> bool {
+    let mut improved = false;
+    for (i, c) in rows.centers.iter().enumerate() {
+        let j = lattice.nearest(*c);
+        let Some(&[x, y, z, r]) = lattice.leaves.get(j) else { continue };
+        let row_radius = rows.radius[i];
+        let reach = search.best + row_radius + r;
+        let d = [c[0] - x, c[1] - y, c[2] - z];
+        let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if reach > 0.0 && d2 < reach * reach {
+            let distance = d2.sqrt() - row_radius - r;
+            if distance < search.best {
+                search.best = distance;
+                search.best_level = rows.level[i].max(lattice.level) as usize;
+                improved = true;
+                if search.collided() {
+                    return true;
+                }
+            }
+        }
+    }
+    improved
+}
+
+/// The orthonormal frame of a primitive's covering, as rows: the box axes; the capsule axis
+/// and two normals; any for a ball. None when a box's rotation is not orthonormal to 1e-14
+/// (the lookup relies on the frame keeping distances).
+fn frame(shape: &Shape) -> Option<Mat3> {
+    match shape {
+        Shape::Sphere { .. } => Some(IDENTITY),
+        Shape::Capsule { a, b, .. } => {
+            let axis = sub(*b, *a);
+            let length = norm(axis);
+            if length == 0.0 {
+                return Some(IDENTITY);
+            }
+            let u = scale(1.0 / length, axis);
+            let helper = if u[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+            let v = cross(u, helper);
+            let v = scale(1.0 / norm(v), v);
+            let w = cross(u, v);
+            Some([u, v, w])
+        }
+        Shape::Cuboid { pose, .. } => {
+            let r = &pose.rotation;
+            let columns = [0, 1, 2].map(|k| [r[0][k], r[1][k], r[2][k]]);
+            for i in 0..3 {
+                for j in 0..3 {
+                    let expected = if i == j { 1.0 } else { 0.0 };
+                    if (dot(columns[i], columns[j]) - expected).abs() > 1e-14 {
+                        return None;
+                    }
+                }
+            }
+            Some(columns)
+        }
+    }
+}
+
+/// `m v` for `m` given by rows.
+#[inline]
+fn mat_rows(m: &Mat3, v: Vec3) -> Vec3 {
+    [dot(m[0], v), dot(m[1], v), dot(m[2], v)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{SphereTree, TreeSettings};
+    use crate::math::{rpy, Pose};
+
+    fn leaves(tree: &SphereTree) -> Vec<(Vec3, f64, u32)> {
+        tree.leaves().map(|n| (n.center, n.radius, n.level)).collect()
+    }
+
+    #[test]
+    fn boxes_and_capsules_cover_themselves_with_lattices() {
+        let settings = TreeSettings::default();
+        let shapes = [
+            Shape::Cuboid {
+                pose: Pose::new(rpy(0.3, -0.2, 1.1), [0.5, -0.6, -0.4]),
+                half_extents: [0.3, 0.3, 0.28],
+            },
+            Shape::Cuboid { pose: Pose::IDENTITY, half_extents: [0.55, 0.7, 0.02] },
+            Shape::Capsule { a: [0.1, 0.2, 0.3], b: [-0.4, 0.5, 0.0], radius: 0.07 },
+            Shape::Sphere { center: [0.0, 0.0, 1.0], radius: 0.2 },
+        ];
+        for s in &shapes {
+            let tree = SphereTree::from_shape(s, &settings).unwrap();
+            let lattice = LeafLattice::detect(s, &leaves(&tree)).unwrap_or_else(|| panic!("{s:?}"));
+            assert_eq!(lattice.leaves.len(), tree.leaves().count());
+        }
+    }
+
+    #[test]
+    fn the_lattice_finds_the_nearest_leaf_as_brute_force_does() {
+        let s = Shape::Cuboid {
+            pose: Pose::new(rpy(0.3, -0.2, 1.1), [0.5, -0.6, -0.4]),
+            half_extents: [0.3, 0.2, 0.28],
+        };
+        let tree = SphereTree::from_shape(&s, &TreeSettings::default()).unwrap();
+        let lattice = LeafLattice::detect(&s, &leaves(&tree)).unwrap();
+        let mut state = 7u64;
+        let mut unit = move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let p = [0.5 + 2.0 * unit() - 1.0, -0.6 + 2.0 * unit() - 1.0, -0.4 + 2.0 * unit() - 1.0];
+            let brute = tree
+                .leaves()
+                .map(|n| crate::geometry::distance_ball_ball::ball_distance(p, 0.05, n.center, n.radius))
+                .fold(f64::INFINITY, f64::min);
+            let j = lattice.nearest(p);
+            let [x, y, z, r] = lattice.leaves[j];
+            let found = crate::geometry::distance_ball_ball::ball_distance(p, 0.05, [x, y, z], r);
+            assert!((found - brute).abs() <= 2.0 * LATTICE_TOLERANCE, "{p:?}: {found} vs {brute}");
+        }
+    }
+
+    #[test]
+    fn unequal_or_irregular_leaves_are_not_a_lattice() {
+        let s = Shape::Sphere { center: [0.0; 3], radius: 1.0 };
+        let balls = [([0.0; 3], 0.1, 1), ([0.1, 0.0, 0.0], 0.2, 1)];
+        assert!(LeafLattice::detect(&s, &balls).is_none());
+        let balls = [([0.0; 3], 0.1, 1), ([0.1, 0.0, 0.0], 0.1, 2)];
+        assert!(LeafLattice::detect(&s, &balls).is_none());
+        let balls = [([0.0; 3], 0.1, 1), ([0.1, 0.0, 0.0], 0.1, 1), ([0.3, 0.0, 0.0], 0.1, 1)];
+        assert!(LeafLattice::detect(&s, &balls).is_none());
+        let balls = [([0.0; 3], 0.1, 1), ([0.1, 0.0, 0.0], 0.1, 1), ([0.0, 0.1, 0.0], 0.1, 1)];
+        assert!(LeafLattice::detect(&s, &balls).is_none());
+    }
+}
