@@ -167,15 +167,16 @@ pub(crate) fn robot_distance_among(
     let mut search = Search::new();
     let mut closest = Distance::NOTHING;
     // Group pairs nearest first: `best` is tight early and most pairs are pruned unexamined.
-    for i in 0..roots.group_pair_count() {
-        if roots.exhausted(i, search.best) {
-            break;
-        }
-        for k in 0..roots.expand(objects, i, search.best) {
+    while roots.next(search.best) {
+        crate::PROBE[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let nn = roots.expand(objects, search.best);
+        crate::PROBE[1].fetch_add(nn, std::sync::atomic::Ordering::Relaxed);
+        for k in 0..nn {
             let pair = roots.candidate(k);
             if pair.lower_bound >= search.best {
                 break;
             }
+            crate::PROBE[2].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let (link, object) = (pair.link, pair.object);
             let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else {
                 continue;
@@ -207,6 +208,7 @@ pub(crate) fn robot_distance_among(
                             search.clear_level =
                                 search.clear_level.max(rows.deepest.max(lattice.level) as usize);
                         }
+                        crate::PROBE[3].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         improved |= compare_lattice(&rows, lattice, &mut search);
                         if search.collided() {
                             break;

@@ -126,16 +126,18 @@ impl LeafLattice {
     #[inline]
     fn nearest(&self, p: Vec3) -> usize {
         let local = mat_rows(&self.rotation, sub(p, self.origin));
-        let mut index = 0.0;
+        let mut index = ROUND;
         for k in 0..3 {
             // The grid coordinate clamped to [0, counts - 1], then rounded to the nearest
-            // integer by adding and removing 2^52 (no libm call, no conversion per axis).
+            // integer by adding and removing 2^52 (no libm call).
             let u = local[k] * self.inverse_spacing[k];
             let u = if u > 0.0 { u } else { 0.0 };
             let u = if u < self.top[k] { u } else { self.top[k] };
             index += ((u + ROUND) - ROUND) * self.stride[k];
         }
-        index as usize
+        // 2^52 + i for an integer i < 2^52 has i in its mantissa bits: no float-to-int conversion
+        // (whose saturation checks cost more than the rest of the lookup).
+        (index.to_bits() - ROUND.to_bits()) as usize
     }
 
     /// Lower bound [m] of the surface distance between any ball inside `capsule` (world =

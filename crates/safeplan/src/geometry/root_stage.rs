@@ -29,6 +29,12 @@ impl LinkRoot {
     /// between the box and the capsule's own bounding box.
     #[inline]
     fn box_distance(&self, lo: Vec3, hi: Vec3) -> f64 {
+        self.box_gap2(lo, hi).sqrt() - self.capsule.radius
+    }
+
+    /// Squared gap [m^2] between the box [lo, hi] and the box around the capsule's axis.
+    #[inline]
+    fn box_gap2(&self, lo: Vec3, hi: Vec3) -> f64 {
         let (a, axis) = (self.capsule.a, self.capsule.axis);
         let mut d2 = 0.0;
         for k in 0..3 {
@@ -37,31 +43,30 @@ impl LinkRoot {
             let gap = positive_gap(lo[k] - cap_hi, cap_lo - hi[k]);
             d2 += gap * gap;
         }
-        d2.sqrt() - self.capsule.radius
+        d2
     }
 }
 
-/// An object that counts as an obstacle, with its root ball.
+/// An object that counts as an obstacle, with the box around its leaf balls.
 #[derive(Debug, Clone, Copy)]
 struct ObjectRoot {
     object: ObjectRef,
-    /// World centre [m].
-    center: Vec3,
-    /// Radius [m].
-    radius: f64,
+    /// Lower and upper corners of the box around the object's leaf balls [m] (world frame).
+    lo: Vec3,
+    hi: Vec3,
 }
 
 /// A run of objects in `RootStage::objects` and the box around their root balls.
 #[derive(Debug, Clone)]
 struct Group {
     objects: Range<usize>,
-    /// Lower and upper corners of the box [m] (world frame).
+    /// Lower and upper corners of the box around the objects' boxes [m] (world frame).
     lo: Vec3,
     hi: Vec3,
 }
 
 /// A link root against a group box, with their surface distance [m] (a lower bound).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct GroupPair {
     lower_bound: f64,
     link: u32,
@@ -71,7 +76,8 @@ struct GroupPair {
 /// A link root against an object root, with their surface distance [m] (a lower bound).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct RootPair {
-    /// Ball-ball surface distance of the two roots [m].
+    /// Surface distance [m] between the link's capsule and the box around the object's
+    /// leaves (the gap between the box and the capsule's own box, less its radius).
     pub lower_bound: f64,
     /// Link index, as in `RobotGeometry::links`.
     pub link: usize,
@@ -83,7 +89,7 @@ pub(crate) struct RootPair {
 
 /// The objects of an environment that count as obstacles (all obstacles, and every region of
 /// every person that the exclusions do not leave out), in groups, with a box around each
-/// group's root balls: all the root stage needs of the environment. Gathered once per batch
+/// object's leaf balls and around each group: all the root stage needs of the environment. Gathered once per batch
 /// of configurations (`distance_batch`), or once per query (`robot_distance`).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ObjectRoots {
@@ -122,8 +128,8 @@ impl ObjectRoots {
 
     #[inline]
     fn push_object(&mut self, object: ObjectRef, tree: &SphereTree) {
-        let root = tree.root();
-        self.objects.push(ObjectRoot { object, center: root.center, radius: root.radius });
+        let (lo, hi) = tree.leaf_box();
+        self.objects.push(ObjectRoot { object, lo, hi });
     }
 
     /// Ends the group of the objects from `start` on: the box around their root balls.
@@ -135,12 +141,12 @@ impl ObjectRoots {
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
         for o in &self.objects[start..end] {
             for k in 0..3 {
-                // Plain comparisons (not f64::min): the roots are finite, validated at build.
-                if o.center[k] - o.radius < lo[k] {
-                    lo[k] = o.center[k] - o.radius;
+                // Plain comparisons (not f64::min): the boxes are finite, validated at build.
+                if o.lo[k] < lo[k] {
+                    lo[k] = o.lo[k];
                 }
-                if o.center[k] + o.radius > hi[k] {
-                    hi[k] = o.center[k] + o.radius;
+                if o.hi[k] > hi[k] {
+                    hi[k] = o.hi[k];
                 }
             }
         }
@@ -154,8 +160,10 @@ impl ObjectRoots {
 pub(crate) struct RootStage {
     /// Posed bounds of the links with geometry.
     pub links: Vec<LinkRoot>,
-    /// Every (link, group) pair, nearest first once `order` ran.
+    /// Every (link, group) pair; those `next` took out have an infinite bound.
     group_pairs: Vec<GroupPair>,
+    /// The pair `next` took out last.
+    current: GroupPair,
     /// The object pairs of the group pair being examined, nearest first.
     candidates: Vec<RootPair>,
 }
@@ -168,8 +176,8 @@ impl RootStage {
         self.candidates.clear();
     }
 
-    /// Computes every (link, group) bound against the groups of `objects` and sorts them,
-    /// nearest first. Call after the links are collected.
+    /// Computes every (link, group) bound against the groups of `objects`. Call after the
+    /// links are collected; `next` then hands them out nearest first.
     pub fn order(&mut self, objects: &ObjectRoots) {
         for (l, link) in self.links.iter().enumerate() {
             for (g, group) in objects.groups.iter().enumerate() {
@@ -177,33 +185,42 @@ impl RootStage {
                 self.group_pairs.push(GroupPair { lower_bound, link: l as u32, group: g as u32 });
             }
         }
-        insertion_sort_by_key(&mut self.group_pairs, |p| p.lower_bound);
     }
 
-    /// Number of (link, group) pairs, each examined by `expand` in order.
-    pub fn group_pair_count(&self) -> usize {
-        self.group_pairs.len()
-    }
-
-    /// Gathers the object pairs of the `i`-th nearest (link, group) pair whose root bound is
-    /// below `best` [m], nearest first, and returns how many (`candidate` reads them); none
-    /// when the group pair's own bound is not below `best`. `objects` are those `order` saw.
-    pub fn expand(&mut self, objects: &ObjectRoots, i: usize, best: f64) -> usize {
-        self.candidates.clear();
-        let pair = self.group_pairs[i];
-        if pair.lower_bound >= best {
-            return 0;
+    /// Takes out the nearest (link, group) pair not taken yet whose bound is below `best` [m],
+    /// for `expand`; false when there is none (every remaining pair is pruned). A selection
+    /// rather than a sort: most queries take two or three pairs of a dozen.
+    pub fn next(&mut self, best: f64) -> bool {
+        let mut nearest = None;
+        let mut bound = best;
+        for (i, p) in self.group_pairs.iter().enumerate() {
+            if p.lower_bound < bound {
+                bound = p.lower_bound;
+                nearest = Some(i);
+            }
         }
+        let Some(i) = nearest else { return false };
+        self.current = self.group_pairs[i];
+        self.group_pairs[i].lower_bound = f64::INFINITY;
+        true
+    }
+
+    /// Gathers the object pairs of the (link, group) pair that `next` took out whose bound is
+    /// below `best` [m], nearest first, and returns how many (`candidate` reads them).
+    /// `objects` are those `order` saw.
+    pub fn expand(&mut self, objects: &ObjectRoots, best: f64) -> usize {
+        self.candidates.clear();
+        let pair = self.current;
         let slot = pair.link as usize;
         let link = self.links[slot];
         let Some(group) = objects.groups.get(pair.group as usize) else { return 0 };
         let capsule = link.capsule;
         for o in &objects.objects[group.objects.clone()] {
-            // |p - axis| - r1 - r2 < best  <=>  |p - axis|^2 < (best + r1 + r2)^2, for reach > 0.
-            let reach = best + capsule.radius + o.radius;
-            let d2 = capsule.axis_distance2(o.center);
+            // gap - r < best  <=>  gap^2 < (best + r)^2, for reach > 0.
+            let reach = best + capsule.radius;
+            let d2 = link.box_gap2(o.lo, o.hi);
             if reach > 0.0 && d2 < reach * reach {
-                let lower_bound = d2.sqrt() - capsule.radius - o.radius;
+                let lower_bound = d2.sqrt() - capsule.radius;
                 self.candidates.push(RootPair { lower_bound, link: link.link, slot, object: o.object });
             }
         }
@@ -215,11 +232,6 @@ impl RootStage {
     #[inline]
     pub fn candidate(&self, k: usize) -> RootPair {
         self.candidates[k]
-    }
-
-    /// True when no pair has a bound below `best`: every later group pair is pruned too.
-    pub fn exhausted(&self, i: usize, best: f64) -> bool {
-        self.group_pairs[i].lower_bound >= best
     }
 }
 

@@ -58,6 +58,8 @@ pub struct SphereTree {
     /// The leaves as one grid per primitive (`leaf_lattice`), when every primitive's are one;
     /// empty otherwise (explicit spheres, a rotation that is not orthonormal).
     lattices: Vec<LeafLattice>,
+    /// Lower and upper corners of the axis-aligned box around every leaf ball [m] (owner frame).
+    leaf_box: (Vec3, Vec3),
 }
 
 /// A node under construction.
@@ -136,6 +138,12 @@ impl SphereTree {
         &self.blocks
     }
 
+    /// Lower and upper corners of the axis-aligned box around every leaf ball [m] (owner
+    /// frame): a tighter bound of the object than the root ball for long and flat ones.
+    pub(crate) fn leaf_box(&self) -> (Vec3, Vec3) {
+        self.leaf_box
+    }
+
     /// The leaves as grids, one per primitive; empty when they are not all grids.
     pub(crate) fn lattices(&self) -> &[LeafLattice] {
         &self.lattices
@@ -199,7 +207,14 @@ impl SphereTree {
             queue.extend(draft.children.into_iter().map(|c| (c, level + 1)));
         }
         let blocks = LeafBlocks::new(&nodes);
-        SphereTree { nodes, depth, blocks, lattices: Vec::new() }
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for n in nodes.iter().filter(|n| n.is_leaf()) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(n.center[k] - n.radius);
+                hi[k] = hi[k].max(n.center[k] + n.radius);
+            }
+        }
+        SphereTree { nodes, depth, blocks, lattices: Vec::new(), leaf_box: (lo, hi) }
     }
 }
 
