@@ -7,7 +7,7 @@ use super::descend::{descend, Buffers, Fixed, Posed, Search, View};
 use super::distance_ball_ball::ball_distance;
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::leaf_block::{descend_to_blocks, Rows};
-use super::leaf_lattice::compare_lattice;
+use super::leaf_lattice::{compare_lattice, compare_line};
 use super::robot_geometry::RobotGeometry;
 use super::root_stage::{LinkRoot, ObjectRoots, RootStage};
 use super::sphere_tree::SphereTree;
@@ -196,20 +196,41 @@ pub(crate) fn robot_distance_among(
                         &mut buffers.nodes,
                     )
                 } else {
+                    let lines = &geometry.lines[link];
                     let mut improved = false;
                     for lattice in other.lattices() {
                         let bound = lattice.capsule_bound(capsule);
                         if bound >= search.best {
                             continue;
                         }
-                        let rows =
-                            posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
-                        if bound < 0.0 {
-                            search.clear_level =
-                                search.clear_level.max(rows.deepest.max(lattice.level) as usize);
-                        }
                         crate::PROBE[3].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        improved |= compare_lattice(&rows, lattice, &mut search);
+                        if lines.is_empty() {
+                            let rows = posed_rows(
+                                geometry,
+                                tree,
+                                link,
+                                pose,
+                                leaf_posed,
+                                &mut leaf_stamp[link],
+                                *epoch,
+                            );
+                            if bound < 0.0 {
+                                search.clear_level =
+                                    search.clear_level.max(rows.deepest.max(lattice.level) as usize);
+                            }
+                            improved |= compare_lattice(&rows, lattice, &mut search);
+                        } else {
+                            for line in lines {
+                                if bound < 0.0 {
+                                    search.clear_level =
+                                        search.clear_level.max(line.level.max(lattice.level) as usize);
+                                }
+                                improved |= compare_line(line, pose, lattice, &mut search);
+                                if search.collided() {
+                                    break;
+                                }
+                            }
+                        }
                         if search.collided() {
                             break;
                         }
@@ -267,7 +288,7 @@ fn collect_roots(
 ) {
     for (l, capsule) in geometry.capsules.iter().enumerate() {
         let Some(capsule) = capsule else { continue };
-        scratch.roots.links.push(LinkRoot { link: l, capsule: capsule.posed(&link_poses[l]) });
+        scratch.roots.links.push(LinkRoot::posed(l, capsule, &link_poses[l]));
     }
     scratch.roots.order(objects);
 }

@@ -13,7 +13,7 @@ use super::descend::Search;
 use super::leaf_block::Rows;
 use super::link_capsule::LinkCapsule;
 use crate::geometry::Shape;
-use crate::math::{cross, dot, norm, scale, sub, Mat3, Vec3, IDENTITY};
+use crate::math::{cross, dot, mat_vec, norm, scale, sub, Mat3, Pose, Vec3, IDENTITY};
 
 /// 2^52: adding and removing it rounds a number in [0, 2^52) to the nearest integer.
 const ROUND: f64 = 4_503_599_627_370_496.0;
@@ -125,7 +125,13 @@ impl LeafLattice {
     /// Index (grid order) of the leaf whose centre is nearest to `p` [m] (owner frame).
     #[inline]
     fn nearest(&self, p: Vec3) -> usize {
-        let local = mat_rows(&self.rotation, sub(p, self.origin));
+        self.nearest_local(mat_rows(&self.rotation, sub(p, self.origin)))
+    }
+
+    /// Index (grid order) of the leaf whose centre is nearest to the point at `local` [m] in
+    /// the grid's frame (from the centre of leaf (0, 0, 0)).
+    #[inline]
+    fn nearest_local(&self, local: Vec3) -> usize {
         let mut index = ROUND;
         for k in 0..3 {
             // The grid coordinate clamped to [0, counts - 1], then rounded to the nearest
@@ -159,6 +165,74 @@ impl LeafLattice {
         }
         d2.sqrt() - capsule.radius - self.radius
     }
+}
+
+/// The leaves of a link's primitive on one line (a capsule's, or a single ball): leaf j is
+/// centred at `origin + j step` (link frame), so a posed line costs two transforms, not one
+/// per leaf, and its leaves' grid coordinates in an obstacle's lattice step evenly too.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LeafLine {
+    /// Centre of the first leaf [m] (link frame).
+    origin: Vec3,
+    /// From one leaf centre to the next [m] (link frame); zero for one leaf.
+    step: Vec3,
+    /// Leaf radii [m], in order along the line.
+    radii: Vec<f64>,
+    /// Level of the leaves in their hierarchy.
+    pub level: u32,
+}
+
+impl LeafLattice {
+    /// The lattice as a line, when at most one axis has more than one leaf.
+    pub fn line(&self) -> Option<LeafLine> {
+        if self.top.iter().filter(|t| **t > 0.0).count() > 1 {
+            return None;
+        }
+        let first = self.leaves.first()?;
+        let last = self.leaves.last()?;
+        let steps = (self.leaves.len() - 1).max(1) as f64;
+        let step = [0, 1, 2].map(|k| (last[k] - first[k]) / steps);
+        // Every leaf on its line point, as the lattice's leaves are on their grid points.
+        for (j, leaf) in self.leaves.iter().enumerate() {
+            if (0..3).any(|k| (first[k] + j as f64 * step[k] - leaf[k]).abs() > LATTICE_TOLERANCE) {
+                return None;
+            }
+        }
+        let radii = self.leaves.iter().map(|l| l[3]).collect();
+        Some(LeafLine { origin: [first[0], first[1], first[2]], step, radii, level: self.level })
+    }
+}
+
+/// Lowers `search.best` to the smallest surface distance between a leaf of `line`, posed by
+/// `pose`, and a leaf of `lattice` where that is below it; returns true when it did. As
+/// `compare_lattice`, with the line's grid coordinates stepped rather than transformed.
+pub(crate) fn compare_line(line: &LeafLine, pose: &Pose, lattice: &LeafLattice, search: &mut Search) -> bool {
+    let c0 = pose.transform_point(line.origin);
+    let step = mat_vec(&pose.rotation, line.step);
+    let local0 = mat_rows(&lattice.rotation, sub(c0, lattice.origin));
+    let local_step = mat_rows(&lattice.rotation, step);
+    let mut improved = false;
+    for (j, &row_radius) in line.radii.iter().enumerate() {
+        let t = j as f64;
+        let local = [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
+        let Some(&[x, y, z, r]) = lattice.leaves.get(lattice.nearest_local(local)) else { continue };
+        let c = [c0[0] + t * step[0], c0[1] + t * step[1], c0[2] + t * step[2]];
+        let reach = search.best + row_radius + r;
+        let d = [c[0] - x, c[1] - y, c[2] - z];
+        let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if reach > 0.0 && d2 < reach * reach {
+            let distance = d2.sqrt() - row_radius - r;
+            if distance < search.best {
+                search.best = distance;
+                search.best_level = line.level.max(lattice.level) as usize;
+                improved = true;
+                if search.collided() {
+                    return true;
+                }
+            }
+        }
+    }
+    improved
 }
 
 /// Lowers `search.best` to the smallest surface distance between a row ball and a leaf of
@@ -281,6 +355,24 @@ mod tests {
             let found = crate::geometry::distance_ball_ball::ball_distance(p, 0.05, [x, y, z], r);
             assert!((found - brute).abs() <= 2.0 * LATTICE_TOLERANCE, "{p:?}: {found} vs {brute}");
         }
+    }
+
+    #[test]
+    fn a_capsule_s_leaves_are_a_line_and_a_box_s_are_not() {
+        let settings = TreeSettings::default();
+        let capsule = Shape::Capsule { a: [0.1, 0.2, 0.3], b: [-0.4, 0.5, 0.0], radius: 0.07 };
+        let tree = SphereTree::from_shape(&capsule, &settings).unwrap();
+        let line = LeafLattice::detect(&capsule, &leaves(&tree)).unwrap().line().unwrap();
+        assert_eq!(line.radii.len(), 8);
+        for (c, ..) in leaves(&tree) {
+            let on_line = (0..8).any(|j| {
+                (0..3).all(|k| (line.origin[k] + j as f64 * line.step[k] - c[k]).abs() < 1e-12)
+            });
+            assert!(on_line, "{c:?}");
+        }
+        let slab = Shape::Cuboid { pose: Pose::IDENTITY, half_extents: [0.55, 0.7, 0.02] };
+        let tree = SphereTree::from_shape(&slab, &settings).unwrap();
+        assert!(LeafLattice::detect(&slab, &leaves(&tree)).unwrap().line().is_none());
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The robot's sphere hierarchies: one per link, in the link frame.
 
+use super::leaf_lattice::LeafLine;
 use super::link_capsule::LinkCapsule;
 use super::sphere_tree::SphereTree;
 use super::tree_settings::TreeSettings;
@@ -31,6 +32,9 @@ pub struct RobotGeometry {
     pub(crate) leaf_offsets: Vec<usize>,
     /// A capsule around each link's leaves (link frame), the first bound of its pairs.
     pub(crate) capsules: Vec<Option<LinkCapsule>>,
+    /// Each link's leaves as lines, one per primitive (`leaf_lattice`), when every
+    /// primitive's leaves are on one; empty otherwise.
+    pub(crate) lines: Vec<Vec<LeafLine>>,
 }
 
 impl RobotGeometry {
@@ -83,8 +87,16 @@ impl RobotGeometry {
         leaf_offsets.push(leaves);
         let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
         let capsules = links.iter().map(|t| t.as_ref().map(LinkCapsule::enclosing)).collect();
-        let mut geometry =
-            RobotGeometry { links, link_names, self_pairs: Vec::new(), offsets, leaf_offsets, capsules };
+        let lines = links.iter().map(|t| t.as_ref().map(lines_of).unwrap_or_default()).collect();
+        let mut geometry = RobotGeometry {
+            links,
+            link_names,
+            self_pairs: Vec::new(),
+            offsets,
+            leaf_offsets,
+            capsules,
+            lines,
+        };
         geometry.self_pairs = super::distance_self::pairs_apart_at(&geometry, robot, &robot.home);
         Ok(geometry)
     }
@@ -174,4 +186,10 @@ fn rename(e: Error, link: &str) -> Error {
         }
         other => other,
     }
+}
+
+/// The leaves of `tree` as one line per primitive; empty unless every primitive's are a line.
+fn lines_of(tree: &SphereTree) -> Vec<LeafLine> {
+    let lines: Option<Vec<LeafLine>> = tree.lattices().iter().map(|l| l.line()).collect();
+    lines.filter(|l| !l.is_empty()).unwrap_or_default()
 }

@@ -12,7 +12,7 @@
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::link_capsule::LinkCapsule;
 use super::sphere_tree::SphereTree;
-use crate::math::Vec3;
+use crate::math::{add, sub, Pose, Vec3};
 use std::ops::Range;
 
 /// The level-0 bound of one posed link.
@@ -22,9 +22,26 @@ pub(crate) struct LinkRoot {
     pub link: usize,
     /// The capsule around the link's leaves, world frame.
     pub capsule: LinkCapsule,
+    /// Lower and upper corners of the box around the capsule's axis [m] (world frame).
+    lo: Vec3,
+    hi: Vec3,
 }
 
 impl LinkRoot {
+    /// The bound of link `link`, whose capsule in its own frame is `capsule`, posed by `pose`.
+    #[inline]
+    pub fn posed(link: usize, capsule: &LinkCapsule, pose: &Pose) -> LinkRoot {
+        let a = pose.transform_point(capsule.a);
+        let b = pose.transform_point(add(capsule.a, capsule.axis));
+        let (mut lo, mut hi) = (a, b);
+        for k in 0..3 {
+            if b[k] < a[k] {
+                (lo[k], hi[k]) = (b[k], a[k]);
+            }
+        }
+        LinkRoot { link, capsule: LinkCapsule { a, axis: sub(b, a), ..*capsule }, lo, hi }
+    }
+
     /// Surface distance [m] from the capsule to the box [lo, hi], bounded below by the gap
     /// between the box and the capsule's own bounding box.
     #[inline]
@@ -35,12 +52,9 @@ impl LinkRoot {
     /// Squared gap [m^2] between the box [lo, hi] and the box around the capsule's axis.
     #[inline]
     fn box_gap2(&self, lo: Vec3, hi: Vec3) -> f64 {
-        let (a, axis) = (self.capsule.a, self.capsule.axis);
         let mut d2 = 0.0;
         for k in 0..3 {
-            let (p, q) = (a[k], a[k] + axis[k]);
-            let (cap_lo, cap_hi) = if p < q { (p, q) } else { (q, p) };
-            let gap = positive_gap(lo[k] - cap_hi, cap_lo - hi[k]);
+            let gap = positive_gap(lo[k] - self.hi[k], self.lo[k] - hi[k]);
             d2 += gap * gap;
         }
         d2
@@ -164,6 +178,9 @@ pub(crate) struct RootStage {
     group_pairs: Vec<GroupPair>,
     /// The pair `next` took out last.
     current: GroupPair,
+    /// Whether `next` took out the nearest pair yet, and where it goes on from.
+    started: bool,
+    cursor: usize,
     /// The object pairs of the group pair being examined, nearest first.
     candidates: Vec<RootPair>,
 }
@@ -172,37 +189,58 @@ impl RootStage {
     /// Forgets the previous query (keeps the buffers).
     pub fn clear(&mut self) {
         self.links.clear();
-        self.group_pairs.clear();
         self.candidates.clear();
     }
 
     /// Computes every (link, group) bound against the groups of `objects`. Call after the
-    /// links are collected; `next` then hands them out nearest first.
+    /// links are collected; `next` then hands them out.
     pub fn order(&mut self, objects: &ObjectRoots) {
-        for (l, link) in self.links.iter().enumerate() {
-            for (g, group) in objects.groups.iter().enumerate() {
+        let groups = objects.groups.len();
+        self.group_pairs.resize(self.links.len() * groups, GroupPair::default());
+        self.cursor = 0;
+        self.started = false;
+        if groups == 0 {
+            return;
+        }
+        for ((l, link), pairs) in self.links.iter().enumerate().zip(self.group_pairs.chunks_exact_mut(groups)) {
+            for ((g, group), pair) in objects.groups.iter().enumerate().zip(pairs) {
                 let lower_bound = link.box_distance(group.lo, group.hi);
-                self.group_pairs.push(GroupPair { lower_bound, link: l as u32, group: g as u32 });
+                *pair = GroupPair { lower_bound, link: l as u32, group: g as u32 };
             }
         }
     }
 
-    /// Takes out the nearest (link, group) pair not taken yet whose bound is below `best` [m],
-    /// for `expand`; false when there is none (every remaining pair is pruned). A selection
-    /// rather than a sort: most queries take two or three pairs of a dozen.
+    /// Takes out the next (link, group) pair whose bound is below `best` [m], for `expand`;
+    /// false when there is none. The nearest pair comes first, so that `best` is tight early;
+    /// the others follow in order, each pruned by one comparison (cheaper than sorting them:
+    /// most queries examine two or three pairs of a dozen).
     pub fn next(&mut self, best: f64) -> bool {
-        let mut nearest = None;
-        let mut bound = best;
-        for (i, p) in self.group_pairs.iter().enumerate() {
-            if p.lower_bound < bound {
-                bound = p.lower_bound;
-                nearest = Some(i);
+        if !self.started {
+            self.started = true;
+            let mut nearest = None;
+            let mut bound = best;
+            for (i, p) in self.group_pairs.iter().enumerate() {
+                if p.lower_bound < bound {
+                    bound = p.lower_bound;
+                    nearest = Some(i);
+                }
+            }
+            let Some(i) = nearest else {
+                self.cursor = self.group_pairs.len();
+                return false;
+            };
+            self.current = self.group_pairs[i];
+            self.group_pairs[i].lower_bound = f64::INFINITY;
+            return true;
+        }
+        while let Some(&pair) = self.group_pairs.get(self.cursor) {
+            self.cursor += 1;
+            if pair.lower_bound < best {
+                self.current = pair;
+                return true;
             }
         }
-        let Some(i) = nearest else { return false };
-        self.current = self.group_pairs[i];
-        self.group_pairs[i].lower_bound = f64::INFINITY;
-        true
+        false
     }
 
     /// Gathers the object pairs of the (link, group) pair that `next` took out whose bound is
@@ -273,9 +311,8 @@ mod tests {
     #[test]
     fn a_capsule_box_distance_is_the_gap_to_the_nearest_face_less_the_radius() {
         let (lo, hi) = ([0.0; 3], [1.0; 3]);
-        let link = |a: Vec3, b: Vec3, radius: f64| LinkRoot {
-            link: 0,
-            capsule: LinkCapsule::from_ends(a, b, radius),
+        let link = |a: Vec3, b: Vec3, radius: f64| {
+            LinkRoot::posed(0, &LinkCapsule::from_ends(a, b, radius), &Pose::IDENTITY)
         };
         assert!((link([3.0, 0.5, 0.5], [4.0, 0.5, 0.5], 0.5).box_distance(lo, hi) - 1.5).abs() < 1e-15);
         assert!(
