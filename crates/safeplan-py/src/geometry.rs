@@ -6,7 +6,7 @@ use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethod
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::geometry::{
-    distance_batch, Distance, DistanceQuery, Environment, Excluded, Human, HumanRegion, ObjectRef, Obstacle,
+    distance_batch_each, DistanceQuery, Environment, Excluded, Human, HumanRegion, ObjectRef, Obstacle,
     RobotGeometry, Shape, SphereTree, TreeSettings,
 };
 use safeplan::kinematics::{forward_kinematics_into, Frames};
@@ -14,7 +14,7 @@ use safeplan::math::{Pose, Vec3};
 use safeplan::robot::Robot;
 use safeplan::Error;
 
-use crate::convert::{array, detached, guard, q_batch, QBatch};
+use crate::convert::{detached, guard, q_batch, QBatch};
 use crate::robot::PyRobot;
 
 /// A primitive as Python passes it: (kind, values) with kind "sphere" [cx cy cz r],
@@ -89,70 +89,117 @@ pub struct CoreScene {
     pub environment: Arc<Environment>,
 }
 
-/// One cell of a distance result per configuration, as numpy columns.
-struct Columns {
-    distance: Vec<f64>,
-    collision: Vec<bool>,
-    level: Vec<i64>,
-    link: Vec<i64>,
-    obstacle: Vec<i64>,
-    human: Vec<i64>,
-    region: Vec<i64>,
-    other_link: Vec<i64>,
-    /// Index into `labels` per configuration (-1: nothing measured).
-    object_id: Vec<i64>,
-    labels: Vec<String>,
+/// The result columns of a distance batch, as numpy arrays written in place (one pass over
+/// the results, no intermediate vectors: the hot batched path).
+struct Columns<'py> {
+    distance: Bound<'py, PyArray1<f64>>,
+    collision: Bound<'py, PyArray1<bool>>,
+    /// level, link, obstacle, human, region, other_link, object_id (-1 where not applicable).
+    ints: [Bound<'py, PyArray1<i64>>; 7],
 }
 
-impl Columns {
-    fn new(results: &[Distance], env: &Environment) -> Columns {
-        let idx = |f: fn(&ObjectRef) -> Option<usize>| {
-            results.iter().map(|d| f(&d.object).map_or(-1, |i| i as i64)).collect::<Vec<_>>()
+/// Keys of `Columns::ints`, in order.
+const INT_COLUMNS: [&str; 7] = ["level", "link", "obstacle", "human", "region", "other_link", "object_id"];
+
+impl<'py> Columns<'py> {
+    /// Runs `query` over the batch `b` and writes every result into fresh arrays.
+    fn run(
+        py: Python<'py>,
+        b: &QBatch,
+        scene: (&Robot, &RobotGeometry, &Environment),
+        excluded: &Excluded,
+        query: DistanceQuery,
+    ) -> PyResult<Columns<'py>> {
+        let (robot, geometry, env) = scene;
+        let n = b.n;
+        // SAFETY: `distance_batch_each` hands over every one of the n results (indices 0..n,
+        // in order) when it returns Ok, and none when it fails; on failure the arrays are
+        // dropped unread, so Python never sees an unwritten element.
+        let (distance, collision, ints) = unsafe {
+            (
+                PyArray1::<f64>::new(py, [n], false),
+                PyArray1::<bool>::new(py, [n], false),
+                std::array::from_fn(|_| PyArray1::<i64>::new(py, [n], false)),
+            )
         };
-        Columns {
-            distance: results.iter().map(|d| d.distance).collect(),
-            collision: results.iter().map(|d| d.collision).collect(),
-            level: results.iter().map(|d| d.level as i64).collect(),
-            link: results
-                .iter()
-                .map(|d| if d.object == ObjectRef::None { -1 } else { d.link as i64 })
-                .collect(),
-            obstacle: idx(|o| if let ObjectRef::Obstacle(i) = o { Some(*i) } else { None }),
-            human: idx(|o| if let ObjectRef::Human { human, .. } = o { Some(*human) } else { None }),
-            region: idx(|o| if let ObjectRef::Human { region, .. } = o { Some(*region) } else { None }),
-            other_link: idx(|o| if let ObjectRef::Link(i) = o { Some(*i) } else { None }),
-            object_id: results.iter().map(|d| object_id(&d.object, env)).collect(),
-            labels: object_labels(env),
+        {
+            let (mut dw, mut cw) = (distance.readwrite(), collision.readwrite());
+            let mut iw: Vec<_> = ints.iter().map(|a| a.readwrite()).collect();
+            let (ds, cs) = (dw.as_slice_mut()?, cw.as_slice_mut()?);
+            let mut is: Vec<&mut [i64]> = Vec::with_capacity(7);
+            for w in iw.iter_mut() {
+                is.push(w.as_slice_mut()?);
+            }
+            let offsets = region_offsets(env);
+            let values = &b.values;
+            detached(py, || {
+                distance_batch_each(robot, geometry, env, excluded, values, query, |i, d| {
+                    ds[i] = d.distance;
+                    cs[i] = d.collision;
+                    let (obstacle, human, region, other_link) = match d.object {
+                        ObjectRef::Obstacle(o) => (o as i64, -1, -1, -1),
+                        ObjectRef::Human { human, region } => (-1, human as i64, region as i64, -1),
+                        ObjectRef::Link(l) => (-1, -1, -1, l as i64),
+                        ObjectRef::None => (-1, -1, -1, -1),
+                    };
+                    let link = if d.object == ObjectRef::None { -1 } else { d.link as i64 };
+                    let row = [
+                        d.level as i64,
+                        link,
+                        obstacle,
+                        human,
+                        region,
+                        other_link,
+                        object_id(&d.object, &offsets),
+                    ];
+                    for (column, value) in is.iter_mut().zip(row) {
+                        column[i] = value;
+                    }
+                })
+            })?;
         }
+        Ok(Columns { distance, collision, ints })
     }
 
-    fn into_dict<'py>(self, py: Python<'py>, b: &QBatch, robot: &Robot) -> PyResult<Bound<'py, PyDict>> {
+    fn into_dict(
+        self,
+        py: Python<'py>,
+        b: &QBatch,
+        robot: &Robot,
+        env: &Environment,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item("distance", array(py, self.distance, b, &[])?)?;
-        d.set_item("collision", shaped(py, self.collision, b)?)?;
-        for (key, col) in [
-            ("level", self.level),
-            ("link", self.link),
-            ("obstacle", self.obstacle),
-            ("human", self.human),
-            ("region", self.region),
-            ("other_link", self.other_link),
-        ] {
-            d.set_item(key, shaped(py, col, b)?)?;
-        }
-        let link_names: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
+        let shape: Vec<usize> = if b.single { Vec::new() } else { vec![b.n] };
+        let labels = object_labels(env);
         if b.single {
-            let id = self.object_id.first().copied().unwrap_or(-1);
+            let id: i64 = self.ints[6].readonly().as_slice()?.first().copied().unwrap_or(-1);
             d.set_item(
                 "label",
-                usize::try_from(id).ok().and_then(|i| self.labels.get(i).cloned()).unwrap_or_default(),
+                usize::try_from(id).ok().and_then(|i| labels.get(i).cloned()).unwrap_or_default(),
             )?;
         }
-        d.set_item("object_id", shaped(py, self.object_id, b)?)?;
-        d.set_item("labels", self.labels)?;
+        d.set_item("distance", self.distance.reshape(shape.clone())?)?;
+        d.set_item("collision", self.collision.reshape(shape.clone())?)?;
+        for (key, column) in INT_COLUMNS.iter().zip(self.ints) {
+            d.set_item(*key, column.reshape(shape.clone())?)?;
+        }
+        let link_names: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
+        d.set_item("labels", labels)?;
         d.set_item("link_names", link_names)?;
         Ok(d)
     }
+}
+
+/// Where each person's regions start in `object_id` order: after the obstacles and the
+/// regions of the people before.
+fn region_offsets(env: &Environment) -> Vec<usize> {
+    let mut offsets = Vec::with_capacity(env.humans.len());
+    let mut next = env.obstacles.len();
+    for h in &env.humans {
+        offsets.push(next);
+        next += h.regions.len();
+    }
+    offsets
 }
 
 /// Labels of every object, in `object_id` order: obstacles, then each person's regions, then links.
@@ -164,25 +211,13 @@ fn object_labels(env: &Environment) -> Vec<String> {
     out
 }
 
-fn object_id(object: &ObjectRef, env: &Environment) -> i64 {
+fn object_id(object: &ObjectRef, region_offsets: &[usize]) -> i64 {
     match *object {
         ObjectRef::None => -1,
         ObjectRef::Obstacle(i) => i as i64,
-        ObjectRef::Human { human, region } => {
-            let before: usize = env.humans[..human].iter().map(|h| h.regions.len()).sum();
-            (env.obstacles.len() + before + region) as i64
-        }
+        ObjectRef::Human { human, region } => (region_offsets[human] + region) as i64,
         ObjectRef::Link(i) => -2 - i as i64,
     }
-}
-
-fn shaped<'py, T: numpy::Element>(
-    py: Python<'py>,
-    data: Vec<T>,
-    b: &QBatch,
-) -> PyResult<Bound<'py, PyArrayDyn<T>>> {
-    let shape: Vec<usize> = if b.single { Vec::new() } else { vec![b.n] };
-    PyArray1::from_vec(py, data).reshape(shape)
 }
 
 impl CoreScene {
@@ -194,11 +229,9 @@ impl CoreScene {
         query: DistanceQuery,
     ) -> PyResult<Bound<'py, PyDict>> {
         let b = q_batch(q, self.robot.dof(), "q")?;
-        let (robot, geometry, env) = (self.robot.clone(), self.geometry.clone(), self.environment.clone());
+        let (robot, geometry, env) = (&*self.robot, &*self.geometry, &*self.environment);
         let ex = Excluded::from_list(excluded_regions);
-        let values = &b.values;
-        let results = detached(py, || distance_batch(&robot, &geometry, &env, &ex, values, query))?;
-        Columns::new(&results, &env).into_dict(py, &b, &robot)
+        Columns::run(py, &b, (robot, geometry, env), &ex, query)?.into_dict(py, &b, robot, env)
     }
 }
 

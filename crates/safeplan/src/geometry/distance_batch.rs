@@ -32,21 +32,44 @@ pub fn distance_batch(
     q: &[f64],
     query: DistanceQuery,
 ) -> Result<Vec<Distance>> {
-    let n = check_batch(robot, q)?;
+    let mut out = Vec::with_capacity(q.len() / robot.dof().max(1));
+    distance_batch_each(robot, geometry, env, excluded, q, query, |_, d| out.push(d))?;
+    Ok(out)
+}
+
+/// `distance_batch`, handing each configuration's result to `f` (its index, the result) in
+/// order instead of collecting them: the bindings write them straight into their arrays. On
+/// an error (a bad batch or exclusion), `f` is never called.
+pub fn distance_batch_each(
+    robot: &Robot,
+    geometry: &RobotGeometry,
+    env: &Environment,
+    excluded: &Excluded,
+    q: &[f64],
+    query: DistanceQuery,
+    mut f: impl FnMut(usize, Distance),
+) -> Result<()> {
+    check_batch(robot, q)?;
     excluded.validate(env)?;
     let mut scratch = DistanceScratch::new(geometry);
     // The environment is the same for every configuration: its obstacles are gathered once.
     let mut objects = ObjectRoots::default();
     objects.collect(env, excluded);
-    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
     for_each_link_poses(robot, q, |poses| {
-        out.push(match query {
-            DistanceQuery::Hierarchical => robot_distance_among(geometry, poses, env, &objects, &mut scratch),
-            DistanceQuery::BruteForce => {
-                robot_distance_brute_force(geometry, poses, env, excluded, &mut scratch)
-            }
-            DistanceQuery::SelfDistance => self_distance(geometry, poses, &mut scratch),
-        });
+        f(
+            i,
+            match query {
+                DistanceQuery::Hierarchical => {
+                    robot_distance_among(geometry, poses, env, &objects, &mut scratch)
+                }
+                DistanceQuery::BruteForce => {
+                    robot_distance_brute_force(geometry, poses, env, excluded, &mut scratch)
+                }
+                DistanceQuery::SelfDistance => self_distance(geometry, poses, &mut scratch),
+            },
+        );
+        i += 1;
     });
-    Ok(out)
+    Ok(())
 }

@@ -214,7 +214,8 @@ pub(crate) fn compare_line(line: &LeafLine, pose: &Pose, lattice: &LeafLattice, 
     let mut improved = false;
     for (j, &row_radius) in line.radii.iter().enumerate() {
         let t = j as f64;
-        let local = [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
+        let local =
+            [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
         let Some(&[x, y, z, r]) = lattice.leaves.get(lattice.nearest_local(local)) else { continue };
         let c = [c0[0] + t * step[0], c0[1] + t * step[1], c0[2] + t * step[2]];
         let reach = search.best + row_radius + r;
@@ -365,9 +366,8 @@ mod tests {
         let line = LeafLattice::detect(&capsule, &leaves(&tree)).unwrap().line().unwrap();
         assert_eq!(line.radii.len(), 8);
         for (c, ..) in leaves(&tree) {
-            let on_line = (0..8).any(|j| {
-                (0..3).all(|k| (line.origin[k] + j as f64 * line.step[k] - c[k]).abs() < 1e-12)
-            });
+            let on_line = (0..8)
+                .any(|j| (0..3).all(|k| (line.origin[k] + j as f64 * line.step[k] - c[k]).abs() < 1e-12));
             assert!(on_line, "{c:?}");
         }
         let slab = Shape::Cuboid { pose: Pose::IDENTITY, half_extents: [0.55, 0.7, 0.02] };

@@ -3,7 +3,7 @@
 //! 0.32 m, the capsule around its leaves 0.13 m), used before a link pair is descended.
 
 use super::sphere_tree::{SphereTree, CONTAINMENT_SLACK};
-use crate::math::{add, distance, dot, mat_vec, scale, sub, Pose, Vec3};
+use crate::math::{add, distance, dot, scale, sub, Vec3};
 
 /// The points within `radius` [m] of the segment from `a` to `a + axis` [m] (owner frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,12 +66,6 @@ impl LinkCapsule {
         LinkCapsule::from_ends(a, b, reach + CONTAINMENT_SLACK)
     }
 
-    /// The capsule moved by `pose` (lengths, hence `inverse_length2`, are kept).
-    #[inline]
-    pub fn posed(&self, pose: &Pose) -> LinkCapsule {
-        LinkCapsule { a: pose.transform_point(self.a), axis: mat_vec(&pose.rotation, self.axis), ..*self }
-    }
-
     /// Squared distance [m^2] from `p` [m] to the axis.
     #[inline]
     pub fn axis_distance2(&self, p: Vec3) -> f64 {
@@ -100,7 +94,7 @@ mod tests {
         let shapes = [
             Shape::Capsule { a: [-0.4318, 0.0, 0.17], b: [0.0, 0.0, 0.17], radius: 0.10 },
             Shape::Cuboid {
-                pose: Pose::new(crate::math::rpy(0.3, 0.2, 0.1), [0.1, 0.2, 0.0]),
+                pose: crate::math::Pose::new(crate::math::rpy(0.3, 0.2, 0.1), [0.1, 0.2, 0.0]),
                 half_extents: [0.3, 0.1, 0.05],
             },
             Shape::Sphere { center: [0.2, 0.0, 0.0], radius: 0.05 },

@@ -30,7 +30,7 @@ pub mod sphere_tree;
 pub mod tree_settings;
 
 pub use ball::Ball;
-pub use distance_batch::{distance_batch, DistanceQuery};
+pub use distance_batch::{distance_batch, distance_batch_each, DistanceQuery};
 pub(crate) use distance_robot_environment::robot_distance_among;
 pub use distance_robot_environment::{robot_distance, robot_distance_brute_force, Distance, DistanceScratch};
 pub use distance_self::{self_distance, self_distance_brute_force};

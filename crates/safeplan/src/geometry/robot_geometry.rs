@@ -86,8 +86,10 @@ impl RobotGeometry {
         }
         leaf_offsets.push(leaves);
         let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
-        let capsules = links.iter().map(|t| t.as_ref().map(LinkCapsule::enclosing)).collect();
+        let capsules: Vec<Option<LinkCapsule>> =
+            links.iter().map(|t| t.as_ref().map(LinkCapsule::enclosing)).collect();
         let lines = links.iter().map(|t| t.as_ref().map(lines_of).unwrap_or_default()).collect();
+
         let mut geometry = RobotGeometry {
             links,
             link_names,

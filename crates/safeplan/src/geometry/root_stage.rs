@@ -33,6 +33,13 @@ impl LinkRoot {
     pub fn posed(link: usize, capsule: &LinkCapsule, pose: &Pose) -> LinkRoot {
         let a = pose.transform_point(capsule.a);
         let b = pose.transform_point(add(capsule.a, capsule.axis));
+        LinkRoot::from_ends(link, capsule, a, b)
+    }
+
+    /// The bound of link `link`, whose capsule `capsule` has its axis ends posed at `a` and
+    /// `b` [m] (world frame).
+    #[inline]
+    pub fn from_ends(link: usize, capsule: &LinkCapsule, a: Vec3, b: Vec3) -> LinkRoot {
         let (mut lo, mut hi) = (a, b);
         for k in 0..3 {
             if b[k] < a[k] {
@@ -202,7 +209,8 @@ impl RootStage {
         if groups == 0 {
             return;
         }
-        for ((l, link), pairs) in self.links.iter().enumerate().zip(self.group_pairs.chunks_exact_mut(groups)) {
+        for ((l, link), pairs) in self.links.iter().enumerate().zip(self.group_pairs.chunks_exact_mut(groups))
+        {
             for ((g, group), pair) in objects.groups.iter().enumerate().zip(pairs) {
                 let lower_bound = link.box_distance(group.lo, group.hi);
                 *pair = GroupPair { lower_bound, link: l as u32, group: g as u32 };
