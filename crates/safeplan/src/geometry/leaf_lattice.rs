@@ -211,29 +211,25 @@ pub(crate) fn compare_line(line: &LeafLine, pose: &Pose, lattice: &LeafLattice, 
     let step = mat_vec(&pose.rotation, line.step);
     let local0 = mat_rows(&lattice.rotation, sub(c0, lattice.origin));
     let local_step = mat_rows(&lattice.rotation, step);
-    let mut improved = false;
+    // Every row's distance, and their minimum without a branch per row (which rows come
+    // nearest is not predictable); the square roots pipeline.
+    let mut nearest = f64::INFINITY;
     for (j, &row_radius) in line.radii.iter().enumerate() {
         let t = j as f64;
         let local =
             [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
         let Some(&[x, y, z, r]) = lattice.leaves.get(lattice.nearest_local(local)) else { continue };
         let c = [c0[0] + t * step[0], c0[1] + t * step[1], c0[2] + t * step[2]];
-        let reach = search.best + row_radius + r;
         let d = [c[0] - x, c[1] - y, c[2] - z];
-        let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if reach > 0.0 && d2 < reach * reach {
-            let distance = d2.sqrt() - row_radius - r;
-            if distance < search.best {
-                search.best = distance;
-                search.best_level = line.level.max(lattice.level) as usize;
-                improved = true;
-                if search.collided() {
-                    return true;
-                }
-            }
-        }
+        let distance = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - row_radius - r;
+        nearest = if distance < nearest { distance } else { nearest };
     }
-    improved
+    if nearest < search.best {
+        search.best = nearest;
+        search.best_level = line.level.max(lattice.level) as usize;
+        return true;
+    }
+    false
 }
 
 /// Lowers `search.best` to the smallest surface distance between a row ball and a leaf of

@@ -68,20 +68,24 @@ impl LinkRoot {
     }
 }
 
-/// An object that counts as an obstacle, with the box around its leaf balls.
+/// An object that counts as an obstacle, with the boxes around its leaves.
 #[derive(Debug, Clone, Copy)]
 struct ObjectRoot {
     object: ObjectRef,
     /// Lower and upper corners of the box around the object's leaf balls [m] (world frame).
     lo: Vec3,
     hi: Vec3,
+    /// The box around its leaf centres [m] (world frame) and its largest leaf radius [m].
+    center_lo: Vec3,
+    center_hi: Vec3,
+    radius: f64,
 }
 
-/// A run of objects in `RootStage::objects` and the box around their root balls.
+/// A run of objects in `ObjectRoots::objects` and the box around their leaf balls.
 #[derive(Debug, Clone)]
 struct Group {
     objects: Range<usize>,
-    /// Lower and upper corners of the box around the objects' boxes [m] (world frame).
+    /// Lower and upper corners of the box around the objects' leaf balls [m] (world frame).
     lo: Vec3,
     hi: Vec3,
 }
@@ -150,10 +154,11 @@ impl ObjectRoots {
     #[inline]
     fn push_object(&mut self, object: ObjectRef, tree: &SphereTree) {
         let (lo, hi) = tree.leaf_box();
-        self.objects.push(ObjectRoot { object, lo, hi });
+        let (center_lo, center_hi, radius) = tree.center_box();
+        self.objects.push(ObjectRoot { object, lo, hi, center_lo, center_hi, radius });
     }
 
-    /// Ends the group of the objects from `start` on: the box around their root balls.
+    /// Ends the group of the objects from `start` on: the box around their leaf balls.
     fn close_group(&mut self, start: usize) {
         let end = self.objects.len();
         if start == end {
@@ -162,13 +167,8 @@ impl ObjectRoots {
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
         for o in &self.objects[start..end] {
             for k in 0..3 {
-                // Plain comparisons (not f64::min): the boxes are finite, validated at build.
-                if o.lo[k] < lo[k] {
-                    lo[k] = o.lo[k];
-                }
-                if o.hi[k] > hi[k] {
-                    hi[k] = o.hi[k];
-                }
+                lo[k] = lo[k].min(o.lo[k]);
+                hi[k] = hi[k].max(o.hi[k]);
             }
         }
         self.groups.push(Group { objects: start..end, lo, hi });
@@ -262,11 +262,11 @@ impl RootStage {
         let Some(group) = objects.groups.get(pair.group as usize) else { return 0 };
         let capsule = link.capsule;
         for o in &objects.objects[group.objects.clone()] {
-            // gap - r < best  <=>  gap^2 < (best + r)^2, for reach > 0.
-            let reach = best + capsule.radius;
-            let d2 = link.box_gap2(o.lo, o.hi);
+            // gap - r1 - r2 < best  <=>  gap^2 < (best + r1 + r2)^2, for reach > 0.
+            let reach = best + capsule.radius + o.radius;
+            let d2 = link.box_gap2(o.center_lo, o.center_hi);
             if reach > 0.0 && d2 < reach * reach {
-                let lower_bound = d2.sqrt() - capsule.radius;
+                let lower_bound = d2.sqrt() - capsule.radius - o.radius;
                 self.candidates.push(RootPair { lower_bound, link: link.link, slot, object: o.object });
             }
         }

@@ -60,6 +60,8 @@ pub struct SphereTree {
     lattices: Vec<LeafLattice>,
     /// Lower and upper corners of the axis-aligned box around every leaf ball [m] (owner frame).
     leaf_box: (Vec3, Vec3),
+    /// The box around the leaf centres [m] (owner frame) and the largest leaf radius [m].
+    center_box: (Vec3, Vec3, f64),
 }
 
 /// A node under construction.
@@ -144,6 +146,13 @@ impl SphereTree {
         self.leaf_box
     }
 
+    /// Lower and upper corners of the box around the leaf centres [m] (owner frame) and the
+    /// largest leaf radius [m]: every leaf ball is within that radius of the box, a bound
+    /// tighter than `leaf_box` off its faces.
+    pub(crate) fn center_box(&self) -> (Vec3, Vec3, f64) {
+        self.center_box
+    }
+
     /// The leaves as grids, one per primitive; empty when they are not all grids.
     pub(crate) fn lattices(&self) -> &[LeafLattice] {
         &self.lattices
@@ -208,13 +217,18 @@ impl SphereTree {
         }
         let blocks = LeafBlocks::new(&nodes);
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        let (mut clo, mut chi, mut radius) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], 0.0f64);
         for n in nodes.iter().filter(|n| n.is_leaf()) {
             for k in 0..3 {
                 lo[k] = lo[k].min(n.center[k] - n.radius);
                 hi[k] = hi[k].max(n.center[k] + n.radius);
+                clo[k] = clo[k].min(n.center[k]);
+                chi[k] = chi[k].max(n.center[k]);
             }
+            radius = radius.max(n.radius);
         }
-        SphereTree { nodes, depth, blocks, lattices: Vec::new(), leaf_box: (lo, hi) }
+        let center_box = (clo, chi, radius);
+        SphereTree { nodes, depth, blocks, lattices: Vec::new(), leaf_box: (lo, hi), center_box }
     }
 }
 
