@@ -4,10 +4,11 @@
 //! the grid's own frame, and the nearest grid coordinate along an axis is the point's
 //! coordinate rounded and clamped to the grid.
 //!
-//! Exact, as brute force is: a lattice is kept only when every leaf lies within
-//! `LATTICE_TOLERANCE` of its ideal grid point in an orthonormal frame, and the distance is then
-//! measured to the stored leaf centre, formed as `ball_distance` forms it, so the leaf found is
-//! at most 2 x `LATTICE_TOLERANCE` farther than the nearest one (on a tie within rounding).
+//! The distance is measured in the grid's frame to the nearest ideal grid point, less the
+//! largest leaf radius: no leaf is loaded. It equals brute force (the smallest surface distance
+//! to the stored leaves) to within `LATTICE_TOLERANCE`, since a lattice is kept only when every
+//! leaf centre lies within that of its ideal grid point and every radius within that of the
+//! largest, in a frame orthonormal to 1e-14 (measured: ~1e-16 m for generated coverings).
 
 use super::descend::Search;
 use super::leaf_block::Rows;
@@ -18,10 +19,10 @@ use crate::math::{cross, dot, mat_vec, norm, scale, sub, Mat3, Pose, Vec3, IDENT
 /// 2^52: adding and removing it rounds a number in [0, 2^52) to the nearest integer.
 const ROUND: f64 = 4_503_599_627_370_496.0;
 
-/// Largest distance [m] of a leaf centre from its ideal grid point for the grid to be used
-/// (ours: far above the rounding of generated centres, ~1e-15 m; far below the 1e-12 m to
-/// which the query must equal brute force).
-pub(crate) const LATTICE_TOLERANCE: f64 = 2.5e-13;
+/// Largest distance [m] of a leaf centre from its ideal grid point, and of a leaf radius from
+/// the largest, for the grid to be used (ours: far above the rounding of generated coverings,
+/// ~1e-16 m; with the frame's rounding, the query stays within 1e-12 m of brute force).
+pub(crate) const LATTICE_TOLERANCE: f64 = 1e-13;
 
 /// The leaves of one primitive's covering as a grid of `counts` equal balls: leaf (i, j, k) is
 /// centred at `origin + i s0 e0 + j s1 e1 + k s2 e2`, with `e` the rows of `rotation`.
@@ -31,7 +32,9 @@ pub(crate) struct LeafLattice {
     rotation: Mat3,
     /// Centre of leaf (0, 0, 0), owner frame [m].
     origin: Vec3,
-    /// 1 / spacing [1/m] per axis; 0 along an axis of one leaf.
+    /// Spacing of the leaf centres [m] per axis, and its inverse [1/m]; 0 along an axis of
+    /// one leaf.
+    spacing: Vec3,
     inverse_spacing: Vec3,
     /// counts - 1 per axis: the largest grid coordinate.
     top: Vec3,
@@ -112,6 +115,7 @@ impl LeafLattice {
         Some(LeafLattice {
             rotation,
             origin,
+            spacing,
             inverse_spacing,
             top,
             extent,
@@ -122,28 +126,32 @@ impl LeafLattice {
         })
     }
 
-    /// Index (grid order) of the leaf whose centre is nearest to `p` [m] (owner frame).
+    /// Squared distance [m^2] from the point at `local` [m] in the grid's frame (from the
+    /// centre of leaf (0, 0, 0)) to the nearest grid point: per axis, the coordinate clamped to
+    /// the grid and rounded to a grid step (by adding and removing 2^52: no libm call).
     #[inline]
-    fn nearest(&self, p: Vec3) -> usize {
-        self.nearest_local(mat_rows(&self.rotation, sub(p, self.origin)))
-    }
-
-    /// Index (grid order) of the leaf whose centre is nearest to the point at `local` [m] in
-    /// the grid's frame (from the centre of leaf (0, 0, 0)).
-    #[inline]
-    fn nearest_local(&self, local: Vec3) -> usize {
-        let mut index = ROUND;
+    fn nearest_squared(&self, local: Vec3) -> f64 {
+        let mut d2 = 0.0;
         for k in 0..3 {
-            // The grid coordinate clamped to [0, counts - 1], then rounded to the nearest
-            // integer by adding and removing 2^52 (no libm call).
             let u = local[k] * self.inverse_spacing[k];
             let u = if u > 0.0 { u } else { 0.0 };
             let u = if u < self.top[k] { u } else { self.top[k] };
-            index += ((u + ROUND) - ROUND) * self.stride[k];
+            let e = local[k] - ((u + ROUND) - ROUND) * self.spacing[k];
+            d2 += e * e;
         }
-        // 2^52 + i for an integer i < 2^52 has i in its mantissa bits: no float-to-int conversion
-        // (whose saturation checks cost more than the rest of the lookup).
-        (index.to_bits() - ROUND.to_bits()) as usize
+        d2
+    }
+
+    /// Index (grid order) of the leaf whose centre is nearest to `p` [m] (owner frame).
+    #[cfg(test)]
+    fn nearest(&self, p: Vec3) -> usize {
+        let local = mat_rows(&self.rotation, sub(p, self.origin));
+        let mut index = 0.0;
+        for k in 0..3 {
+            let u = (local[k] * self.inverse_spacing[k]).clamp(0.0, self.top[k]).round();
+            index += u * self.stride[k];
+        }
+        index as usize
     }
 
     /// Lower bound [m] of the surface distance between any ball inside `capsule` (world =
@@ -212,16 +220,13 @@ pub(crate) fn compare_line(line: &LeafLine, pose: &Pose, lattice: &LeafLattice, 
     let local0 = mat_rows(&lattice.rotation, sub(c0, lattice.origin));
     let local_step = mat_rows(&lattice.rotation, step);
     // Every row's distance, and their minimum without a branch per row (which rows come
-    // nearest is not predictable); the square roots pipeline.
+    // nearest is not predictable); nothing is loaded but the row radii.
     let mut nearest = f64::INFINITY;
     for (j, &row_radius) in line.radii.iter().enumerate() {
         let t = j as f64;
         let local =
             [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
-        let Some(&[x, y, z, r]) = lattice.leaves.get(lattice.nearest_local(local)) else { continue };
-        let c = [c0[0] + t * step[0], c0[1] + t * step[1], c0[2] + t * step[2]];
-        let d = [c[0] - x, c[1] - y, c[2] - z];
-        let distance = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - row_radius - r;
+        let distance = lattice.nearest_squared(local).sqrt() - row_radius - lattice.radius;
         nearest = if distance < nearest { distance } else { nearest };
     }
     if nearest < search.best {
@@ -233,29 +238,24 @@ pub(crate) fn compare_line(line: &LeafLine, pose: &Pose, lattice: &LeafLattice, 
 }
 
 /// Lowers `search.best` to the smallest surface distance between a row ball and a leaf of
-/// `lattice` where that is below it; returns true when it did. One nearest-leaf lookup per row.
+/// `lattice` where that is below it; returns true when it did. One grid lookup per row.
 pub(crate) fn compare_lattice(rows: &Rows, lattice: &LeafLattice, search: &mut Search) -> bool {
-    let mut improved = false;
+    let mut nearest = f64::INFINITY;
+    let mut level = 0;
     for (i, c) in rows.centers.iter().enumerate() {
-        let j = lattice.nearest(*c);
-        let Some(&[x, y, z, r]) = lattice.leaves.get(j) else { continue };
-        let row_radius = rows.radius[i];
-        let reach = search.best + row_radius + r;
-        let d = [c[0] - x, c[1] - y, c[2] - z];
-        let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if reach > 0.0 && d2 < reach * reach {
-            let distance = d2.sqrt() - row_radius - r;
-            if distance < search.best {
-                search.best = distance;
-                search.best_level = rows.level[i].max(lattice.level) as usize;
-                improved = true;
-                if search.collided() {
-                    return true;
-                }
-            }
+        let local = mat_rows(&lattice.rotation, sub(*c, lattice.origin));
+        let distance = lattice.nearest_squared(local).sqrt() - rows.radius[i] - lattice.radius;
+        if distance < nearest {
+            nearest = distance;
+            level = rows.level[i];
         }
     }
-    improved
+    if nearest < search.best {
+        search.best = nearest;
+        search.best_level = level.max(lattice.level) as usize;
+        return true;
+    }
+    false
 }
 
 /// The orthonormal frame of a primitive's covering, as rows: the box axes; the capsule axis
@@ -351,6 +351,9 @@ mod tests {
             let [x, y, z, r] = lattice.leaves[j];
             let found = crate::geometry::distance_ball_ball::ball_distance(p, 0.05, [x, y, z], r);
             assert!((found - brute).abs() <= 2.0 * LATTICE_TOLERANCE, "{p:?}: {found} vs {brute}");
+            let local = mat_rows(&lattice.rotation, sub(p, lattice.origin));
+            let measured = lattice.nearest_squared(local).sqrt() - 0.05 - lattice.radius;
+            assert!((measured - brute).abs() <= 1e-12, "{p:?}: {measured} vs {brute}");
         }
     }
 
