@@ -225,7 +225,7 @@ pub(crate) fn robot_distance_among(
                                     search.clear_level =
                                         search.clear_level.max(line.level.max(lattice.level) as usize);
                                 }
-                                improved |= compare_line(line, pose, lattice, &mut search);
+                                improved |= compare_line(line, pose, capsule, lattice, &mut search);
                                 if search.collided() {
                                     break;
                                 }

@@ -14,7 +14,7 @@ use super::descend::Search;
 use super::leaf_block::Rows;
 use super::link_capsule::LinkCapsule;
 use crate::geometry::Shape;
-use crate::math::{cross, dot, mat_vec, norm, scale, sub, Mat3, Pose, Vec3, IDENTITY};
+use crate::math::{add, cross, dot, mat_vec, norm, scale, sub, Mat3, Pose, Vec3, IDENTITY};
 
 /// 2^52: adding and removing it rounds a number in [0, 2^52) to the nearest integer.
 const ROUND: f64 = 4_503_599_627_370_496.0;
@@ -132,14 +132,20 @@ impl LeafLattice {
     #[inline]
     fn nearest_squared(&self, local: Vec3) -> f64 {
         let mut d2 = 0.0;
-        for k in 0..3 {
-            let u = local[k] * self.inverse_spacing[k];
-            let u = if u > 0.0 { u } else { 0.0 };
-            let u = if u < self.top[k] { u } else { self.top[k] };
-            let e = local[k] - ((u + ROUND) - ROUND) * self.spacing[k];
+        for (k, p) in local.into_iter().enumerate() {
+            let e = self.axis_gap(k, p);
             d2 += e * e;
         }
         d2
+    }
+
+    /// Offset [m] of the grid coordinate `p` [m] along axis `k` from the nearest grid step.
+    #[inline(always)]
+    fn axis_gap(&self, k: usize, p: f64) -> f64 {
+        let u = p * self.inverse_spacing[k];
+        let u = if u > 0.0 { u } else { 0.0 };
+        let u = if u < self.top[k] { u } else { self.top[k] };
+        p - ((u + ROUND) - ROUND) * self.spacing[k]
     }
 
     /// Index (grid order) of the leaf whose centre is nearest to `p` [m] (owner frame).
@@ -177,7 +183,9 @@ impl LeafLattice {
 
 /// The leaves of a link's primitive on one line (a capsule's, or a single ball): leaf j is
 /// centred at `origin + j step` (link frame), so a posed line costs two transforms, not one
-/// per leaf, and its leaves' grid coordinates in an obstacle's lattice step evenly too.
+/// per leaf, and its leaves' grid coordinates in an obstacle's lattice step evenly too. When
+/// the line runs from one end of the link's capsule axis to the other (`on_capsule`), the
+/// posed capsule gives it without a transform.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct LeafLine {
     /// Centre of the first leaf [m] (link frame).
@@ -188,6 +196,9 @@ pub(crate) struct LeafLine {
     radii: Vec<f64>,
     /// Level of the leaves in their hierarchy.
     pub level: u32,
+    /// True when leaf 0 is at the capsule axis's first end and the last leaf at its second
+    /// (to `LATTICE_TOLERANCE`): leaf j is then at `a + j / (n - 1) axis`.
+    on_capsule: bool,
 }
 
 impl LeafLattice {
@@ -207,22 +218,72 @@ impl LeafLattice {
             }
         }
         let radii = self.leaves.iter().map(|l| l[3]).collect();
-        Some(LeafLine { origin: [first[0], first[1], first[2]], step, radii, level: self.level })
+        let origin = [first[0], first[1], first[2]];
+        Some(LeafLine { origin, step, radii, level: self.level, on_capsule: false })
     }
 }
 
+impl LeafLine {
+    /// The line laid along `capsule` (link frame) when its ends are the capsule axis's ends,
+    /// in either order (to `LATTICE_TOLERANCE`); else unchanged.
+    pub fn along(mut self, capsule: &LinkCapsule) -> LeafLine {
+        let n = self.radii.len();
+        let last = add(self.origin, scale((n.max(1) - 1) as f64, self.step));
+        let b = add(capsule.a, capsule.axis);
+        let near = |p: Vec3, q: Vec3| (0..3).all(|k| (p[k] - q[k]).abs() <= LATTICE_TOLERANCE);
+        if near(self.origin, capsule.a) && near(last, b) {
+            self.on_capsule = true;
+        } else if near(last, capsule.a) && near(self.origin, b) {
+            self.radii.reverse();
+            (self.origin, self.step) = (last, scale(-1.0, self.step));
+            self.on_capsule = true;
+        }
+        self
+    }
+}
+
+/// Lanes of the row loops (ours: one SSE2 register; rows go two at a time).
+const ROW_LANES: usize = 2;
+
 /// Lowers `search.best` to the smallest surface distance between a leaf of `line`, posed by
-/// `pose`, and a leaf of `lattice` where that is below it; returns true when it did. As
-/// `compare_lattice`, with the line's grid coordinates stepped rather than transformed.
-pub(crate) fn compare_line(line: &LeafLine, pose: &Pose, lattice: &LeafLattice, search: &mut Search) -> bool {
-    let c0 = pose.transform_point(line.origin);
-    let step = mat_vec(&pose.rotation, line.step);
+/// `pose` (its capsule posed as `capsule`), and a leaf of `lattice` where that is below it;
+/// returns true when it did. As `compare_lattice`, with the line's grid coordinates stepped
+/// rather than transformed, two rows at a time.
+pub(crate) fn compare_line(
+    line: &LeafLine,
+    pose: &Pose,
+    capsule: &LinkCapsule,
+    lattice: &LeafLattice,
+    search: &mut Search,
+) -> bool {
+    let n = line.radii.len();
+    let (c0, step) = if line.on_capsule {
+        (capsule.a, scale(1.0 / (n.max(2) - 1) as f64, capsule.axis))
+    } else {
+        (pose.transform_point(line.origin), mat_vec(&pose.rotation, line.step))
+    };
     let local0 = mat_rows(&lattice.rotation, sub(c0, lattice.origin));
     let local_step = mat_rows(&lattice.rotation, step);
     // Every row's distance, and their minimum without a branch per row (which rows come
     // nearest is not predictable); nothing is loaded but the row radii.
-    let mut nearest = f64::INFINITY;
-    for (j, &row_radius) in line.radii.iter().enumerate() {
+    let mut nearest = [f64::INFINITY; ROW_LANES];
+    let pairs = line.radii.chunks_exact(ROW_LANES);
+    let tail = pairs.remainder();
+    for (m, radii) in pairs.enumerate() {
+        let mut d2 = [0.0; ROW_LANES];
+        for k in 0..3 {
+            for l in 0..ROW_LANES {
+                let p = local0[k] + (ROW_LANES * m + l) as f64 * local_step[k];
+                d2[l] += lattice.axis_gap(k, p) * lattice.axis_gap(k, p);
+            }
+        }
+        for l in 0..ROW_LANES {
+            let distance = d2[l].sqrt() - radii[l] - lattice.radius;
+            nearest[l] = if distance < nearest[l] { distance } else { nearest[l] };
+        }
+    }
+    let mut nearest = if nearest[1] < nearest[0] { nearest[1] } else { nearest[0] };
+    for (j, &row_radius) in (n - tail.len()..).zip(tail) {
         let t = j as f64;
         let local =
             [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];

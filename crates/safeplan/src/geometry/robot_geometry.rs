@@ -88,7 +88,14 @@ impl RobotGeometry {
         let link_names = robot.links.iter().map(|l| l.name.clone()).collect();
         let capsules: Vec<Option<LinkCapsule>> =
             links.iter().map(|t| t.as_ref().map(LinkCapsule::enclosing)).collect();
-        let lines = links.iter().map(|t| t.as_ref().map(lines_of).unwrap_or_default()).collect();
+        let lines = links
+            .iter()
+            .zip(&capsules)
+            .map(|(t, c)| match (t, c) {
+                (Some(t), Some(c)) => lines_of(t, c),
+                _ => Vec::new(),
+            })
+            .collect();
 
         let mut geometry = RobotGeometry {
             links,
@@ -190,8 +197,14 @@ fn rename(e: Error, link: &str) -> Error {
     }
 }
 
-/// The leaves of `tree` as one line per primitive; empty unless every primitive's are a line.
-fn lines_of(tree: &SphereTree) -> Vec<LeafLine> {
+/// The leaves of `tree` as one line per primitive, laid along the link's `capsule` where
+/// they span it; empty unless every primitive's are a line.
+fn lines_of(tree: &SphereTree, capsule: &LinkCapsule) -> Vec<LeafLine> {
     let lines: Option<Vec<LeafLine>> = tree.lattices().iter().map(|l| l.line()).collect();
-    lines.filter(|l| !l.is_empty()).unwrap_or_default()
+    let lines = lines.filter(|l| !l.is_empty()).unwrap_or_default();
+    if lines.len() == 1 {
+        lines.into_iter().map(|l| l.along(capsule)).collect()
+    } else {
+        lines
+    }
 }
