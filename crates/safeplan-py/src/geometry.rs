@@ -95,7 +95,7 @@ struct Columns<'py> {
     distance: Bound<'py, PyArray1<f64>>,
     collision: Bound<'py, PyArray1<bool>>,
     /// level, link, obstacle, human, region, other_link, object_id (-1 where not applicable).
-    ints: [Bound<'py, PyArray1<i64>>; 7],
+    ints: [Bound<'py, PyArray1<i32>>; 7],
 }
 
 /// Keys of `Columns::ints`, in order.
@@ -119,14 +119,14 @@ impl<'py> Columns<'py> {
             (
                 PyArray1::<f64>::new(py, [n], false),
                 PyArray1::<bool>::new(py, [n], false),
-                std::array::from_fn(|_| PyArray1::<i64>::new(py, [n], false)),
+                std::array::from_fn(|_| PyArray1::<i32>::new(py, [n], false)),
             )
         };
         {
             let (mut dw, mut cw) = (distance.readwrite(), collision.readwrite());
             let mut iw: Vec<_> = ints.iter().map(|a| a.readwrite()).collect();
             let (ds, cs) = (dw.as_slice_mut()?, cw.as_slice_mut()?);
-            let mut is: Vec<&mut [i64]> = Vec::with_capacity(7);
+            let mut is: Vec<&mut [i32]> = Vec::with_capacity(7);
             for w in iw.iter_mut() {
                 is.push(w.as_slice_mut()?);
             }
@@ -137,14 +137,14 @@ impl<'py> Columns<'py> {
                     ds[i] = d.distance;
                     cs[i] = d.collision;
                     let (obstacle, human, region, other_link) = match d.object {
-                        ObjectRef::Obstacle(o) => (o as i64, -1, -1, -1),
-                        ObjectRef::Human { human, region } => (-1, human as i64, region as i64, -1),
-                        ObjectRef::Link(l) => (-1, -1, -1, l as i64),
+                        ObjectRef::Obstacle(o) => (o as i32, -1, -1, -1),
+                        ObjectRef::Human { human, region } => (-1, human as i32, region as i32, -1),
+                        ObjectRef::Link(l) => (-1, -1, -1, l as i32),
                         ObjectRef::None => (-1, -1, -1, -1),
                     };
-                    let link = if d.object == ObjectRef::None { -1 } else { d.link as i64 };
+                    let link = if d.object == ObjectRef::None { -1 } else { d.link as i32 };
                     let row = [
-                        d.level as i64,
+                        d.level as i32,
                         link,
                         obstacle,
                         human,
@@ -172,7 +172,7 @@ impl<'py> Columns<'py> {
         let shape: Vec<usize> = if b.single { Vec::new() } else { vec![b.n] };
         let labels = object_labels(env);
         if b.single {
-            let id: i64 = self.ints[6].readonly().as_slice()?.first().copied().unwrap_or(-1);
+            let id: i32 = self.ints[6].readonly().as_slice()?.first().copied().unwrap_or(-1);
             d.set_item(
                 "label",
                 usize::try_from(id).ok().and_then(|i| labels.get(i).cloned()).unwrap_or_default(),
@@ -211,12 +211,12 @@ fn object_labels(env: &Environment) -> Vec<String> {
     out
 }
 
-fn object_id(object: &ObjectRef, region_offsets: &[usize]) -> i64 {
+fn object_id(object: &ObjectRef, region_offsets: &[usize]) -> i32 {
     match *object {
         ObjectRef::None => -1,
-        ObjectRef::Obstacle(i) => i as i64,
-        ObjectRef::Human { human, region } => (region_offsets[human] + region) as i64,
-        ObjectRef::Link(i) => -2 - i as i64,
+        ObjectRef::Obstacle(i) => i as i32,
+        ObjectRef::Human { human, region } => (region_offsets[human] + region) as i32,
+        ObjectRef::Link(i) => -2 - i as i32,
     }
 }
 
@@ -269,8 +269,10 @@ impl CoreScene {
         })
     }
 
-    /// Robot-environment distance by branch and bound: a dict of "distance" [m], "collision",
-    /// "level", "link", "obstacle", "human", "region" (-1 where not applicable) and "label";
+    /// Robot-environment distance by branch and bound: a dict of "distance" [m] (float64),
+    /// "collision" (bool), "level", "link", "obstacle", "human", "region", "other_link" and
+    /// "object_id" (int32, -1 where not applicable; int32 halves the memory a large batch
+    /// returns), "labels", "link_names", and "label" for one configuration;
     /// `excluded` lists (human index, region name) pairs that are not obstacles.
     #[pyo3(signature = (q, excluded = Vec::new()))]
     fn distance<'py>(
