@@ -47,14 +47,6 @@ fn main() {
         let results = batched();
         let collisions = results.iter().filter(|d| d.collision).count();
         println!("one batch of {N}: {collisions} in collision");
-        let p: Vec<f64> = safeplan::PROBE
-            .iter()
-            .map(|a| a.load(std::sync::atomic::Ordering::Relaxed) as f64 / N as f64)
-            .collect();
-        println!(
-            "group pairs expanded {:.2}, candidates {:.2}, pairs examined {:.2}, lattice compares {:.2}",
-            p[0], p[1], p[2], p[3]
-        );
         if let Some(path) = args.iter().position(|a| a == "--dump").and_then(|i| args.get(i + 1)) {
             std::fs::write(path, dump(&results)).expect("writable dump file");
         }

@@ -28,6 +28,3 @@ pub mod trajectory;
 
 pub use error::{Error, Result};
 pub use robot::Robot;
-
-/// Temporary probe counters (removed before commit).
-pub static PROBE: [std::sync::atomic::AtomicUsize; 4] = [const { std::sync::atomic::AtomicUsize::new(0) }; 4];

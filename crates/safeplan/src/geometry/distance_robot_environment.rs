@@ -168,15 +168,11 @@ pub(crate) fn robot_distance_among(
     let mut closest = Distance::NOTHING;
     // Group pairs nearest first: `best` is tight early and most pairs are pruned unexamined.
     while roots.next(search.best) {
-        crate::PROBE[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let nn = roots.expand(objects, search.best);
-        crate::PROBE[1].fetch_add(nn, std::sync::atomic::Ordering::Relaxed);
-        for k in 0..nn {
+        for k in 0..roots.expand(objects, search.best) {
             let pair = roots.candidate(k);
             if pair.lower_bound >= search.best {
                 break;
             }
-            crate::PROBE[2].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let (link, object) = (pair.link, pair.object);
             let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else {
                 continue;
@@ -203,7 +199,6 @@ pub(crate) fn robot_distance_among(
                         if bound >= search.best {
                             continue;
                         }
-                        crate::PROBE[3].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         if lines.is_empty() {
                             let rows = posed_rows(
                                 geometry,
