@@ -168,11 +168,8 @@ pub(crate) fn robot_distance_among(
     let mut closest = Distance::NOTHING;
     // Group pairs nearest first: `best` is tight early and most pairs are pruned unexamined.
     while roots.next(search.best) {
-        for k in 0..roots.expand(objects, search.best) {
-            let pair = roots.candidate(k);
-            if pair.lower_bound >= search.best {
-                break;
-            }
+        roots.expand(objects, search.best);
+        while let Some(pair) = roots.next_candidate(search.best) {
             let (link, object) = (pair.link, pair.object);
             let (Some(tree), Some(other)) = (geometry.links[link].as_ref(), env.tree(object)) else {
                 continue;

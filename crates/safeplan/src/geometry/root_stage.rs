@@ -188,7 +188,7 @@ pub(crate) struct RootStage {
     /// Whether `next` took out the nearest pair yet, and where it goes on from.
     started: bool,
     cursor: usize,
-    /// The object pairs of the group pair being examined, nearest first.
+    /// The object pairs of the group pair being examined.
     candidates: Vec<RootPair>,
 }
 
@@ -252,14 +252,13 @@ impl RootStage {
     }
 
     /// Gathers the object pairs of the (link, group) pair that `next` took out whose bound is
-    /// below `best` [m], nearest first, and returns how many (`candidate` reads them).
-    /// `objects` are those `order` saw.
-    pub fn expand(&mut self, objects: &ObjectRoots, best: f64) -> usize {
+    /// below `best` [m], for `next_candidate`. `objects` are those `order` saw.
+    pub fn expand(&mut self, objects: &ObjectRoots, best: f64) {
         self.candidates.clear();
         let pair = self.current;
         let slot = pair.link as usize;
         let link = self.links[slot];
-        let Some(group) = objects.groups.get(pair.group as usize) else { return 0 };
+        let Some(group) = objects.groups.get(pair.group as usize) else { return };
         let capsule = link.capsule;
         for o in &objects.objects[group.objects.clone()] {
             // gap - r1 - r2 < best  <=>  gap^2 < (best + r1 + r2)^2, for reach > 0.
@@ -270,14 +269,23 @@ impl RootStage {
                 self.candidates.push(RootPair { lower_bound, link: link.link, slot, object: o.object });
             }
         }
-        insertion_sort_by_key(&mut self.candidates, |p| p.lower_bound);
-        self.candidates.len()
     }
 
-    /// The `k`-th pair that the last `expand` gathered.
+    /// Takes out the nearest object pair that the last `expand` gathered whose bound is below
+    /// `best` [m]; None when there is none. A selection rather than a sort: most expansions
+    /// examine one or two of their pairs.
     #[inline]
-    pub fn candidate(&self, k: usize) -> RootPair {
-        self.candidates[k]
+    pub fn next_candidate(&mut self, best: f64) -> Option<RootPair> {
+        let (mut nearest, mut bound) = (None, best);
+        for (i, p) in self.candidates.iter().enumerate() {
+            if p.lower_bound < bound {
+                (nearest, bound) = (Some(i), p.lower_bound);
+            }
+        }
+        let pair = self.candidates.get_mut(nearest?)?;
+        let taken = *pair;
+        pair.lower_bound = f64::INFINITY;
+        Some(taken)
     }
 }
 
@@ -297,21 +305,6 @@ fn larger(x: f64, y: f64) -> f64 {
     }
 }
 
-/// Stable insertion sort, ascending by `key`: the lists are short (tens of entries).
-#[inline]
-fn insertion_sort_by_key<T: Copy>(items: &mut [T], key: impl Fn(&T) -> f64) {
-    for i in 1..items.len() {
-        let item = items[i];
-        let k = key(&item);
-        let mut j = i;
-        while j > 0 && key(&items[j - 1]) > k {
-            items[j] = items[j - 1];
-            j -= 1;
-        }
-        items[j] = item;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -327,12 +320,5 @@ mod tests {
             (link([2.0, 2.0, 0.5], [2.0, 2.0, 0.5], 0.0).box_distance(lo, hi) - 2f64.sqrt()).abs() < 1e-15
         );
         assert_eq!(link([0.5; 3], [3.0; 3], 0.25).box_distance(lo, hi), -0.25);
-    }
-
-    #[test]
-    fn insertion_sort_keeps_equal_keys_in_order() {
-        let mut v = [(2.0, 'a'), (1.0, 'b'), (2.0, 'c'), (0.5, 'd')];
-        insertion_sort_by_key(&mut v, |p| p.0);
-        assert_eq!(v.map(|p| p.1), ['d', 'b', 'a', 'c']);
     }
 }
