@@ -190,9 +190,16 @@ pub(crate) fn robot_distance_among(
                     )
                 } else {
                     let lines = &geometry.lines[link];
+                    let lattices = other.lattices();
                     let mut improved = false;
-                    for lattice in other.lattices() {
-                        let bound = lattice.capsule_bound(capsule);
+                    for lattice in lattices {
+                        // One grid with the world's axes: its box of centres is the object's,
+                        // which `pair.lower_bound` already measured.
+                        let bound = if lattices.len() == 1 && lattice.axis_aligned {
+                            pair.lower_bound
+                        } else {
+                            lattice.capsule_bound(capsule)
+                        };
                         if bound >= search.best {
                             continue;
                         }

@@ -46,6 +46,9 @@ pub(crate) struct LeafLattice {
     pub radius: f64,
     /// Level of the leaves in their hierarchy.
     pub level: u32,
+    /// True when the grid's axes are the owner's (up to order and sign): the box of its leaf
+    /// centres is then the axis-aligned one (`SphereTree::center_box`).
+    pub axis_aligned: bool,
     /// Leaf centres (owner frame) [m] and radii [m], `[x, y, z, r]`, in grid order.
     leaves: Vec<[f64; 4]>,
 }
@@ -111,6 +114,7 @@ impl LeafLattice {
         let inverse_spacing = [0, 1, 2].map(|k| if spacing[k] > 0.0 { 1.0 / spacing[k] } else { 0.0 });
         let top = counts.map(|c| (c - 1) as f64);
         let stride = stride.map(|s| s as f64);
+        let axis_aligned = rotation.iter().all(|row| row.iter().filter(|v| **v != 0.0).count() == 1);
         let extent = [0, 1, 2].map(|k| (counts[k] - 1) as f64 * spacing[k]);
         Some(LeafLattice {
             rotation,
@@ -122,6 +126,7 @@ impl LeafLattice {
             stride,
             radius,
             level,
+            axis_aligned,
             leaves: grid,
         })
     }
