@@ -81,13 +81,16 @@ struct ObjectRoot {
     radius: f64,
 }
 
-/// A run of objects in `ObjectRoots::objects` and the box around their leaf balls.
+/// A run of objects in `ObjectRoots::objects` and a box around them.
 #[derive(Debug, Clone)]
 struct Group {
     objects: Range<usize>,
-    /// Lower and upper corners of the box around the objects' leaf balls [m] (world frame).
+    /// Lower and upper corners of a box [m] (world frame) such that every leaf ball of the
+    /// group is within `radius` [m] of it: the box around the leaf balls (radius 0), or for one
+    /// object the box around its leaf centres and its largest leaf radius.
     lo: Vec3,
     hi: Vec3,
+    radius: f64,
 }
 
 /// A link root against a group box, with their surface distance [m] (a lower bound).
@@ -158,10 +161,17 @@ impl ObjectRoots {
         self.objects.push(ObjectRoot { object, lo, hi, center_lo, center_hi, radius });
     }
 
-    /// Ends the group of the objects from `start` on: the box around their leaf balls.
+    /// Ends the group of the objects from `start` on: the box around their leaf balls; for a
+    /// group of one object, the tighter box around its leaf centres and its largest radius.
     fn close_group(&mut self, start: usize) {
         let end = self.objects.len();
         if start == end {
+            return;
+        }
+        if end == start + 1 {
+            let o = self.objects[start];
+            let (lo, hi, radius) = (o.center_lo, o.center_hi, o.radius);
+            self.groups.push(Group { objects: start..end, lo, hi, radius });
             return;
         }
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
@@ -171,7 +181,7 @@ impl ObjectRoots {
                 hi[k] = hi[k].max(o.hi[k]);
             }
         }
-        self.groups.push(Group { objects: start..end, lo, hi });
+        self.groups.push(Group { objects: start..end, lo, hi, radius: 0.0 });
     }
 }
 
@@ -212,7 +222,7 @@ impl RootStage {
         for ((l, link), pairs) in self.links.iter().enumerate().zip(self.group_pairs.chunks_exact_mut(groups))
         {
             for ((g, group), pair) in objects.groups.iter().enumerate().zip(pairs) {
-                let lower_bound = link.box_distance(group.lo, group.hi);
+                let lower_bound = link.box_distance(group.lo, group.hi) - group.radius;
                 *pair = GroupPair { lower_bound, link: l as u32, group: g as u32 };
             }
         }
@@ -260,6 +270,12 @@ impl RootStage {
         let link = self.links[slot];
         let Some(group) = objects.groups.get(pair.group as usize) else { return };
         let capsule = link.capsule;
+        if group.objects.len() == 1 {
+            // The group's bound is its object's.
+            let object = objects.objects[group.objects.start].object;
+            self.candidates.push(RootPair { lower_bound: pair.lower_bound, link: link.link, slot, object });
+            return;
+        }
         for o in &objects.objects[group.objects.clone()] {
             // gap - r1 - r2 < best  <=>  gap^2 < (best + r1 + r2)^2, for reach > 0.
             let reach = best + capsule.radius + o.radius;
