@@ -49,6 +49,8 @@ pub(crate) struct LeafLattice {
     /// True when the grid's axes are the owner's (up to order and sign): the box of its leaf
     /// centres is then the axis-aligned one (`SphereTree::center_box`).
     pub axis_aligned: bool,
+    /// True when the grid's axes are the owner's, in order: no rotation into its frame.
+    identity: bool,
     /// Leaf centres (owner frame) [m] and radii [m], `[x, y, z, r]`, in grid order.
     leaves: Vec<[f64; 4]>,
 }
@@ -115,6 +117,7 @@ impl LeafLattice {
         let top = counts.map(|c| (c - 1) as f64);
         let stride = stride.map(|s| s as f64);
         let axis_aligned = rotation.iter().all(|row| row.iter().filter(|v| **v != 0.0).count() == 1);
+        let identity = rotation == IDENTITY;
         let extent = [0, 1, 2].map(|k| (counts[k] - 1) as f64 * spacing[k]);
         Some(LeafLattice {
             rotation,
@@ -127,6 +130,7 @@ impl LeafLattice {
             radius,
             level,
             axis_aligned,
+            identity,
             leaves: grid,
         })
     }
@@ -204,6 +208,8 @@ pub(crate) struct LeafLine {
     /// True when leaf 0 is at the capsule axis's first end and the last leaf at its second
     /// (to `LATTICE_TOLERANCE`): leaf j is then at `a + j / (n - 1) axis`.
     on_capsule: bool,
+    /// 1 / (number of leaves - 1); 1 for one leaf.
+    inverse_steps: f64,
 }
 
 impl LeafLattice {
@@ -224,7 +230,8 @@ impl LeafLattice {
         }
         let radii = self.leaves.iter().map(|l| l[3]).collect();
         let origin = [first[0], first[1], first[2]];
-        Some(LeafLine { origin, step, radii, level: self.level, on_capsule: false })
+        let inverse_steps = 1.0 / steps;
+        Some(LeafLine { origin, step, radii, level: self.level, on_capsule: false, inverse_steps })
     }
 }
 
@@ -263,12 +270,15 @@ pub(crate) fn compare_line(
 ) -> bool {
     let n = line.radii.len();
     let (c0, step) = if line.on_capsule {
-        (capsule.a, scale(1.0 / (n.max(2) - 1) as f64, capsule.axis))
+        (capsule.a, scale(line.inverse_steps, capsule.axis))
     } else {
         (pose.transform_point(line.origin), mat_vec(&pose.rotation, line.step))
     };
-    let local0 = mat_rows(&lattice.rotation, sub(c0, lattice.origin));
-    let local_step = mat_rows(&lattice.rotation, step);
+    let (local0, local_step) = if lattice.identity {
+        (sub(c0, lattice.origin), step)
+    } else {
+        (mat_rows(&lattice.rotation, sub(c0, lattice.origin)), mat_rows(&lattice.rotation, step))
+    };
     // Every row's distance, and their minimum without a branch per row (which rows come
     // nearest is not predictable); nothing is loaded but the row radii.
     let mut nearest = [f64::INFINITY; ROW_LANES];
