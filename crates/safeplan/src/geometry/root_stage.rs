@@ -195,7 +195,9 @@ pub(crate) struct RootStage {
     group_pairs: Vec<GroupPair>,
     /// The pair `next` took out last.
     current: GroupPair,
-    /// Whether `next` took out the nearest pair yet, and where it goes on from.
+    /// The nearest pair (found by `order`), whether `next` took it out yet, and where `next`
+    /// goes on from.
+    nearest: usize,
     started: bool,
     cursor: usize,
     /// The object pairs of the group pair being examined.
@@ -219,13 +221,18 @@ impl RootStage {
         if groups == 0 {
             return;
         }
+        let (mut nearest, mut nearest_bound) = (0, f64::INFINITY);
         for ((l, link), pairs) in self.links.iter().enumerate().zip(self.group_pairs.chunks_exact_mut(groups))
         {
             for ((g, group), pair) in objects.groups.iter().enumerate().zip(pairs) {
                 let lower_bound = link.box_distance(group.lo, group.hi) - group.radius;
                 *pair = GroupPair { lower_bound, link: l as u32, group: g as u32 };
+                if lower_bound < nearest_bound {
+                    (nearest, nearest_bound) = (l * groups + g, lower_bound);
+                }
             }
         }
+        self.nearest = nearest;
     }
 
     /// Takes out the next (link, group) pair whose bound is below `best` [m], for `expand`;
@@ -235,20 +242,12 @@ impl RootStage {
     pub fn next(&mut self, best: f64) -> bool {
         if !self.started {
             self.started = true;
-            let mut nearest = None;
-            let mut bound = best;
-            for (i, p) in self.group_pairs.iter().enumerate() {
-                if p.lower_bound < bound {
-                    bound = p.lower_bound;
-                    nearest = Some(i);
-                }
-            }
-            let Some(i) = nearest else {
+            let Some(pair) = self.group_pairs.get_mut(self.nearest).filter(|p| p.lower_bound < best) else {
                 self.cursor = self.group_pairs.len();
                 return false;
             };
-            self.current = self.group_pairs[i];
-            self.group_pairs[i].lower_bound = f64::INFINITY;
+            self.current = *pair;
+            pair.lower_bound = f64::INFINITY;
             return true;
         }
         while let Some(&pair) = self.group_pairs.get(self.cursor) {
