@@ -7,7 +7,8 @@ use super::descend::{descend, Buffers, Fixed, Posed, Search, View};
 use super::distance_ball_ball::ball_distance;
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::leaf_block::{descend_to_blocks, Rows};
-use super::leaf_lattice::{compare_lattice, compare_line};
+use super::leaf_lattice::{compare_lattice, compare_line, LeafLattice, LeafLine};
+use super::link_capsule::LinkCapsule;
 use super::robot_geometry::RobotGeometry;
 use super::root_stage::{LinkRoot, ObjectRoots, RootStage};
 use super::sphere_tree::SphereTree;
@@ -175,67 +176,17 @@ pub(crate) fn robot_distance_among(
                 continue;
             };
             let pose = &link_poses[link];
-            let improved = if tree.leaf_blocks().spans[0].is_block() {
-                let capsule = &roots.links[pair.slot].capsule;
-                if other.lattices().is_empty() {
-                    let rows =
-                        posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
-                    descend_to_blocks(
-                        &rows,
-                        capsule,
-                        other,
-                        pair.lower_bound,
-                        &mut search,
-                        &mut buffers.nodes,
-                    )
-                } else {
-                    let lines = &geometry.lines[link];
-                    let lattices = other.lattices();
-                    let mut improved = false;
-                    for lattice in lattices {
-                        // One grid with the world's axes: its box of centres is the object's,
-                        // which `pair.lower_bound` already measured.
-                        let bound = if lattices.len() == 1 && lattice.axis_aligned {
-                            pair.lower_bound
-                        } else {
-                            lattice.capsule_bound(capsule)
-                        };
-                        if bound >= search.best {
-                            continue;
-                        }
-                        if lines.is_empty() {
-                            let rows = posed_rows(
-                                geometry,
-                                tree,
-                                link,
-                                pose,
-                                leaf_posed,
-                                &mut leaf_stamp[link],
-                                *epoch,
-                            );
-                            if bound < 0.0 {
-                                search.clear_level =
-                                    search.clear_level.max(rows.deepest.max(lattice.level) as usize);
-                            }
-                            improved |= compare_lattice(&rows, lattice, &mut search);
-                        } else {
-                            for line in lines {
-                                if bound < 0.0 {
-                                    search.clear_level =
-                                        search.clear_level.max(line.level.max(lattice.level) as usize);
-                                }
-                                improved |= compare_line(line, pose, capsule, lattice, &mut search);
-                                if search.collided() {
-                                    break;
-                                }
-                            }
-                        }
-                        if search.collided() {
-                            break;
-                        }
-                    }
-                    improved
-                }
+            let capsule = &roots.links[pair.slot].capsule;
+            let (lines, lattices) = (&geometry.lines[link], other.lattices());
+            let block = tree.leaf_blocks().spans[0].is_block();
+            let improved = if !lattices.is_empty() && !lines.is_empty() {
+                lines_to_lattices(lines, pose, capsule, lattices, pair.lower_bound, &mut search)
+            } else if !lattices.is_empty() && block {
+                let rows = posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
+                rows_to_lattices(&rows, capsule, lattices, pair.lower_bound, &mut search)
+            } else if block {
+                let rows = posed_rows(geometry, tree, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
+                descend_to_blocks(&rows, capsule, other, pair.lower_bound, &mut search, &mut buffers.nodes)
             } else {
                 let mut a = posed_link(geometry, tree, link, pose, posed, stamp, *epoch);
                 let mut b = Fixed { nodes: other.nodes() };
@@ -251,6 +202,73 @@ pub(crate) fn robot_distance_among(
         }
     }
     finish(closest, &search)
+}
+
+/// The bound [m] of a link's `capsule` against `lattice`, one of `count` grids of an object
+/// whose box the pair's bound `pair_bound` [m] measured: that bound itself for a single grid
+/// with the world's axes (its box of centres is the object's), else the grid's own.
+#[inline]
+fn lattice_bound(lattice: &LeafLattice, count: usize, capsule: &LinkCapsule, pair_bound: f64) -> f64 {
+    if count == 1 && lattice.axis_aligned {
+        pair_bound
+    } else {
+        lattice.capsule_bound(capsule)
+    }
+}
+
+/// A link whose leaves are `lines` (posed by `pose`, within the posed `capsule`) against an
+/// object whose leaves are `lattices`: each grid the capsule may beat `search.best` against
+/// is compared line by line. Returns true when it lowered `search.best`.
+fn lines_to_lattices(
+    lines: &[LeafLine],
+    pose: &Pose,
+    capsule: &LinkCapsule,
+    lattices: &[LeafLattice],
+    pair_bound: f64,
+    search: &mut Search,
+) -> bool {
+    let mut improved = false;
+    for lattice in lattices {
+        let bound = lattice_bound(lattice, lattices.len(), capsule, pair_bound);
+        if bound >= search.best {
+            continue;
+        }
+        for line in lines {
+            if bound < 0.0 {
+                search.clear_level = search.clear_level.max(line.level.max(lattice.level) as usize);
+            }
+            improved |= compare_line(line, pose, capsule, lattice, search);
+            if search.collided() {
+                return true;
+            }
+        }
+    }
+    improved
+}
+
+/// As `lines_to_lattices`, for a link whose leaves are the posed `rows`.
+fn rows_to_lattices(
+    rows: &Rows,
+    capsule: &LinkCapsule,
+    lattices: &[LeafLattice],
+    pair_bound: f64,
+    search: &mut Search,
+) -> bool {
+    let mut improved = false;
+    for lattice in lattices {
+        let bound = lattice_bound(lattice, lattices.len(), capsule, pair_bound);
+        if bound >= search.best {
+            continue;
+        }
+        if bound < 0.0 {
+            search.clear_level = search.clear_level.max(rows.deepest.max(lattice.level) as usize);
+        }
+        improved |= compare_lattice(rows, lattice, search);
+        if search.collided() {
+            return true;
+        }
+    }
+    improved
 }
 
 /// The leaves of link `link` (whose hierarchy `tree` is one block) posed by `pose`, as the
