@@ -9,6 +9,10 @@
 //! to the stored leaves) to within `LATTICE_TOLERANCE`, since a lattice is kept only when every
 //! leaf centre lies within that of its ideal grid point and every radius within that of the
 //! largest, in a frame orthonormal to 1e-14 (measured: ~1e-16 m for generated coverings).
+//!
+//! A robot link's leaves on one line (a capsule's, or one ball: `LeafLine`) are stepped through
+//! an object's grid two at a time, without a branch per leaf. Trees whose leaves are not grids
+//! (explicit spheres, several primitives whose grids do not tile) keep the tree walks.
 
 use super::descend::Search;
 use super::leaf_block::Rows;

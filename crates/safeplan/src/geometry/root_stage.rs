@@ -1,13 +1,17 @@
 //! The first level of the robot-environment branch and bound: each posed link, bounded by the
-//! capsule around its leaves (`LinkCapsule`), against the object roots. Objects are gathered
-//! in groups (all obstacles; each person's regions) with an axis-aligned box around each
-//! group's root balls, so a link far from a person is cleared by one capsule-box test instead
-//! of one test per body region; within a group, a squared test against the best distance
-//! found discards most regions without a square root.
+//! capsule around its leaves (`LinkCapsule`), against the objects. Objects are gathered in
+//! groups (all obstacles; each person's regions) with an axis-aligned box around each group's
+//! leaf balls, so a link far from a person is cleared by one box test instead of one per body
+//! region; the (link, group) pair with the smallest bound is expanded first, so that the best
+//! distance is tight early, and the others are pruned by one comparison each. Within a group,
+//! each object is bounded by the box around its leaf centres less its largest leaf radius
+//! (tighter than the box around its balls off the faces), tested squared against the best
+//! distance found.
 //!
-//! Lower bounds, by the hierarchies' containment invariant: the distance between a link's
-//! capsule and a group box is at most that between the capsule and every object root of the
-//! group, which is at most the distance of every leaf pair below them.
+//! Lower bounds, by the hierarchies' containment invariant: every leaf ball of a link lies in
+//! its capsule, hence within the capsule's radius of the box around its axis; every leaf ball
+//! of an object lies in the boxes above. The gap between such boxes, less the radii, is at most
+//! the distance of every leaf pair below them.
 
 use super::environment::{Environment, Excluded, ObjectRef};
 use super::link_capsule::LinkCapsule;
