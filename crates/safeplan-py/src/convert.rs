@@ -4,6 +4,7 @@ use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntyp
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use safeplan::Error;
+use std::borrow::Cow;
 
 /// Turns an engine error into the matching `safeplan.errors` exception, with `field` and
 /// `value` attributes when the error has them.
@@ -56,18 +57,25 @@ pub fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> safeplan::Result<T>
 }
 
 /// A batch of configurations: q as (dof,) or (N, dof), flattened row-major, and whether the
-/// caller passed one configuration.
-pub struct QBatch {
+/// caller passed one configuration. Borrows the caller's array when it is C-contiguous float64.
+pub struct QBatch<'a> {
     /// Row-major (N, dof) values.
-    pub values: Vec<f64>,
+    pub values: Cow<'a, [f64]>,
     /// Number of configurations.
     pub n: usize,
     /// True when q was one configuration (dof,).
     pub single: bool,
 }
 
-/// Reads q as (dof,) or (N, dof) of any numeric dtype.
-pub fn q_batch(q: PyArrayLikeDyn<'_, f64, AllowTypeChange>, dof: usize, name: &str) -> PyResult<QBatch> {
+/// Reads q as (dof,) or (N, dof) of any numeric dtype: a C-contiguous float64 array in place
+/// (the hot batched path: no copy of a large batch), any other converted element by element.
+/// The engine reads a borrowed array with the GIL released, as `mass_properties` and numpy's
+/// own functions do: the caller must not write to it from another thread meanwhile.
+pub fn q_batch<'a>(
+    q: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+    dof: usize,
+    name: &str,
+) -> PyResult<QBatch<'a>> {
     let shape = q.shape().to_vec();
     let (n, single) = match shape.as_slice() {
         [d] if *d == dof => (1, true),
@@ -80,10 +88,9 @@ pub fn q_batch(q: PyArrayLikeDyn<'_, f64, AllowTypeChange>, dof: usize, name: &s
             )))
         }
     };
-    // A C-contiguous array is copied in one go; others element by element.
-    let values: Vec<f64> = match q.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => q.as_array().iter().copied().collect(),
+    let values: Cow<'a, [f64]> = match q.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(q.as_array().iter().copied().collect()),
     };
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
         let field = if single { format!("{name}[{i}]") } else { format!("{name}[{}][{}]", i / dof, i % dof) };

@@ -228,7 +228,7 @@ impl CoreScene {
         excluded_regions: Vec<(usize, String)>,
         query: DistanceQuery,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let b = q_batch(q, self.robot.dof(), "q")?;
+        let b = q_batch(&q, self.robot.dof(), "q")?;
         let (robot, geometry, env) = (&*self.robot, &*self.geometry, &*self.environment);
         let ex = Excluded::from_list(excluded_regions);
         Columns::run(py, &b, (robot, geometry, env), &ex, query)?.into_dict(py, &b, robot, env)

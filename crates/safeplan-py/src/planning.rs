@@ -12,6 +12,7 @@ use safeplan::planning::{
     Problem, SmoothingSettings, Stages, Waypoint,
 };
 use safeplan::Error;
+use std::borrow::Cow;
 
 use crate::convert::{array, detached, guard, QBatch};
 use crate::geometry::CoreScene as PyCoreScene;
@@ -146,7 +147,7 @@ impl RequestArgs {
 
 fn metrics<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, wps: &[Waypoint], dof_tail: usize) -> PyResult<()> {
     let n = wps.len();
-    let batch = QBatch { values: Vec::new(), n, single: false };
+    let batch = QBatch { values: Cow::Borrowed(&[]), n, single: false };
     let col = |f: &dyn Fn(&Waypoint) -> f64| wps.iter().map(f).collect::<Vec<f64>>();
     let m = PyDict::new(py);
     m.set_item("cost", PyArray1::from_vec(py, col(&|w| w.cost)))?;
@@ -171,7 +172,7 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, dof: usize) -> PyResult<Boun
     d.set_item("status", r.status.as_str())?;
     let n = r.path.len();
     let flat: Vec<f64> = r.path.into_iter().flatten().collect();
-    d.set_item("path", array(py, flat, &QBatch { values: Vec::new(), n, single: false }, &[dof])?)?;
+    d.set_item("path", array(py, flat, &QBatch { values: Cow::Borrowed(&[]), n, single: false }, &[dof])?)?;
     metrics(py, &d, &r.waypoints, dof)?;
     d.set_item("stage2_index", r.stage2_index)?;
     d.set_item("expansions", r.expansions)?;

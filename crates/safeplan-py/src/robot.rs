@@ -1,5 +1,6 @@
 //! Bindings of the robot model, kinematics and inertia.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
@@ -99,7 +100,7 @@ pub struct DhRowArgs {
 }
 
 impl PyRobot {
-    fn batch(&self, q: PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<QBatch> {
+    fn batch<'a>(&self, q: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<QBatch<'a>> {
         q_batch(q, self.inner.dof(), "q")
     }
 }
@@ -293,7 +294,7 @@ impl PyRobot {
         py: Python<'py>,
         q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let b = self.batch(q)?;
+        let b = self.batch(&q)?;
         let per = (self.inner.dof() + 2) * 16;
         let robot = self.inner.clone();
         let values = &b.values;
@@ -311,7 +312,7 @@ impl PyRobot {
         py: Python<'py>,
         q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let b = self.batch(q)?;
+        let b = self.batch(&q)?;
         let robot = self.inner.clone();
         let values = &b.values;
         let out = detached(py, || {
@@ -343,7 +344,7 @@ impl PyRobot {
             [n, d] if *d == dof => (*n, false),
             _ => {
                 return Err(self
-                    .batch(q)
+                    .batch(&q)
                     .err()
                     .unwrap_or_else(|| to_py_err(Error::input("q", "", "bad shape"))))
             }
@@ -470,7 +471,7 @@ impl PyRobot {
                 data[r * dof + c] = col[r];
             }
         }
-        let b = QBatch { values: Vec::new(), n: 1, single: true };
+        let b = QBatch { values: Cow::Borrowed(&[]), n: 1, single: true };
         array(py, data, &b, &[6, dof])
     }
 
@@ -491,7 +492,7 @@ impl PyRobot {
         q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
         f: impl Fn(&Robot, &Frames, &Mat3) -> Result<f64, Error> + Send + Sync,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let b = self.batch(q)?;
+        let b = self.batch(&q)?;
         let robot = self.inner.clone();
         let values = &b.values;
         let out = detached(py, || {

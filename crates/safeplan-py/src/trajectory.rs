@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use safeplan::trajectory::{time_path, KinematicLimits, Samples, Trajectory, TrajectorySettings};
 use safeplan::Error;
+use std::borrow::Cow;
 
 use crate::convert::{array, detached, guard, to_py_err, QBatch};
 
@@ -32,7 +33,7 @@ fn rows<'py>(
     n: usize,
     tail: &[usize],
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    array(py, data, &QBatch { values: Vec::new(), n, single: false }, tail)
+    array(py, data, &QBatch { values: Cow::Borrowed(&[]), n, single: false }, tail)
 }
 
 impl PyTrajectory {
