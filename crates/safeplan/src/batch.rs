@@ -103,9 +103,10 @@ pub(crate) fn for_each_link_poses(robot: &Robot, q: &[f64], mut f: impl FnMut(&[
     let dof = robot.dof();
     let kernel = lanes::Kernel::new(robot);
     let mut poses = vec![Pose::IDENTITY; LANES * dof];
+    let mut scratch = kernel.link_scratch();
     let mut blocks = q.chunks_exact(LANES * dof);
     for block in blocks.by_ref() {
-        kernel.link_poses(block, &mut poses);
+        kernel.link_poses(block, &mut scratch, &mut poses);
         for lane in poses.chunks_exact(dof) {
             f(lane);
         }
@@ -147,9 +148,21 @@ mod lanes {
     use super::LANES;
     use crate::inertia::{max_eigenvalue, sagittal_inertia, sagittal_normal_in};
     use crate::kinematics::JointShape;
-    use crate::math::{sin_cos_lanes, Mat3, Pose, Vec3};
+    use crate::math::{sin_cos_is_fast, sin_cos_lanes, sin_cos_lanes_unchecked, Mat3, Pose, Vec3};
     use crate::robot::{InertiaMeasure, Joint, JointKind, Link, Robot};
     use std::ops::{Add, Mul, Neg};
+
+    /// Scratch of `Kernel::link_poses`.
+    pub struct LinkScratch {
+        /// Per joint, its value, sine and cosine in every lane.
+        motions: Vec<Motion>,
+        /// The last link's pose in every lane. Kept so that `link_poses` stores each entry as
+        /// one `Lane` after its loop: LLVM's SLP vectoriser works back from stores, and this
+        /// one leads it to pair the lanes of every entry through the loop. From the per-lane
+        /// stores of `LanePose::write_lanes` alone it pairs the entries of one lane instead,
+        /// with shuffles at every step (about 35% more instructions on the PUMA560).
+        last: LanePose,
+    }
 
     /// One scalar for each of the `LANES` configurations.
     #[derive(Debug, Clone, Copy)]
@@ -158,6 +171,11 @@ mod lanes {
     impl Lane {
         const ZERO: Lane = Lane([0.0; LANES]);
         const ONE: Lane = Lane([1.0; LANES]);
+
+        /// v in every lane.
+        const fn splat(v: f64) -> Lane {
+            Lane([v; LANES])
+        }
     }
 
     /// A lane-wise operation as a plain loop (`array::from_fn` and `map` are not always inlined).
@@ -221,23 +239,56 @@ mod lanes {
     ];
 
     /// A `Pose` per lane.
+    #[derive(Clone, Copy)]
     struct LanePose {
         rotation: LaneMat3,
         translation: LaneVec3,
     }
 
     impl LanePose {
-        /// The pose of one lane.
+        /// The identity in every lane.
+        const IDENTITY: LanePose = LanePose { rotation: LANE_IDENTITY, translation: [Lane::ZERO; 3] };
+
+        /// `out[lane]` := the pose of `lane`, for every lane, entry by entry with the lanes
+        /// innermost. LLVM cannot prove the lanes' poses disjoint, so it keeps these stores in
+        /// order, each straight from its `Lane` (one per lane), instead of shuffling entries of
+        /// one lane together for wider stores (`Kernel::link_poses`: 24 stores per link instead
+        /// of 35 instructions).
         #[inline(always)]
-        fn lane(&self, lane: usize) -> Pose {
-            let mut pose = Pose::IDENTITY;
+        fn write_lanes(&self, mut out: [&mut Pose; LANES]) {
             for r in 0..3 {
                 for c in 0..3 {
-                    pose.rotation[r][c] = self.rotation[r][c].0[lane];
+                    for (l, o) in out.iter_mut().enumerate() {
+                        o.rotation[r][c] = self.rotation[r][c].0[l];
+                    }
                 }
-                pose.translation[r] = self.translation[r].0[lane];
+                for (l, o) in out.iter_mut().enumerate() {
+                    o.translation[r] = self.translation[r].0[l];
+                }
             }
-            pose
+        }
+    }
+
+    /// One joint's value (+ offset) [rad] or [m] per lane, with its sine and cosine.
+    #[derive(Clone, Copy)]
+    struct Motion {
+        /// q + offset [rad] or [m].
+        value: Lane,
+        /// sin(value) (revolute joints).
+        sin: Lane,
+        /// cos(value) (revolute joints).
+        cos: Lane,
+    }
+
+    impl Motion {
+        /// A joint at 0.
+        const ZERO: Motion = Motion { value: Lane::ZERO, sin: Lane::ZERO, cos: Lane::ONE };
+
+        /// The motion of a joint at `value` (+ offset) [rad] or [m].
+        #[inline(always)]
+        fn of(value: Lane) -> Motion {
+            let (sin, cos) = sin_cos_lanes(&value.0);
+            Motion { value, sin: Lane(sin), cos: Lane(cos) }
         }
     }
 
@@ -259,27 +310,39 @@ mod lanes {
         r[0] * c[0] + r[1] * c[1] + r[2] * c[2]
     }
 
-    /// How the kernel applies a joint's constant `pre` or `post` transform.
+    /// How the kernel applies a joint's constant `pre` or `post` transform, its constants
+    /// broadcast to every lane once.
     #[derive(Clone, Copy)]
     enum Fixed {
         /// The identity: nothing to do.
         Identity,
-        /// Rotation `rot_x` with cosine c and sine s, as DH twists are, then a translation [m].
-        RotX { c: f64, s: f64, translation: Vec3 },
-        /// Any other pose.
-        General(Pose),
+        /// A translation [a, 0, d] [m] alone, as a DH row with no twist has.
+        Shift { a: Lane, d: Lane },
+        /// Rotation `rot_x` with cosine c and sine s, as DH twists are, after a translation
+        /// [a, 0, d] [m].
+        RotX { c: Lane, s: Lane, a: Lane, d: Lane },
+        /// Any other pose, as `Pose::compose` applies it (every product).
+        General { rotation: LaneMat3, translation: LaneVec3 },
     }
 
     impl Fixed {
+        /// How the kernel applies `pose`.
         fn of(pose: &Pose) -> Fixed {
             let [_, [_, c, minus_s], [_, s, _]] = pose.rotation;
             let rot_x = [[1.0, 0.0, 0.0], [0.0, c, minus_s], [0.0, s, c]];
+            let [a, y, d] = pose.translation;
+            let (a, d) = (Lane::splat(a), Lane::splat(d));
             if *pose == Pose::IDENTITY {
                 Fixed::Identity
-            } else if pose.rotation == rot_x && minus_s == -s {
-                Fixed::RotX { c, s, translation: pose.translation }
+            } else if y == 0.0 && pose.rotation == crate::math::IDENTITY {
+                Fixed::Shift { a, d }
+            } else if y == 0.0 && pose.rotation == rot_x && minus_s == -s {
+                Fixed::RotX { c: Lane::splat(c), s: Lane::splat(s), a, d }
             } else {
-                Fixed::General(*pose)
+                Fixed::General {
+                    rotation: pose.rotation.map(|row| row.map(Lane::splat)),
+                    translation: pose.translation.map(Lane::splat),
+                }
             }
         }
 
@@ -288,24 +351,16 @@ mod lanes {
         fn apply(&self, a: &mut LanePose) {
             match self {
                 Fixed::Identity => {}
-                Fixed::RotX { c, s, translation } => {
-                    translate(a, *translation);
-                    // Columns 1 and 2 turn about column 0; mat_mul's zero terms left out.
-                    for row in &mut a.rotation {
-                        let (y, z) = (row[1], row[2]);
-                        row[1] = y * *c + z * *s;
-                        row[2] = y * -*s + z * *c;
+                Fixed::Shift { a: x, d: z } => shift_xz(a, *x, *z),
+                Fixed::RotX { c, s, a: x, d: z } => rot_x(a, *c, *s, *x, *z),
+                Fixed::General { rotation, translation } => {
+                    for i in 0..3 {
+                        a.translation[i] = dot(&a.rotation[i], translation) + a.translation[i];
                     }
-                }
-                Fixed::General(pose) => {
-                    translate(a, pose.translation);
                     for row in &mut a.rotation {
                         let r = *row;
                         for j in 0..3 {
-                            row[j] = dot_const(
-                                &r,
-                                [pose.rotation[0][j], pose.rotation[1][j], pose.rotation[2][j]],
-                            );
+                            row[j] = dot(&r, &[rotation[0][j], rotation[1][j], rotation[2][j]]);
                         }
                     }
                 }
@@ -313,11 +368,25 @@ mod lanes {
         }
     }
 
-    /// a's translation := a * t, for the constant offset t [m] of a child frame.
+    /// a := a * (`rot_x` of cosine c and sine s, after the translation [x, 0, z] [m]).
     #[inline(always)]
-    fn translate(a: &mut LanePose, t: Vec3) {
+    fn rot_x(a: &mut LanePose, c: Lane, s: Lane, x: Lane, z: Lane) {
+        shift_xz(a, x, z);
+        // Columns 1 and 2 turn about column 0; mat_mul's zero terms left out.
+        for row in &mut a.rotation {
+            let (y, z) = (row[1], row[2]);
+            row[1] = y * c + z * s;
+            row[2] = y * -s + z * c;
+        }
+    }
+
+    /// a's translation := a * [x, 0, z], for the constant offset [x, 0, z] [m] of a child
+    /// frame: `mat_vec`'s sum with its zero middle term left out.
+    #[inline(always)]
+    fn shift_xz(a: &mut LanePose, x: Lane, z: Lane) {
         for i in 0..3 {
-            a.translation[i] = dot_const(&a.rotation[i], t) + a.translation[i];
+            let r = &a.rotation[i];
+            a.translation[i] = (r[0] * x + r[2] * z) + a.translation[i];
         }
     }
 
@@ -368,31 +437,60 @@ mod lanes {
     /// One joint and its link, as the kernel runs them.
     struct Step<'a> {
         joint: &'a Joint,
+        /// `joint.offset` in every lane [rad] or [m].
+        offset: Lane,
         shape: JointShape,
         pre: Fixed,
         post: Fixed,
         link: &'a Link,
         /// The link's CoM inertia when it is diagonal [kg m^2].
         diagonal_inertia: Option<Vec3>,
+        /// A DH step: `pre` the identity, the joint revolute about z and `post` no
+        /// `Fixed::General`.
+        dh: bool,
     }
 
     impl Step<'_> {
-        /// `base_from_parent` := `base_from_link` for joint values `value` (+ offset).
+        /// `base_from_parent` := `base_from_link` for the joint's `Motion`.
         #[inline(always)]
-        fn advance(&self, pose: &mut LanePose, value: Lane) {
+        fn advance(&self, pose: &mut LanePose, motion: &Motion) {
             self.pre.apply(pose);
             match self.joint.kind {
                 JointKind::Revolute => {
-                    let (s, c) = sin_cos_lanes(&value.0);
                     if self.shape.revolute_z {
-                        compose_rz(pose, Lane(s), Lane(c));
+                        compose_rz(pose, motion.sin, motion.cos);
                     } else {
-                        compose_axis_angle(pose, self.joint.axis, Lane(s), Lane(c));
+                        compose_axis_angle(pose, self.joint.axis, motion.sin, motion.cos);
                     }
                 }
-                JointKind::Prismatic => compose_slide(pose, self.joint.axis, value),
+                JointKind::Prismatic => compose_slide(pose, self.joint.axis, motion.value),
             }
             self.post.apply(pose);
+        }
+
+        /// `advance`, with a DH step (`dh`) inline and any other out of line, so that the loop
+        /// around it keeps the pose in registers (the call spills it only for other steps).
+        #[inline(always)]
+        fn advance_dh(&self, pose: &mut LanePose, motion: &Motion) {
+            if self.dh {
+                compose_rz(pose, motion.sin, motion.cos);
+                match &self.post {
+                    Fixed::Identity => {}
+                    Fixed::Shift { a, d } => shift_xz(pose, *a, *d),
+                    Fixed::RotX { c, s, a, d } => rot_x(pose, *c, *s, *a, *d),
+                    // Never: `dh` excludes it (and `apply` here would inline it).
+                    Fixed::General { .. } => {}
+                }
+            } else {
+                *pose = self.advance_out_of_line(*pose, motion);
+            }
+        }
+
+        /// `advance`, not inlined, on a copy of the pose.
+        #[inline(never)]
+        fn advance_out_of_line(&self, mut pose: LanePose, motion: &Motion) -> LanePose {
+            self.advance(&mut pose, motion);
+            pose
         }
 
         /// R I R^T (`rotate_symmetric`): the link's CoM inertia in base axes, upper triangle.
@@ -485,11 +583,17 @@ mod lanes {
                     let i = &link.inertia;
                     let off_diagonal = [i[0][1], i[0][2], i[1][0], i[1][2], i[2][0], i[2][1]];
                     let diagonal = off_diagonal.iter().all(|v| *v == 0.0);
+                    let (pre, post) = (Fixed::of(&joint.pre), Fixed::of(&joint.post));
+                    let dh = matches!(pre, Fixed::Identity)
+                        && shape.revolute_z
+                        && !matches!(post, Fixed::General { .. });
                     Step {
                         joint,
+                        offset: Lane::splat(joint.offset),
                         shape: *shape,
-                        pre: Fixed::of(&joint.pre),
-                        post: Fixed::of(&joint.post),
+                        pre,
+                        post,
+                        dh,
                         link,
                         diagonal_inertia: diagonal.then_some([i[0][0], i[1][1], i[2][2]]),
                     }
@@ -510,7 +614,7 @@ mod lanes {
             let mut pose = LanePose { rotation: LANE_IDENTITY, translation: zero };
             for (i, step) in self.steps.iter().enumerate() {
                 let value = lanewise!(|l| q[l * dof + i] + step.joint.offset);
-                step.advance(&mut pose, value);
+                step.advance(&mut pose, &Motion::of(value));
                 sums.add_link(step, &pose);
                 if i + 1 == self.measure_link {
                     sums.measure_frame = pose.rotation;
@@ -519,19 +623,41 @@ mod lanes {
             sums
         }
 
-        /// FK alone of `LANES` configurations (`q`: their (LANES, dof) rows): `out[lane * dof
-        /// + i]` := `base_from_link` of link i + 1 in `lane`.
-        pub fn link_poses(&self, q: &[f64], out: &mut [Pose]) {
+        /// FK alone of `LANES` configurations (`q`: their (LANES, dof) rows):
+        /// `out[lane * dof + i]` := `base_from_link` of link i + 1 in `lane`, with `scratch`
+        /// from `link_scratch`. First every joint's sine and cosine (`sin_cos_lanes` bit for
+        /// bit, with one test for its slow path after the loop), then the chain of transforms.
+        pub fn link_poses(&self, q: &[f64], scratch: &mut LinkScratch, out: &mut [Pose]) {
             let dof = self.robot.dof();
-            let zero = [Lane::ZERO; 3];
-            let mut pose = LanePose { rotation: LANE_IDENTITY, translation: zero };
-            for (i, step) in self.steps.iter().enumerate() {
-                let value = lanewise!(|l| q[l * dof + i] + step.joint.offset);
-                step.advance(&mut pose, value);
-                for lane in 0..LANES {
-                    out[lane * dof + i] = pose.lane(lane);
+            let rows: [&[f64]; LANES] = std::array::from_fn(|l| &q[l * dof..(l + 1) * dof]);
+            // Σ |value| per lane bounds every |value| and is NaN if any value is: when it is
+            // below `sin_cos`'s limit, every lane of every joint took the fast path.
+            let mut reach = Lane::ZERO;
+            for (i, (step, motion)) in self.steps.iter().zip(scratch.motions.iter_mut()).enumerate() {
+                let value = lanewise!(|l| rows[l][i] + step.offset.0[l]);
+                reach = reach + lanewise!(|l| value.0[l].abs());
+                let (sin, cos) = sin_cos_lanes_unchecked(&value.0);
+                *motion = Motion { value, sin: Lane(sin), cos: Lane(cos) };
+            }
+            if !reach.0.iter().all(|r| sin_cos_is_fast(*r)) {
+                for motion in scratch.motions.iter_mut() {
+                    *motion = Motion::of(motion.value);
                 }
             }
+            let mut pose = LanePose::IDENTITY;
+            // One row of `out` per lane (`write_lanes` takes `LANES` of them: two).
+            let (out0, out1) = out.split_at_mut(dof);
+            let steps = self.steps.iter().zip(&scratch.motions);
+            for ((step, motion), (o0, o1)) in steps.zip(out0.iter_mut().zip(out1)) {
+                step.advance_dh(&mut pose, motion);
+                pose.write_lanes([o0, o1]);
+            }
+            scratch.last = pose;
+        }
+
+        /// Scratch for `link_poses`.
+        pub fn link_scratch(&self) -> LinkScratch {
+            LinkScratch { motions: vec![Motion::ZERO; self.steps.len()], last: LanePose::IDENTITY }
         }
 
         /// The robot's CoM in `lane` [m].
@@ -576,20 +702,110 @@ mod lanes {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::builtin;
+    use crate::math::rpy;
+    use crate::robot::dh::{from_dh, DhConvention, DhRow};
+    use crate::robot::{builtin, Joint, JointKind, JointLimits, Link, RobotOptions};
+    use std::f64::consts::FRAC_PI_2;
+
+    /// Asserts that `for_each_link_poses` gives `forward_kinematics_into`'s poses for `q`.
+    fn assert_lane_poses_equal_scalar(robot: &Robot, q: &[f64]) {
+        let mut frames = Frames::new(robot);
+        let mut rows = q.chunks_exact(robot.dof());
+        for_each_link_poses(robot, q, |poses| {
+            let qi = rows.next().expect("one call per configuration");
+            forward_kinematics_into(robot, qi, &mut frames);
+            assert_eq!(poses, &frames.links[1..], "{} at {qi:?}", robot.name);
+        });
+        assert!(rows.next().is_none());
+    }
 
     #[test]
     fn lane_poses_equal_scalar_forward_kinematics_bit_for_bit() {
         let robot = builtin::puma560().expect("built-in model is valid");
         // Seven configurations: three lane blocks and a remainder, angles past half turns.
         let q: Vec<f64> = (0..7 * robot.dof()).map(|k| -4.0 + 1.37 * k as f64).collect();
-        let mut frames = Frames::new(&robot);
-        let mut rows = q.chunks_exact(robot.dof());
-        for_each_link_poses(&robot, &q, |poses| {
-            let qi = rows.next().expect("one call per configuration");
-            forward_kinematics_into(&robot, qi, &mut frames);
-            assert_eq!(poses, &frames.links[1..]);
-        });
-        assert!(rows.next().is_none());
+        assert_lane_poses_equal_scalar(&robot, &q);
+    }
+
+    #[test]
+    fn lane_poses_equal_scalar_forward_kinematics_for_every_kind_of_step() {
+        let robots = [
+            builtin::planar3().expect("built-in model is valid"),
+            builtin::crs_a465().expect("built-in model is valid"),
+            dh_chain(DhConvention::Standard),
+            dh_chain(DhConvention::Modified),
+            general_chain(),
+        ];
+        for robot in &robots {
+            let dof = robot.dof();
+            let mut q: Vec<f64> = (0..7 * dof).map(|k| -4.0 + 1.37 * k as f64).collect();
+            assert_lane_poses_equal_scalar(robot, &q);
+            // Angles beyond `sin_cos`'s fast range, in one lane of the second block.
+            q[3 * dof] = 3.0e7;
+            q[3 * dof + 1] = -1.0e5;
+            assert_lane_poses_equal_scalar(robot, &q);
+        }
+    }
+
+    /// Limits wide enough for the tests' joint values [rad] or [m].
+    const WIDE: JointLimits =
+        JointLimits { lower: -50.0, upper: 50.0, max_velocity: 1.0, max_acceleration: 1.0, max_jerk: 1.0 };
+
+    /// A DH chain with twists of 0, +-pi/2 and others, offsets and a prismatic joint.
+    fn dh_chain(convention: DhConvention) -> Robot {
+        let rows = [
+            (0.0, FRAC_PI_2, 0.3, 0.1, JointKind::Revolute),
+            (0.4, 0.3, 0.0, 0.0, JointKind::Revolute),
+            (0.05, -FRAC_PI_2, 0.1, -0.2, JointKind::Prismatic),
+            (0.0, 0.0, 0.2, 0.0, JointKind::Revolute),
+            (0.1, -0.7, 0.0, 0.4, JointKind::Revolute),
+        ];
+        let rows: Vec<DhRow> = rows
+            .into_iter()
+            .map(|(a, alpha, d, theta, kind)| DhRow {
+                a,
+                alpha,
+                d,
+                theta,
+                kind,
+                mass: 1.0,
+                com: [0.0; 3],
+                inertia: [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]],
+                limits: WIDE,
+                collision: Vec::new(),
+            })
+            .collect();
+        from_dh("dh_chain", convention, &rows, RobotOptions::default()).expect("valid chain")
+    }
+
+    /// Joints about x and an oblique axis, with general `pre` and `post` transforms.
+    fn general_chain() -> Robot {
+        let s = 1.0 / 3f64.sqrt();
+        let joints = [[1.0, 0.0, 0.0], [s, -s, s], [0.0, 0.0, 1.0]]
+            .into_iter()
+            .enumerate()
+            .map(|(i, axis)| {
+                let f = i as f64;
+                Joint {
+                    name: format!("joint{i}"),
+                    kind: JointKind::Revolute,
+                    pre: Pose::new(rpy(0.2 * f, -0.3, 0.1 + f), [0.1, -0.05 * f, 0.2]),
+                    axis,
+                    post: Pose::new(rpy(-0.4, 0.1 * f, 0.7), [0.0, 0.15, 0.05 * f]),
+                    offset: 0.1 * f - 0.2,
+                    limits: WIDE,
+                }
+            })
+            .collect();
+        let links = (0..3)
+            .map(|i| Link {
+                name: format!("link{i}"),
+                mass: 1.0,
+                com: [0.0; 3],
+                inertia: [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]],
+                collision: Vec::new(),
+            })
+            .collect();
+        Robot::new("general_chain", joints, links, RobotOptions::default()).expect("valid chain")
     }
 }

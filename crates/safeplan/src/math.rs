@@ -409,30 +409,53 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// angles cost no mispredicted branches.
 #[inline(always)]
 pub fn sin_cos_lanes<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
+    let (mut sin, mut cos) = sin_cos_lanes_unchecked(x);
+    // `|` over the lanes (no early exit) lets the test vectorise.
+    if x.iter().fold(false, |any, v| any | !sin_cos_is_fast(*v)) {
+        sin_cos_lanes_slow(x, &mut sin, &mut cos);
+    }
+    (sin, cos)
+}
+
+/// `sin_cos_lanes` in the lanes where `sin_cos_is_fast`, and garbage in any other: for loops
+/// over many angles that test them once, after the loop, so that no call (which clobbers every
+/// xmm register) sits inside it.
+#[inline(always)]
+pub fn sin_cos_lanes_unchecked<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
     const SIGN: u32 = 63;
     let (mut sin, mut cos) = ([0.0; L], [0.0; L]);
     for l in 0..L {
         let (r, t) = reduce_by_half_pi(x[l]);
         let (s, c) = sin_cos_kernel(r);
         let quadrant = t.to_bits() & 3;
-        // All ones in odd quadrants, where sin and cos swap.
+        // All ones in odd quadrants, where sin and cos swap (by xor: s ^ (s ^ c) = c).
         let swap = 0u64.wrapping_sub(quadrant & 1);
         let (s, c) = (s.to_bits(), c.to_bits());
-        let (s, c) = ((c & swap) | (s & !swap), (s & swap) | (c & !swap));
+        let flip = (s ^ c) & swap;
+        let (s, c) = (s ^ flip, c ^ flip);
         // sin is negative in quadrants 2 and 3, cos in 1 and 2.
         sin[l] = f64::from_bits(s ^ ((quadrant >> 1) << SIGN));
         cos[l] = f64::from_bits(c ^ ((((quadrant + 1) >> 1) & 1) << SIGN));
     }
-    // NaN and huge |x| take the standard library's path, as in `sin_cos`.
-    let slow = |v: f64| v.is_nan() || v.abs() >= FAST_SIN_COS_LIMIT;
-    if x.iter().any(|v| slow(*v)) {
-        for l in 0..L {
-            if slow(x[l]) {
-                (sin[l], cos[l]) = x[l].sin_cos();
-            }
+    (sin, cos)
+}
+
+/// Gives the lanes of x where `sin_cos_is_fast` fails their `sin_cos` (the standard library's).
+#[cold]
+#[inline(never)]
+fn sin_cos_lanes_slow<const L: usize>(x: &[f64; L], sin: &mut [f64; L], cos: &mut [f64; L]) {
+    for l in 0..L {
+        if !sin_cos_is_fast(x[l]) {
+            (sin[l], cos[l]) = x[l].sin_cos();
         }
     }
-    (sin, cos)
+}
+
+/// Whether `sin_cos(x)` takes the fast path: |x| < `FAST_SIN_COS_LIMIT`, false for NaN (the
+/// negation of `sin_cos`'s `x.is_nan() || x.abs() >= FAST_SIN_COS_LIMIT`).
+#[inline(always)]
+pub fn sin_cos_is_fast(x: f64) -> bool {
+    x.abs() < FAST_SIN_COS_LIMIT
 }
 
 #[cfg(test)]
