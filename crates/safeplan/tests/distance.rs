@@ -74,10 +74,20 @@ struct Case {
 fn random_case(rng: &mut Rng, robots: &[Robot]) -> Case {
     let settings = TreeSettings { levels: 1 + rng.below(5), ..TreeSettings::default() };
     let robot = robots[rng.below(robots.len())].clone();
-    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
-    // One or two primitives per obstacle: a merged hierarchy, one leaf grid per primitive.
+    let generated = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    // Generated link hierarchies (their finest balls on lines), or explicit balls scattered
+    // around them (no lines: the rows and tree walks), as spherized URDFs give them.
+    let geometry =
+        if rng.below(3) == 0 { scattered_link_spheres(rng, &robot, &generated) } else { generated };
+    // One or two primitives per obstacle: a merged hierarchy, one leaf grid per primitive;
+    // now and then explicit balls (no grid: the tree walks).
     let obstacles = (0..rng.below(4))
         .map(|i| {
+            if rng.below(4) == 0 {
+                let spheres =
+                    (0..1 + rng.below(12)).map(|_| (rng.point(1.0), rng.uniform(0.02, 0.2))).collect();
+                return Obstacle { name: format!("o{i}"), tree: SphereTree::from_spheres(spheres).unwrap() };
+            }
             let shapes: Vec<Shape> = (0..1 + rng.below(2)).map(|_| random_shape(rng)).collect();
             Obstacle::from_shapes(format!("o{i}"), &shapes, &settings).unwrap()
         })
@@ -92,6 +102,27 @@ fn random_case(rng: &mut Rng, robots: &[Robot]) -> Case {
     let env = Environment::new(obstacles, humans).unwrap();
     let q = random_q(rng, &robot);
     Case { robot, geometry, env, excluded, q }
+}
+
+/// Explicit balls per link, each finest ball of `generated` moved and resized a little, and a
+/// few more (up to 12 per link, so both the leaf blocks and the pairwise descent are used).
+fn scattered_link_spheres(rng: &mut Rng, robot: &Robot, generated: &RobotGeometry) -> RobotGeometry {
+    let spheres = generated
+        .links
+        .iter()
+        .map(|tree| {
+            let Some(tree) = tree else { return Vec::new() };
+            let mut balls: Vec<(Vec3, f64)> = tree
+                .leaves()
+                .map(|n| (safeplan::math::add(n.center, rng.point(0.02)), n.radius * rng.uniform(0.7, 1.1)))
+                .collect();
+            for _ in 0..rng.below(5) {
+                balls.push((rng.point(0.2), rng.uniform(0.02, 0.1)));
+            }
+            balls
+        })
+        .collect();
+    RobotGeometry::from_link_spheres(robot, spheres).unwrap()
 }
 
 #[test]
