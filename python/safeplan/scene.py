@@ -160,7 +160,10 @@ class DistanceResult:
 
     distance: surface distance of the closest finest balls [m], 0 when colliding, inf when
     there is nothing to measure. collision: finest balls overlap. level: the decomposition
-    level the query needed (Sec. 2.1.3). link: index of the robot link (-1: none).
+    level the query needed (Sec. 2.1.3): 0 when the first bounds (link capsules against the
+    boxes around objects' balls) cleared every pair, the finest level when balls had to be
+    compared (levels in between only for objects of explicit balls). link: index of the robot
+    link (-1: none).
     closest: labels "link | object" ("link6 | person/right_hand").
     """
 

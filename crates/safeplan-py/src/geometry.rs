@@ -112,16 +112,11 @@ impl<'py> Columns<'py> {
     ) -> PyResult<Columns<'py>> {
         let (robot, geometry, env) = scene;
         let n = b.n;
-        // SAFETY: `distance_batch_each` hands over every one of the n results (indices 0..n,
-        // in order) when it returns Ok, and none when it fails; on failure the arrays are
-        // dropped unread, so Python never sees an unwritten element.
-        let (distance, collision, ints) = unsafe {
-            (
-                PyArray1::<f64>::new(py, [n], false),
-                PyArray1::<bool>::new(py, [n], false),
-                std::array::from_fn(|_| PyArray1::<i32>::new(py, [n], false)),
-            )
-        };
+        // Zeroed, not uninitialised: no Rust slice ever covers uninitialised memory (calloc's
+        // fresh pages cost no more than the writes below would).
+        let distance = PyArray1::<f64>::zeros(py, [n], false);
+        let collision = PyArray1::<bool>::zeros(py, [n], false);
+        let ints: [_; 7] = std::array::from_fn(|_| PyArray1::<i32>::zeros(py, [n], false));
         {
             let (mut dw, mut cw) = (distance.readwrite(), collision.readwrite());
             let mut iw: Vec<_> = ints.iter().map(|a| a.readwrite()).collect();

@@ -336,7 +336,7 @@ impl PyRobot {
         q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyDict>> {
         // A C-contiguous float64 batch is read in place and the results are written straight
-        // into uninitialised numpy arrays: no copies, no zero-filling (the hot batched path).
+        // into fresh numpy arrays: no copies (the hot batched path).
         let shape = q.shape().to_vec();
         let dof = self.inner.dof();
         let (n, single) = match shape.as_slice() {
@@ -361,12 +361,11 @@ impl PyRobot {
             let field = if single { format!("q[{i}]") } else { format!("q[{}][{}]", i / dof, i % dof) };
             return Err(to_py_err(Error::input(field, values[i], "joint values must be finite")));
         }
-        // SAFETY: every element of the three arrays is written by `mass_properties_batch`
-        // before Python can see them (it fills all n rows or returns an error, and on error the
-        // arrays are dropped unread).
-        let com = unsafe { numpy::PyArray2::<f64>::new(py, [n, 3], false) };
-        let inertia = unsafe { numpy::PyArray3::<f64>::new(py, [n, 3, 3], false) };
-        let measure = unsafe { numpy::PyArray1::<f64>::new(py, [n], false) };
+        // Zeroed, not uninitialised: no Rust slice ever covers uninitialised memory (calloc's
+        // fresh pages cost no more than the writes would).
+        let com = numpy::PyArray2::<f64>::zeros(py, [n, 3], false);
+        let inertia = numpy::PyArray3::<f64>::zeros(py, [n, 3, 3], false);
+        let measure = numpy::PyArray1::<f64>::zeros(py, [n], false);
         {
             let (mut c, mut i, mut m) = (com.readwrite(), inertia.readwrite(), measure.readwrite());
             let (cs, is, ms) = (c.as_slice_mut()?, i.as_slice_mut()?, m.as_slice_mut()?);

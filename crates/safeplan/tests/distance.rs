@@ -325,3 +325,89 @@ fn a_batch_matches_one_query_per_configuration() {
         assert_eq!(&one, d);
     }
 }
+
+/// A ball grown ulp by ulp to the radius at which brute force first says it touches a link
+/// ball: on both sides of that radius the collision flag and the distance agree with brute
+/// force bit for bit (grid comparisons are measured again exactly near contact).
+#[test]
+fn near_contact_the_collision_flag_agrees_with_brute_force_bit_for_bit() {
+    let robot = builtin::puma560().unwrap();
+    let settings = TreeSettings::default();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    let mut rng = Rng(99);
+    let query = |frames: &safeplan::kinematics::Frames, center: Vec3, radius: f64| {
+        let ball = Shape::Sphere { center, radius };
+        let env =
+            Environment::new(vec![Obstacle::from_shapes("b", &[ball], &settings).unwrap()], vec![]).unwrap();
+        let mut scratch = DistanceScratch::new(&geometry);
+        let links = &frames.links[1..];
+        let fast = robot_distance(&geometry, links, &env, &Excluded::none(), &mut scratch);
+        let slow = robot_distance_brute_force(&geometry, links, &env, &Excluded::none(), &mut scratch);
+        (fast, slow)
+    };
+    let mut boundaries = 0;
+    for _ in 0..600 {
+        let q = random_q(&mut rng, &robot);
+        let frames = forward_kinematics(&robot, &q).unwrap();
+        // A ball just off a finest ball of a random link, in a random direction.
+        let link = rng.below(6);
+        let Some(tree) = geometry.links[link].as_ref() else { continue };
+        let leaf = tree.leaves().nth(rng.below(tree.leaves().count())).copied().unwrap();
+        let c = frames.links[link + 1].transform_point(leaf.center);
+        let dir = rng.point(1.0);
+        let gap = leaf.radius + rng.uniform(0.03, 0.2);
+        let center = safeplan::math::add(c, safeplan::math::scale(gap / safeplan::math::norm(dir), dir));
+        let mut radius = gap - leaf.radius - 1e-15;
+        let (_, slow) = query(&frames, center, radius);
+        if slow.collision || slow.distance > 1e-14 {
+            continue; // another part of the robot is nearer
+        }
+        // Grow by ulps until brute force collides: the flag's boundary.
+        while !query(&frames, center, radius).1.collision {
+            radius = f64::from_bits(radius.to_bits() + 1);
+        }
+        for r in [f64::from_bits(radius.to_bits() - 1), radius] {
+            let (fast, slow) = query(&frames, center, r);
+            assert_eq!((fast.collision, fast.distance), (slow.collision, slow.distance), "radius {r:e}");
+        }
+        boundaries += 1;
+    }
+    assert!(boundaries >= 60, "{boundaries} boundaries");
+}
+
+/// A box whose rotation is orthonormal only to ~1e-14, hundreds of metres away: its grid's
+/// frame is made orthonormal, so the distance still equals brute force to 1e-12 m.
+#[test]
+fn a_far_box_with_a_slightly_skewed_rotation_still_equals_brute_force() {
+    let robot = builtin::planar3().unwrap();
+    let settings = TreeSettings::default();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    let mut rng = Rng(7);
+    for distance in [1.0, 100.0, 400.0] {
+        for _ in 0..100 {
+            let mut r = rpy(rng.uniform(0.0, 6.0), rng.uniform(0.0, 3.0), rng.uniform(0.0, 6.0));
+            for row in r.iter_mut() {
+                for v in row.iter_mut() {
+                    *v += rng.uniform(-5e-15, 5e-15);
+                }
+            }
+            let dir = rng.point(1.0);
+            let center = safeplan::math::scale(distance / safeplan::math::norm(dir), dir);
+            let b = Shape::Cuboid { pose: Pose::new(r, center), half_extents: [0.4, 0.3, 0.2] };
+            let env =
+                Environment::new(vec![Obstacle::from_shapes("b", &[b], &settings).unwrap()], vec![]).unwrap();
+            let q = random_q(&mut rng, &robot);
+            let frames = forward_kinematics(&robot, &q).unwrap();
+            let mut scratch = DistanceScratch::new(&geometry);
+            let fast = robot_distance(&geometry, &frames.links[1..], &env, &Excluded::none(), &mut scratch);
+            let slow = robot_distance_brute_force(
+                &geometry,
+                &frames.links[1..],
+                &env,
+                &Excluded::none(),
+                &mut scratch,
+            );
+            assert!((fast.distance - slow.distance).abs() <= 1e-12, "{distance} m: {fast:?} vs {slow:?}");
+        }
+    }
+}

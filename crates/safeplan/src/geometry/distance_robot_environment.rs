@@ -25,10 +25,14 @@ pub struct Distance {
     /// Object of the closest pair; `ObjectRef::None` when there is nothing to measure.
     pub object: ObjectRef,
     /// Decomposition level the query needed (Sec. 2.1.3): the level at which the pairs it
-    /// examined were resolved, i.e. found clear of each other (0: the level-0 bounds already
-    /// were). A pair of small hierarchies compared leaf to leaf (`leaf_block`) is resolved at
-    /// its finest level when its bounds overlapped. When colliding, the level of the
-    /// overlapping finest balls. Brute force reports the closest pair's level.
+    /// examined were resolved, i.e. found clear of each other. 0 when the first-level bounds
+    /// (a link's capsule against the boxes around the objects' leaves) already cleared every
+    /// pair. A pair compared ball to ball against an object's grid of finest balls
+    /// (`leaf_lattice`) or as a small block (`leaf_block`) is resolved at its finest level when
+    /// its bound was negative; a pair descended through the trees, at the level where its
+    /// balls came apart. So levels between 0 and the finest occur only for objects without a
+    /// grid (explicit balls). When colliding, the level of the overlapping finest balls. Brute
+    /// force reports the closest pair's level.
     pub level: usize,
     /// True when finest balls still overlap (distance < 0 before clamping).
     pub collision: bool,

@@ -8,13 +8,16 @@
 //! largest leaf radius: no leaf is loaded. It equals brute force (the smallest surface distance
 //! to the stored leaves) to within `LATTICE_TOLERANCE`, since a lattice is kept only when every
 //! leaf centre lies within that of its ideal grid point and every radius within that of the
-//! largest, in a frame orthonormal to 1e-14 (measured: ~1e-16 m for generated coverings).
+//! largest, in an orthonormal frame (measured: ~1e-16 m for generated coverings). Near
+//! contact (`EXACT_BELOW`) a grid comparison is measured again against the stored leaves, as
+//! brute force measures, so that the collision flag agrees bit for bit.
 //!
 //! A robot link's leaves on one line (a capsule's, or one ball: `LeafLine`) are stepped through
 //! an object's grid two at a time, without a branch per leaf. Trees whose leaves are not grids
 //! (explicit spheres, several primitives whose grids do not tile) keep the tree walks.
 
 use super::descend::Search;
+use super::distance_ball_ball::ball_distance;
 use super::leaf_block::Rows;
 use super::link_capsule::LinkCapsule;
 use crate::geometry::Shape;
@@ -22,6 +25,12 @@ use crate::math::{add, cross, dot, mat_vec, norm, scale, sub, Mat3, Pose, Vec3, 
 
 /// 2^52: adding and removing it rounds a number in [0, 2^52) to the nearest integer.
 const ROUND: f64 = 4_503_599_627_370_496.0;
+
+/// Distances [m] from contact within which a grid comparison is measured again exactly,
+/// against the stored leaves (ours: far above the grid measure's error, ~1e-13 m, so that
+/// outside it the sign is right; so near contact is rare that the cost does not show): the
+/// collision flag then agrees with brute force bit for bit.
+const EXACT_BELOW: f64 = 1e-9;
 
 /// Largest distance [m] of a leaf centre from its ideal grid point, and of a leaf radius from
 /// the largest, for the grid to be used (ours: far above the rounding of generated coverings,
@@ -64,9 +73,8 @@ impl LeafLattice {
     /// `shape`, when they form a regular grid of equal balls in the shape's frame; else None.
     pub fn detect(shape: &Shape, leaves: &[(Vec3, f64, u32)]) -> Option<LeafLattice> {
         let (&(first, radius, level), _) = leaves.split_first()?;
-        // Radii equal up to rounding (halved pieces differ in the last bits); each leaf's own
-        // radius is used in the distance, so the nearest centre is the nearest leaf to within
-        // the spread.
+        // Radii equal up to rounding (halved pieces differ in the last bits): the distance is
+        // measured with the largest, within `LATTICE_TOLERANCE` of each leaf's own.
         if leaves.iter().any(|&(_, r, l)| (r - radius).abs() > LATTICE_TOLERANCE || l != level) {
             return None;
         }
@@ -161,6 +169,33 @@ impl LeafLattice {
         p - ((u + ROUND) - ROUND) * self.spacing[k]
     }
 
+    /// The smallest surface distance [m] from the ball (`c` [m], owner frame, `radius` [m])
+    /// to a stored leaf, formed as brute force forms it (`ball_distance`, the ball first): over
+    /// the leaves within one grid step of the nearest grid point, which hold every leaf that
+    /// can be nearest (the others are a whole spacing, less `LATTICE_TOLERANCE`, farther).
+    pub fn exact_distance(&self, c: Vec3, radius: f64) -> f64 {
+        let local = mat_rows(&self.rotation, sub(c, self.origin));
+        let mut range = [(0usize, 0usize); 3];
+        for k in 0..3 {
+            let u = (local[k] * self.inverse_spacing[k]).clamp(0.0, self.top[k]).round() as usize;
+            range[k] = (u.saturating_sub(1), (u + 1).min(self.top[k] as usize));
+        }
+        let stride = self.stride.map(|s| s as usize);
+        let mut nearest = f64::INFINITY;
+        for i in range[0].0..=range[0].1 {
+            for j in range[1].0..=range[1].1 {
+                for k in range[2].0..=range[2].1 {
+                    let Some(&[x, y, z, r]) = self.leaves.get(i * stride[0] + j * stride[1] + k * stride[2])
+                    else {
+                        continue;
+                    };
+                    nearest = nearest.min(ball_distance(c, radius, [x, y, z], r));
+                }
+            }
+        }
+        nearest
+    }
+
     /// Index (grid order) of the leaf whose centre is nearest to `p` [m] (owner frame).
     #[cfg(test)]
     fn nearest(&self, p: Vec3) -> usize {
@@ -207,6 +242,9 @@ pub(crate) struct LeafLine {
     step: Vec3,
     /// Leaf radii [m], in order along the line.
     radii: Vec<f64>,
+    /// The stored leaf centres [m] (link frame), in the same order: the exact re-measure near
+    /// contact (`EXACT_BELOW`) poses them as brute force does.
+    centers: Vec<Vec3>,
     /// Level of the leaves in their hierarchy.
     pub level: u32,
     /// True when leaf 0 is at the capsule axis's first end and the last leaf at its second
@@ -233,9 +271,10 @@ impl LeafLattice {
             }
         }
         let radii = self.leaves.iter().map(|l| l[3]).collect();
+        let centers = self.leaves.iter().map(|l| [l[0], l[1], l[2]]).collect();
         let origin = [first[0], first[1], first[2]];
         let inverse_steps = 1.0 / steps;
-        Some(LeafLine { origin, step, radii, level: self.level, on_capsule: false, inverse_steps })
+        Some(LeafLine { origin, step, radii, centers, level: self.level, on_capsule: false, inverse_steps })
     }
 }
 
@@ -251,6 +290,7 @@ impl LeafLine {
             self.on_capsule = true;
         } else if near(last, capsule.a) && near(self.origin, b) {
             self.radii.reverse();
+            self.centers.reverse();
             (self.origin, self.step) = (last, scale(-1.0, self.step));
             self.on_capsule = true;
         }
@@ -309,6 +349,22 @@ pub(crate) fn compare_line(
         let distance = lattice.nearest_squared(local).sqrt() - row_radius - lattice.radius;
         nearest = if distance < nearest { distance } else { nearest };
     }
+    if nearest.abs() < EXACT_BELOW {
+        // Near contact the sign decides the collision flag: the rows near contact are measured
+        // again as brute force measures, so that the two agree there bit for bit (rare: the
+        // others are farther than `EXACT_BELOW` from contact, so cannot be the nearest).
+        nearest = f64::INFINITY;
+        for (j, (c, &r)) in line.centers.iter().zip(&line.radii).enumerate() {
+            let t = j as f64;
+            let local =
+                [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
+            let mut distance = lattice.nearest_squared(local).sqrt() - r - lattice.radius;
+            if distance.abs() < EXACT_BELOW {
+                distance = lattice.exact_distance(pose.transform_point(*c), r);
+            }
+            nearest = nearest.min(distance);
+        }
+    }
     if nearest < search.best {
         search.best = nearest;
         search.best_level = line.level.max(lattice.level) as usize;
@@ -324,7 +380,11 @@ pub(crate) fn compare_lattice(rows: &Rows, lattice: &LeafLattice, search: &mut S
     let mut level = 0;
     for (i, c) in rows.centers.iter().enumerate() {
         let local = mat_rows(&lattice.rotation, sub(*c, lattice.origin));
-        let distance = lattice.nearest_squared(local).sqrt() - rows.radius[i] - lattice.radius;
+        let mut distance = lattice.nearest_squared(local).sqrt() - rows.radius[i] - lattice.radius;
+        if distance.abs() < EXACT_BELOW {
+            // Near contact: measured again as brute force measures (see `compare_line`).
+            distance = lattice.exact_distance(*c, rows.radius[i]);
+        }
         if distance < nearest {
             nearest = distance;
             level = rows.level[i];
@@ -339,8 +399,7 @@ pub(crate) fn compare_lattice(rows: &Rows, lattice: &LeafLattice, search: &mut S
 }
 
 /// The orthonormal frame of a primitive's covering, as rows: the box axes; the capsule axis
-/// and two normals; any for a ball. None when a box's rotation is not orthonormal to 1e-14
-/// (the lookup relies on the frame keeping distances).
+/// and two normals; any for a ball. None when a box's rotation is not orthonormal to 1e-12.
 fn frame(shape: &Shape) -> Option<Mat3> {
     match shape {
         Shape::Sphere { .. } => Some(IDENTITY),
@@ -363,12 +422,20 @@ fn frame(shape: &Shape) -> Option<Mat3> {
             for i in 0..3 {
                 for j in 0..3 {
                     let expected = if i == j { 1.0 } else { 0.0 };
-                    if (dot(columns[i], columns[j]) - expected).abs() > 1e-14 {
+                    if (dot(columns[i], columns[j]) - expected).abs() > 1e-12 {
                         return None;
                     }
                 }
             }
-            Some(columns)
+            // The box's own axes, made orthonormal to rounding (Gram-Schmidt): distances in the
+            // grid's frame are then the world's also far from the origin; the leaves, placed
+            // by the given rotation, are checked against this grid in `detect`.
+            let u = scale(1.0 / norm(columns[0]), columns[0]);
+            let v = sub(columns[1], scale(dot(columns[1], u), u));
+            let v = scale(1.0 / norm(v), v);
+            let w = cross(u, v);
+            let w = if dot(w, columns[2]) < 0.0 { scale(-1.0, w) } else { w };
+            Some([u, v, w])
         }
     }
 }
