@@ -298,7 +298,10 @@ class Scene:
         return out
 
     def distance(self, q, interactive_target=None) -> DistanceResult:
-        """Robot-environment distance for q (dof,) or (N, dof), by branch and bound."""
+        """Robot-environment distance for q (dof,) or (N, dof), by branch and bound.
+
+        A C-contiguous float64 q is read in place while the GIL is released: do not write to
+        it from another thread during the call."""
         return _result(
             self.core.distance(np.asarray(q, dtype=float), self.excluded(interactive_target))
         )
