@@ -220,9 +220,31 @@ fn lattice_bound(lattice: &LeafLattice, count: usize, capsule: &LinkCapsule, pai
     }
 }
 
-/// A link whose leaves are `lines` (posed by `pose`, within the posed `capsule`) against an
-/// object whose leaves are `lattices`: each grid the capsule may beat `search.best` against
-/// is compared line by line. Returns true when it lowered `search.best`.
+/// A link inside the posed `capsule` against an object whose leaves are `lattices`: each grid
+/// the capsule may beat `search.best` against is handed to `compare` with its bound [m] (the
+/// link's leaves against that grid). Returns true when `search.best` was lowered.
+fn link_to_lattices(
+    capsule: &LinkCapsule,
+    lattices: &[LeafLattice],
+    pair_bound: f64,
+    search: &mut Search,
+    mut compare: impl FnMut(&LeafLattice, f64, &mut Search) -> bool,
+) -> bool {
+    let mut improved = false;
+    for lattice in lattices {
+        let bound = lattice_bound(lattice, lattices.len(), capsule, pair_bound);
+        if bound >= search.best {
+            continue;
+        }
+        improved |= compare(lattice, bound, search);
+        if search.collided() {
+            return true;
+        }
+    }
+    improved
+}
+
+/// `link_to_lattices` for a link whose leaves are `lines` (posed by `pose`): line by line.
 fn lines_to_lattices(
     lines: &[LeafLine],
     pose: &Pose,
@@ -231,26 +253,22 @@ fn lines_to_lattices(
     pair_bound: f64,
     search: &mut Search,
 ) -> bool {
-    let mut improved = false;
-    for lattice in lattices {
-        let bound = lattice_bound(lattice, lattices.len(), capsule, pair_bound);
-        if bound >= search.best {
-            continue;
-        }
+    link_to_lattices(capsule, lattices, pair_bound, search, |lattice, bound, search| {
+        let mut improved = false;
         for line in lines {
             if bound < 0.0 {
                 search.clear_level = search.clear_level.max(line.level.max(lattice.level) as usize);
             }
             improved |= compare_line(line, pose, capsule, lattice, search);
             if search.collided() {
-                return true;
+                break;
             }
         }
-    }
-    improved
+        improved
+    })
 }
 
-/// As `lines_to_lattices`, for a link whose leaves are the posed `rows`.
+/// `link_to_lattices` for a link whose leaves are the posed `rows`.
 fn rows_to_lattices(
     rows: &Rows,
     capsule: &LinkCapsule,
@@ -258,21 +276,12 @@ fn rows_to_lattices(
     pair_bound: f64,
     search: &mut Search,
 ) -> bool {
-    let mut improved = false;
-    for lattice in lattices {
-        let bound = lattice_bound(lattice, lattices.len(), capsule, pair_bound);
-        if bound >= search.best {
-            continue;
-        }
+    link_to_lattices(capsule, lattices, pair_bound, search, |lattice, bound, search| {
         if bound < 0.0 {
             search.clear_level = search.clear_level.max(rows.deepest.max(lattice.level) as usize);
         }
-        improved |= compare_lattice(rows, lattice, search);
-        if search.collided() {
-            return true;
-        }
-    }
-    improved
+        compare_lattice(rows, lattice, search)
+    })
 }
 
 /// The leaves of link `link` (whose hierarchy `tree` is one block) posed by `pose`, as the

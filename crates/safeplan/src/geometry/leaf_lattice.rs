@@ -323,6 +323,8 @@ pub(crate) fn compare_line(
     } else {
         (mat_rows(&lattice.rotation, sub(c0, lattice.origin)), mat_rows(&lattice.rotation, step))
     };
+    // Leaf j of the line in the grid's frame [m].
+    let local_at = |j: usize| add(local0, scale(j as f64, local_step));
     // Every row's distance, and their minimum without a branch per row (which rows come
     // nearest is not predictable); nothing is loaded but the row radii.
     let mut nearest = [f64::INFINITY; ROW_LANES];
@@ -343,10 +345,7 @@ pub(crate) fn compare_line(
     }
     let mut nearest = if nearest[1] < nearest[0] { nearest[1] } else { nearest[0] };
     for (j, &row_radius) in (n - tail.len()..).zip(tail) {
-        let t = j as f64;
-        let local =
-            [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
-        let distance = lattice.nearest_squared(local).sqrt() - row_radius - lattice.radius;
+        let distance = lattice.nearest_squared(local_at(j)).sqrt() - row_radius - lattice.radius;
         nearest = if distance < nearest { distance } else { nearest };
     }
     if nearest.abs() < EXACT_BELOW {
@@ -355,10 +354,7 @@ pub(crate) fn compare_line(
         // others are farther than `EXACT_BELOW` from contact, so cannot be the nearest).
         nearest = f64::INFINITY;
         for (j, (c, &r)) in line.centers.iter().zip(&line.radii).enumerate() {
-            let t = j as f64;
-            let local =
-                [local0[0] + t * local_step[0], local0[1] + t * local_step[1], local0[2] + t * local_step[2]];
-            let mut distance = lattice.nearest_squared(local).sqrt() - r - lattice.radius;
+            let mut distance = lattice.nearest_squared(local_at(j)).sqrt() - r - lattice.radius;
             if distance.abs() < EXACT_BELOW {
                 distance = lattice.exact_distance(pose.transform_point(*c), r);
             }

@@ -37,13 +37,6 @@ impl LinkRoot {
     pub fn posed(link: usize, capsule: &LinkCapsule, pose: &Pose) -> LinkRoot {
         let a = pose.transform_point(capsule.a);
         let b = pose.transform_point(add(capsule.a, capsule.axis));
-        LinkRoot::from_ends(link, capsule, a, b)
-    }
-
-    /// The bound of link `link`, whose capsule `capsule` has its axis ends posed at `a` and
-    /// `b` [m] (world frame).
-    #[inline]
-    pub fn from_ends(link: usize, capsule: &LinkCapsule, a: Vec3, b: Vec3) -> LinkRoot {
         let (mut lo, mut hi) = (a, b);
         for k in 0..3 {
             if b[k] < a[k] {
