@@ -302,21 +302,15 @@ class Scene:
 
         A C-contiguous float64 q is read in place while the GIL is released: do not write to
         it from another thread during the call."""
-        return _result(
-            self.core.distance(np.asarray(q, dtype=float), self.excluded(interactive_target))
-        )
+        return _result(self.core.distance(q, self.excluded(interactive_target)))
 
     def distance_brute_force(self, q, interactive_target=None) -> DistanceResult:
         """The same by brute force over the finest balls (the reference)."""
-        return _result(
-            self.core.distance_brute_force(
-                np.asarray(q, dtype=float), self.excluded(interactive_target)
-            )
-        )
+        return _result(self.core.distance_brute_force(q, self.excluded(interactive_target)))
 
     def self_distance(self, q) -> DistanceResult:
         """Distance between non-adjacent links of the robot (``core.self_pairs``)."""
-        return _result(self.core.self_distance(np.asarray(q, dtype=float)))
+        return _result(self.core.self_distance(q))
 
     def __repr__(self) -> str:
         humans, obstacles = [h.name for h in self.humans], [o.name for o in self.obstacles]

@@ -232,7 +232,7 @@ class Trajectory:
 
     def evaluate(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(q, qd, qdd, qddd) at the times ``t`` [s], each (N, dof)."""
-        _, q, qd, qdd, qddd = self._core.evaluate(np.atleast_1d(np.asarray(t, dtype=float)))
+        _, q, qd, qdd, qddd = self._core.evaluate(np.atleast_1d(t))
         return q, qd, qdd, qddd
 
     def sample(self, dt: float | None = None) -> Samples:

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::geometry::{
@@ -14,7 +14,7 @@ use safeplan::math::{Pose, Vec3};
 use safeplan::robot::Robot;
 use safeplan::Error;
 
-use crate::convert::{detached, guard, q_batch, QBatch};
+use crate::convert::{detached, guard, q_batch, zeros, QBatch, RealArray};
 use crate::robot::PyRobot;
 
 /// A primitive as Python passes it: (kind, values) with kind "sphere" [cx cy cz r],
@@ -98,6 +98,11 @@ struct Columns<'py> {
     ints: [Bound<'py, PyArray1<i32>>; 7],
 }
 
+/// A zeroed result column of `n` values, allocated by numpy (`MemoryError` when it does not fit).
+fn column<T: numpy::Element>(py: Python<'_>, n: usize) -> PyResult<Bound<'_, PyArray1<T>>> {
+    Ok(zeros::<T>(py, &[n])?.cast_into::<PyArray1<T>>()?)
+}
+
 /// Keys of `Columns::ints`, in order.
 const INT_COLUMNS: [&str; 7] = ["level", "link", "obstacle", "human", "region", "other_link", "object_id"];
 
@@ -114,9 +119,17 @@ impl<'py> Columns<'py> {
         let n = b.n;
         // Zeroed, not uninitialised: no Rust slice ever covers uninitialised memory (calloc's
         // fresh pages cost no more than the writes below would).
-        let distance = PyArray1::<f64>::zeros(py, [n], false);
-        let collision = PyArray1::<bool>::zeros(py, [n], false);
-        let ints: [_; 7] = std::array::from_fn(|_| PyArray1::<i32>::zeros(py, [n], false));
+        let distance = column::<f64>(py, n)?;
+        let collision = column::<bool>(py, n)?;
+        let ints = [
+            column::<i32>(py, n)?,
+            column::<i32>(py, n)?,
+            column::<i32>(py, n)?,
+            column::<i32>(py, n)?,
+            column::<i32>(py, n)?,
+            column::<i32>(py, n)?,
+            column::<i32>(py, n)?,
+        ];
         {
             let (mut dw, mut cw) = (distance.readwrite(), collision.readwrite());
             let mut iw: Vec<_> = ints.iter().map(|a| a.readwrite()).collect();
@@ -219,7 +232,7 @@ impl CoreScene {
     fn query<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
         excluded_regions: Vec<(usize, String)>,
         query: DistanceQuery,
     ) -> PyResult<Bound<'py, PyDict>> {
@@ -273,7 +286,7 @@ impl CoreScene {
     fn distance<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
         excluded: Vec<(usize, String)>,
     ) -> PyResult<Bound<'py, PyDict>> {
         self.query(py, q, excluded, DistanceQuery::Hierarchical)
@@ -284,18 +297,14 @@ impl CoreScene {
     fn distance_brute_force<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
         excluded: Vec<(usize, String)>,
     ) -> PyResult<Bound<'py, PyDict>> {
         self.query(py, q, excluded, DistanceQuery::BruteForce)
     }
 
     /// Distance between non-adjacent links (`self_pairs`); "other_link" names the second link.
-    fn self_distance<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn self_distance<'py>(&self, py: Python<'py>, q: RealArray<'py>) -> PyResult<Bound<'py, PyDict>> {
         self.query(py, q, Vec::new(), DistanceQuery::SelfDistance)
     }
 

@@ -3,7 +3,7 @@
 use std::borrow::Cow;
 use std::sync::Arc;
 
-use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::batch::{forward_kinematics_batch, mass_properties_batch, MassPropertiesOut};
@@ -15,7 +15,7 @@ use safeplan::robot::urdf::{from_urdf, UrdfDefaults};
 use safeplan::robot::{builtin, InertiaMeasure, JointKind, JointLimits, Robot, RobotOptions};
 use safeplan::Error;
 
-use crate::convert::{array, detached, guard, q_batch, to_py_err, QBatch};
+use crate::convert::{array, detached, filled, guard, q_batch, to_py_err, zeros, QBatch, RealArray};
 
 /// A serial robot arm: joints, links with mass properties and collision geometry, limits.
 /// Immutable; every method that takes q accepts one configuration (dof,) or a batch (N, dof).
@@ -100,7 +100,7 @@ pub struct DhRowArgs {
 }
 
 impl PyRobot {
-    fn batch<'a>(&self, q: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<QBatch<'a>> {
+    fn batch<'a>(&self, q: &'a RealArray<'_>) -> PyResult<QBatch<'a>> {
         q_batch(q, self.inner.dof(), "q")
     }
 }
@@ -292,84 +292,47 @@ impl PyRobot {
     fn forward_kinematics<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let b = self.batch(&q)?;
-        let per = (self.inner.dof() + 2) * 16;
-        let robot = self.inner.clone();
-        let values = &b.values;
-        let out = detached(py, || {
-            let mut out = vec![0.0; b.n * per];
-            forward_kinematics_batch(&robot, values, &mut out)?;
-            Ok(out)
-        })?;
-        array(py, out, &b, &[self.inner.dof() + 2, 4, 4])
+        let (robot, values) = (&self.inner, &b.values);
+        filled(py, &b, &[robot.dof() + 2, 4, 4], |out| forward_kinematics_batch(robot, values, out))
     }
 
     /// Tool (end-effector) position [m]: (3,) or (N, 3).
     fn tool_position<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let b = self.batch(&q)?;
-        let robot = self.inner.clone();
-        let values = &b.values;
-        let out = detached(py, || {
-            safeplan::batch::check_batch(&robot, values)?;
-            let mut frames = Frames::new(&robot);
-            let mut out = Vec::with_capacity(3 * b.n);
-            for qi in values.chunks_exact(robot.dof()) {
-                forward_kinematics_into(&robot, qi, &mut frames);
-                out.extend_from_slice(&frames.tool.translation);
+        let (robot, values) = (&self.inner, &b.values);
+        filled(py, &b, &[3], |out| {
+            safeplan::batch::check_batch(robot, values)?;
+            let mut frames = Frames::new(robot);
+            for (qi, tool) in values.chunks_exact(robot.dof()).zip(out.chunks_exact_mut(3)) {
+                forward_kinematics_into(robot, qi, &mut frames);
+                tool.copy_from_slice(&frames.tool.translation);
             }
-            Ok(out)
-        })?;
-        array(py, out, &b, &[3])
+            Ok(())
+        })
     }
 
     /// FK + CoM + I_b + the scalar inertia measure in one pass: a dict with "com" (N, 3) [m],
     /// "base_inertia" (N, 3, 3) [kg m^2] and "inertia" (N,) [kg m^2].
-    fn mass_properties<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn mass_properties<'py>(&self, py: Python<'py>, q: RealArray<'py>) -> PyResult<Bound<'py, PyDict>> {
         // A C-contiguous float64 batch is read in place and the results are written straight
         // into fresh numpy arrays: no copies (the hot batched path).
-        let shape = q.shape().to_vec();
-        let dof = self.inner.dof();
-        let (n, single) = match shape.as_slice() {
-            [d] if *d == dof => (1, true),
-            [n, d] if *d == dof => (*n, false),
-            _ => {
-                return Err(self
-                    .batch(&q)
-                    .err()
-                    .unwrap_or_else(|| to_py_err(Error::input("q", "", "bad shape"))))
-            }
-        };
-        let owned;
-        let values: &[f64] = match q.as_slice() {
-            Ok(v) => v,
-            Err(_) => {
-                owned = q.as_array().iter().copied().collect::<Vec<f64>>();
-                &owned
-            }
-        };
-        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            let field = if single { format!("q[{i}]") } else { format!("q[{}][{}]", i / dof, i % dof) };
-            return Err(to_py_err(Error::input(field, values[i], "joint values must be finite")));
-        }
+        let b = self.batch(&q)?;
         // Zeroed, not uninitialised: no Rust slice ever covers uninitialised memory (calloc's
         // fresh pages cost no more than the writes would).
-        let com = numpy::PyArray2::<f64>::zeros(py, [n, 3], false);
-        let inertia = numpy::PyArray3::<f64>::zeros(py, [n, 3, 3], false);
-        let measure = numpy::PyArray1::<f64>::zeros(py, [n], false);
+        let com = zeros::<f64>(py, &b.shape(&[3]))?;
+        let inertia = zeros::<f64>(py, &b.shape(&[3, 3]))?;
+        let measure = zeros::<f64>(py, &b.shape(&[]))?;
         {
             let (mut c, mut i, mut m) = (com.readwrite(), inertia.readwrite(), measure.readwrite());
             let (cs, is, ms) = (c.as_slice_mut()?, i.as_slice_mut()?, m.as_slice_mut()?);
-            let robot = &self.inner;
+            let (robot, values) = (&self.inner, &b.values);
             detached(py, || {
                 mass_properties_batch(
                     robot,
@@ -379,46 +342,28 @@ impl PyRobot {
             })?;
         }
         let d = PyDict::new(py);
-        if single {
-            d.set_item("com", com.reshape([3])?)?;
-            d.set_item("base_inertia", inertia.reshape([3, 3])?)?;
-            d.set_item("inertia", measure.reshape(Vec::<usize>::new())?)?;
-        } else {
-            d.set_item("com", com)?;
-            d.set_item("base_inertia", inertia)?;
-            d.set_item("inertia", measure)?;
-        }
+        d.set_item("com", com)?;
+        d.set_item("base_inertia", inertia)?;
+        d.set_item("inertia", measure)?;
         Ok(d)
     }
 
     /// Robot centre of mass [m]: (3,) or (N, 3).
-    fn center_of_mass<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn center_of_mass<'py>(&self, py: Python<'py>, q: RealArray<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.mass_properties(py, q)?
             .get_item("com")?
             .ok_or_else(|| to_py_err(Error::input("com", "", "missing")))
     }
 
     /// I_b, the composite inertia about the base origin in base axes [kg m^2]: (3, 3) or (N, 3, 3).
-    fn base_inertia<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn base_inertia<'py>(&self, py: Python<'py>, q: RealArray<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.mass_properties(py, q)?
             .get_item("base_inertia")?
             .ok_or_else(|| to_py_err(Error::input("base_inertia", "", "missing")))
     }
 
     /// The robot's scalar inertia measure (its `inertia_measure` setting) [kg m^2]: () or (N,).
-    fn scalar_inertia<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn scalar_inertia<'py>(&self, py: Python<'py>, q: RealArray<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.mass_properties(py, q)?
             .get_item("inertia")?
             .ok_or_else(|| to_py_err(Error::input("inertia", "", "missing")))
@@ -429,7 +374,7 @@ impl PyRobot {
     fn sagittal_inertia<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.scalar_with(py, q, |robot, frames, ib| match robot.inertia_measure {
             InertiaMeasure::Sagittal { frame, axis } => {
@@ -447,7 +392,7 @@ impl PyRobot {
     fn max_eigenvalue_inertia<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         self.scalar_with(py, q, |_, _, ib| Ok(max_eigenvalue(ib)))
     }
@@ -488,25 +433,21 @@ impl PyRobot {
     fn scalar_with<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        q: RealArray<'py>,
         f: impl Fn(&Robot, &Frames, &Mat3) -> Result<f64, Error> + Send + Sync,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let b = self.batch(&q)?;
-        let robot = self.inner.clone();
-        let values = &b.values;
-        let out = detached(py, || {
-            safeplan::batch::check_batch(&robot, values)?;
-            let mut frames = Frames::new(&robot);
-            values
-                .chunks_exact(robot.dof())
-                .map(|qi| {
-                    forward_kinematics_into(&robot, qi, &mut frames);
-                    let mp = safeplan::inertia::mass_properties(&robot, &frames);
-                    f(&robot, &frames, &mp.base_inertia)
-                })
-                .collect::<Result<Vec<_>, Error>>()
-        })?;
-        array(py, out, &b, &[])
+        let (robot, values) = (&self.inner, &b.values);
+        filled(py, &b, &[], |out| {
+            safeplan::batch::check_batch(robot, values)?;
+            let mut frames = Frames::new(robot);
+            for (qi, value) in values.chunks_exact(robot.dof()).zip(out.iter_mut()) {
+                forward_kinematics_into(robot, qi, &mut frames);
+                let mp = safeplan::inertia::mass_properties(robot, &frames);
+                *value = f(robot, &frames, &mp.base_inertia)?;
+            }
+            Ok(())
+        })
     }
 }
 

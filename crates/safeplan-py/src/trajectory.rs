@@ -1,13 +1,13 @@
 //! Bindings of the engine's trajectory module: `time_path` and the timed `Trajectory`.
 
-use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use safeplan::trajectory::{time_path, KinematicLimits, Samples, Trajectory, TrajectorySettings};
+use safeplan::trajectory::{time_path, KinematicLimits, Trajectory, TrajectorySettings};
 use safeplan::Error;
 use std::borrow::Cow;
 
-use crate::convert::{array, detached, guard, to_py_err, QBatch};
+use crate::convert::{array, detached, guard, to_py_err, zeros, QBatch, RealArray};
 
 /// A timed joint trajectory, piecewise cubic per joint (eq. 13). Built by `_time_path`; use it
 /// through `safeplan.Trajectory`.
@@ -17,9 +17,10 @@ pub struct PyTrajectory {
 }
 
 /// A 2-D array as (rows, cols, row-major values).
-fn matrix(a: PyArrayLikeDyn<'_, f64, AllowTypeChange>, name: &str) -> PyResult<(usize, usize, Vec<f64>)> {
+fn matrix(a: RealArray<'_>, name: &str) -> PyResult<(usize, usize, Vec<f64>)> {
+    a.get(name)?;
     match *a.shape() {
-        [rows, cols] => Ok((rows, cols, a.as_array().iter().copied().collect())),
+        [rows, cols] => Ok((rows, cols, a.row_major(name)?.into_owned())),
         ref shape => {
             Err(to_py_err(Error::input(name, format!("shape {shape:?}"), "expected a 2-D array (N, dof)")))
         }
@@ -37,13 +38,32 @@ fn rows<'py>(
 }
 
 impl PyTrajectory {
-    fn samples<'py>(&self, py: Python<'py>, s: Samples) -> PyResult<Bound<'py, PyTuple>> {
-        let (n, dof) = (s.t.len(), self.inner.dof);
-        let t = rows(py, s.t, n, &[])?;
-        let q = rows(py, s.q, n, &[dof])?;
-        let qd = rows(py, s.qd, n, &[dof])?;
-        let qdd = rows(py, s.qdd, n, &[dof])?;
-        let qddd = rows(py, s.qddd, n, &[dof])?;
+    /// (t, q, qd, qdd, qddd) at `times`, written by the engine straight into numpy arrays
+    /// (`MemoryError` when they do not fit), the GIL released.
+    fn samples<'py>(&self, py: Python<'py>, times: &[f64]) -> PyResult<Bound<'py, PyTuple>> {
+        let (n, dof) = (times.len(), self.inner.dof);
+        let t = zeros::<f64>(py, &[n])?;
+        let outs = [(); 4].map(|_| zeros::<f64>(py, &[n, dof]));
+        let [q, qd, qdd, qddd] = outs;
+        let (q, qd, qdd, qddd) = (q?, qd?, qdd?, qddd?);
+        {
+            let mut w = [t.readwrite(), q.readwrite(), qd.readwrite(), qdd.readwrite(), qddd.readwrite()];
+            let [wt, wq, wqd, wqdd, wqddd] = &mut w;
+            let (ts, qs) = (wt.as_slice_mut()?, wq.as_slice_mut()?);
+            let (qds, qdds, qddds) = (wqd.as_slice_mut()?, wqdd.as_slice_mut()?, wqddd.as_slice_mut()?);
+            let inner = &self.inner;
+            detached(py, || {
+                ts.copy_from_slice(times);
+                let rows = qs
+                    .chunks_exact_mut(dof)
+                    .zip(qds.chunks_exact_mut(dof))
+                    .zip(qdds.chunks_exact_mut(dof).zip(qddds.chunks_exact_mut(dof)));
+                for (&ti, ((q, qd), (qdd, qddd))) in times.iter().zip(rows) {
+                    inner.evaluate_into(ti, q, qd, qdd, qddd);
+                }
+                Ok(())
+            })?;
+        }
         PyTuple::new(py, [t, q, qd, qdd, qddd])
     }
 }
@@ -57,7 +77,7 @@ impl PyTrajectory {
     #[allow(clippy::too_many_arguments)]
     fn time_path_py(
         py: Python<'_>,
-        path: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+        path: RealArray<'_>,
         max_velocity: Vec<f64>,
         max_acceleration: Vec<f64>,
         max_jerk: Vec<f64>,
@@ -84,11 +104,12 @@ impl PyTrajectory {
         control_period: f64,
         tolerance: f64,
         knots: Vec<f64>,
-        coefficients: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
-        corners: PyArrayLikeDyn<'_, f64, AllowTypeChange>,
+        coefficients: RealArray<'_>,
+        corners: RealArray<'_>,
         max_deviation: f64,
     ) -> PyResult<Self> {
         let (_, dof, corner_values) = matrix(corners, "corners")?;
+        coefficients.get("coefficients")?;
         let shape = coefficients.shape().to_vec();
         if shape.len() != 3 || shape[1] != dof || shape[2] != 4 {
             return Err(to_py_err(Error::input(
@@ -97,7 +118,7 @@ impl PyTrajectory {
                 "expected (pieces, dof, 4)",
             )));
         }
-        let flat: Vec<f64> = coefficients.as_array().iter().copied().collect();
+        let flat = coefficients.row_major("coefficients")?;
         let cubics = flat.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
         let limits = KinematicLimits { max_velocity, max_acceleration, max_jerk };
         let settings = TrajectorySettings { control_period, tolerance };
@@ -194,21 +215,19 @@ impl PyTrajectory {
     }
 
     /// (t, q, qd, qdd, qddd) at the times `t` [s]: (N,) and four (N, dof) arrays.
-    fn evaluate<'py>(
-        &self,
-        py: Python<'py>,
-        t: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyTuple>> {
-        let times: Vec<f64> = t.as_array().iter().copied().collect();
-        let s = detached(py, || Ok(self.inner.evaluate(&times)))?;
-        self.samples(py, s)
+    fn evaluate<'py>(&self, py: Python<'py>, t: RealArray<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let times = t.row_major("t")?;
+        if let Some(i) = times.iter().position(|v| !v.is_finite()) {
+            return Err(to_py_err(Error::input(format!("t[{i}]"), times[i], "times must be finite [s]")));
+        }
+        self.samples(py, &times)
     }
 
     /// (t, q, qd, qdd, qddd) every `dt` [s] (the control period when None), end included.
     #[pyo3(signature = (dt = None))]
     fn sample<'py>(&self, py: Python<'py>, dt: Option<f64>) -> PyResult<Bound<'py, PyTuple>> {
-        let s = detached(py, || self.inner.sample(dt))?;
-        self.samples(py, s)
+        let times = guard(|| self.inner.sample_times(dt))?;
+        self.samples(py, &times)
     }
 
     fn __repr__(&self) -> String {

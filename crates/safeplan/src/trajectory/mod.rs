@@ -27,6 +27,10 @@ pub use time_path::{time_path, COLLINEAR_TOLERANCE, LIMIT_SLACK, REPEAT_TOLERANC
 
 use crate::error::{Error, Result};
 
+/// Most samples one `Trajectory::sample` call returns (ours: 10^7 samples of a 7-joint arm's
+/// q, qd, qdd and qddd take 2.3 GB; a finer grid is a mistaken `dt`, refused before allocating).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// A timed joint trajectory: piecewise cubic per joint (eq. 13), at rest at both ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
@@ -191,18 +195,31 @@ impl Trajectory {
     /// Samples every `period` [s] (the settings' control period when `None`) from 0, with the
     /// end always the last sample.
     pub fn sample(&self, period: Option<f64>) -> Result<Samples> {
+        Ok(self.evaluate(&self.sample_times(period)?))
+    }
+
+    /// The times [s] that `sample` evaluates: every `period` (the control period when `None`)
+    /// from 0, with the end always the last; at most [`MAX_SAMPLES`] of them.
+    pub fn sample_times(&self, period: Option<f64>) -> Result<Vec<f64>> {
         let dt = period.unwrap_or(self.settings.control_period);
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::input("dt", dt, "the sampling period must be positive and finite [s]"));
         }
         let end = self.duration();
-        let steps = (end / dt).floor() as usize;
-        let mut times: Vec<f64> = (0..=steps).map(|i| i as f64 * dt).collect();
+        let steps = (end / dt).floor();
+        if steps >= MAX_SAMPLES as f64 {
+            return Err(Error::input(
+                "dt",
+                dt,
+                format!("gives {steps:.3e} samples of a {end} s trajectory; at most {MAX_SAMPLES} (ours)"),
+            ));
+        }
+        let mut times: Vec<f64> = (0..=steps as usize).map(|i| i as f64 * dt).collect();
         // The end, unless the last sample already is it up to rounding.
         if end - times[times.len() - 1] > 1e-9 * dt {
             times.push(end);
         }
-        Ok(self.evaluate(&times))
+        Ok(times)
     }
 
     /// Exact per-joint extremes of |qd|, |qdd| and |qddd|: per piece the jerk is constant, the
