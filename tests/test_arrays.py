@@ -87,8 +87,12 @@ def test_distance_and_collision_flags_do_not_depend_on_layout(query):
         if np.asarray(view).dtype != np.float64:
             continue
         got = getattr(scene, query)(view)
-        np.testing.assert_array_equal(got.distance, expected.distance, err_msg=f"{query} with {name}")
-        np.testing.assert_array_equal(got.collision, expected.collision, err_msg=f"{query} with {name}")
+        np.testing.assert_array_equal(
+            got.distance, expected.distance, err_msg=f"{query} with {name}"
+        )
+        np.testing.assert_array_equal(
+            got.collision, expected.collision, err_msg=f"{query} with {name}"
+        )
 
 
 def test_the_collision_flags_of_a_fortran_batch_are_in_row_order():
@@ -196,6 +200,8 @@ def test_a_sampling_period_that_gives_too_many_samples_is_refused_naming_dt():
 def test_evaluating_a_trajectory_at_a_bool_array_is_refused():
     robot = sp.robots.puma560()
     traj = sp.Trajectory.from_path(np.array([robot.q_home, np.add(robot.q_home, 0.3)]), robot)
-    np.testing.assert_array_equal(traj.evaluate(np.array([0.0, 0.1]))[0], traj.evaluate([0.0, 0.1])[0])
+    np.testing.assert_array_equal(
+        traj.evaluate(np.array([0.0, 0.1]))[0], traj.evaluate([0.0, 0.1])[0]
+    )
     with pytest.raises(sp.InputError):
         traj.evaluate(np.array([True, False]))
