@@ -10,7 +10,6 @@ Failures are data: a plan that does not reach its goal is a row with its status.
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -20,8 +19,9 @@ from tqdm import tqdm
 
 import safeplan as sp
 
-from . import report
+from . import atomic, report
 from .atomic import write_text
+from .cli import command
 from .scene import SceneFile
 from .trajectory import SPEEDS as SPEED_FACTORS
 from .trajectory import TrajectoryMetrics
@@ -642,18 +642,26 @@ def write_page(out: Path, plans, speed_rows, figs, seconds: float) -> Path:
     ]  # fmt: skip
     summary = {"plans": list(rows.values()), "speeds": paper_rows,
                "speeds_equal_peaks": equal_rows, "matches": claims}  # fmt: skip
-    write_text(out / "summary.json", json.dumps(summary, indent=1))
+    atomic.write_json(out / "summary.json", summary)
     return write_text(out / "index.html", report.page("safeplan demo", sections))
 
 
+#: What ``demo`` writes into its folder (a rerun may replace a folder holding only these).
+OUTPUTS = ("index.html", "summary.json", "*.png", "*.gif", "paths", "trajectories")
+
+
+@command("demo")
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="safeplan demo", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="demo", help="output folder (default: demo)")
+    parser.add_argument(
+        "--out", default="demo", help="output folder, written whole (default: demo)"
+    )
     args = parser.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
-    with tqdm(total=2 * 10 + 1, unit="step") as progress:
+    with (
+        atomic.folder(args.out, owns=OUTPUTS) as out,
+        tqdm(total=2 * 10 + 1, unit="step") as progress,
+    ):
         plans = simulation_plans(progress) + experiment_plans(progress)
         for p in plans:
             write_text(out / "paths" / f"{p.key}.csv", _path_csv(p))
@@ -661,8 +669,8 @@ def main(argv: list[str] | None = None) -> int:
         speed_rows = time_trajectories([p for p in plans if p.key[:2] in ("PP", "RR")], out)
         progress.update()
         figs = figures(plans, out, progress)
-    page = write_page(out, plans, speed_rows, figs, time.perf_counter() - started)
-    print(f"wrote {page} in {time.perf_counter() - started:.1f} s")
+        page = write_page(out, plans, speed_rows, figs, time.perf_counter() - started)
+    print(f"wrote {Path(args.out) / page.name} in {time.perf_counter() - started:.1f} s")
     return 0
 
 

@@ -21,7 +21,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from .errors import SceneError, _raise
-from .scene import Box, Capsule, Primitive, Sphere
+from .scene import MAX_COORDINATE, Box, Capsule, Primitive, Sphere
 
 __all__ = ["COCO17", "HAND_MARGIN", "Human", "REGIONS"]
 
@@ -146,22 +146,29 @@ def _unit(v, field: str) -> np.ndarray:
 
 
 def _vec(v, field: str) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
+    """A finite 3-vector [m] within MAX_COORDINATE."""
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        a = np.full(1, np.nan)
     if a.shape != (3,) or not np.isfinite(a).all():
         _raise(SceneError, field, np.asarray(v).tolist(), "expected a finite 3-vector [m]")
+    if np.abs(a).max() > MAX_COORDINATE:
+        _raise(SceneError, field, a.tolist(), f"|coordinate| must be <= {MAX_COORDINATE:g} m")
     return a
 
 
 def _positive(v: float, field: str) -> float:
-    if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+    ok = isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
+    if not (ok and math.isfinite(v) and v > 0):
         _raise(SceneError, field, v, "must be finite and > 0")
     return float(v)
 
 
 def _frame(facing, field: str = "facing") -> tuple[np.ndarray, np.ndarray]:
     """Horizontal forward and left unit vectors from a facing direction."""
-    f = np.asarray(facing, dtype=float)
-    f = _unit(np.array([f[0], f[1], 0.0]) if f.shape == (3,) else f, field)
+    f = _vec(facing, field)  # the whole vector finite, z included, before z is dropped
+    f = _unit(np.array([f[0], f[1], 0.0]), field)
     return f, np.cross(UP, f)
 
 
@@ -320,6 +327,9 @@ class Human:
         kp = np.asarray(keypoints, dtype=float)
         if kp.shape != (17, 3) or not np.isfinite(kp).all():
             _raise(SceneError, "keypoints", kp.shape, "expected 17 finite 3-D points (COCO-17) [m]")
+        if np.abs(kp).max() > MAX_COORDINATE:
+            _raise(SceneError, "keypoints", float(np.abs(kp).max()), "|coordinate| must be <= "
+                   f"{MAX_COORDINATE:g} m")  # fmt: skip
         return kp
 
     @staticmethod

@@ -1,17 +1,22 @@
 """``safeplan plan SCENE --out DIR``: plans the scene file's task, segment by segment, and
-writes one path per segment (CSV and JSON) plus the joined task path, with a summary."""
+writes one path per segment (CSV and JSON) plus the joined task path, with a summary.
+
+DIR is written whole (``atomic.folder``): a run that fails or is killed leaves the old DIR."""
 
 from __future__ import annotations
 
 import argparse
-import json
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
-from .atomic import write_text
+from . import atomic
+from .cli import EXIT_NOT_SOLVED, command
+from .errors import SafeplanError, SceneError
 from .planner import PlannerSettings, PotentialFieldPlanner, SafePlanner, Stages
-from .scene import load_scene
-from .task import Segment, plan_task
+from .scene import SceneFile, load_scene
+from .task import Segment, _resolve, plan_task
 
 
 def planner_from(model, planner: str):
@@ -41,47 +46,85 @@ def segments_from(sf) -> list[Segment]:
     return out
 
 
-def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog="safeplan plan", description=__doc__)
-    parser.add_argument("scene", help="scene file (TOML)")
-    parser.add_argument("--out", required=True, help="output folder")
-    parser.add_argument("--planner", choices=["safe", "potential_field"], default="safe")
-    args = parser.parse_args(argv)
-    sf = load_scene(args.scene)
-    if sf.task is None:
-        print(f"{args.scene}: the scene has no [task]; nothing to plan")
-        return 2
-    planner = planner_from(sf.planner, args.planner)
-    plan = plan_task(planner, sf.scene, sf.start, segments_from(sf))
-    summaries = []
-    head = ("segment", "status", "waypoints", "expansions", "ms", "max DC", "min D_O")
-    print("{:<10} {:<17} {:>9} {:>10} {:>8} {:>8} {:>8}".format(*head))
-    for k, res in enumerate(plan):
-        res.write(args.out, f"segment{k + 1}")
-        s = res.summary()
-        summaries.append(s)
-        print(
-            f"segment{k + 1:<3} {res.status:<17} {len(res.path):>9} {res.expansions:>10} "
-            f"{s['planning_ms']:>8.1f} {s['max_danger']:>8.4f} {s['min_obstacle_distance']:>8.3f}"
-        )
-    joined = plan.joined_path()
+def _segment_error(sf: SceneFile, k: int, e: SafeplanError) -> SceneError:
+    """An engine error about segment ``k``, as a scene-file error naming the file and segment."""
+    key = f"task.segments[{k}]" + (f".{e.field}" if e.field else "")
+    err = SceneError(f"{sf.path}: task.segments[{k}]: {e}")
+    err.field, err.value, err.file = key, e.value, str(sf.path)
+    return err
+
+
+def check_plannable(sf: SceneFile, planner: str = "safe") -> None:
+    """Hands each segment to the planner that ``plan`` builds, with a budget of one expansion,
+    so that whatever the engine would refuse (a setting, a goal) raises here as it would
+    there: a SceneError naming the file and the segment."""
+    p = planner_from(sf.planner, planner)
+    p.settings = replace(p.settings, max_expansions=1)
+    for k, seg in enumerate(segments_from(sf)):
+        try:
+            goal, target = _resolve(sf.scene, seg)
+            p.plan(sf.scene, sf.start, goal, interactive=seg.interactive, target=target)
+        except SafeplanError as e:
+            raise _segment_error(sf, k, e) from None
+
+
+def _task_csv(joined: np.ndarray) -> str:
     rows = [",".join(f"q{i + 1}" for i in range(joined.shape[1]))]
     rows += [",".join(f"{v:.9g}" for v in q) for q in joined]
-    write_text(_out(args.out) / "task.csv", "\n".join(rows) + "\n")
+    return "\n".join(rows) + "\n"
+
+
+#: What ``plan`` writes into its folder (a rerun may replace a folder holding only these).
+OUTPUTS = ("segment*.csv", "segment*.json", "task.csv", "task.json")
+HEAD = ("segment", "status", "waypoints", "expansions", "ms", "max DC", "min D_O")
+
+
+def _row(k: int, res, s: dict) -> str:
+    return (
+        f"segment{k + 1:<3} {res.status:<17} {len(res.path):>9} {res.expansions:>10} "
+        f"{s['planning_ms']:>8.1f} {s['max_danger']:>8.4f} {s['min_obstacle_distance']:>8.3f}"
+    )
+
+
+def _write(out: Path, scene_path: str, sf: SceneFile, plan) -> list[dict]:
+    """Writes every segment, the joined path and task.json into ``out``; prints a table."""
+    summaries = []
+    print("{:<10} {:<17} {:>9} {:>10} {:>8} {:>8} {:>8}".format(*HEAD))
+    for k in range(len(plan.futures)):
+        try:
+            res = plan.segment(k)
+        except SafeplanError as e:
+            raise _segment_error(sf, k, e) from None
+        res.write(out, f"segment{k + 1}")
+        summaries.append(res.summary())
+        print(_row(k, res, summaries[-1]))
+    joined = plan.joined_path()
+    atomic.write_text(out / "task.csv", _task_csv(joined))
     doc = {
-        "scene": str(args.scene),
+        "scene": scene_path,
         "solved": plan.solved,
         "segments": summaries,
         "path": np.asarray(joined).tolist(),
     }
-    write_text(_out(args.out) / "task.json", json.dumps(doc, indent=1))
+    atomic.write_json(out / "task.json", doc)
+    return summaries
+
+
+@command("plan")
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="safeplan plan", description=__doc__)
+    parser.add_argument("scene", help="scene file (TOML)")
+    parser.add_argument("--out", required=True, help="output folder, written whole")
+    parser.add_argument("--planner", choices=["safe", "potential_field"], default="safe")
+    args = parser.parse_args(argv)
+    sf = load_scene(args.scene)
+    if sf.task is None:
+        err = SceneError(f"{args.scene}: the scene has no [task]; nothing to plan")
+        err.field, err.file = "task", str(args.scene)
+        raise err
+    planner = planner_from(sf.planner, args.planner)
+    plan = plan_task(planner, sf.scene, sf.start, segments_from(sf))
+    with atomic.folder(args.out, owns=OUTPUTS) as out:
+        summaries = _write(out, str(args.scene), sf, plan)
     print(f"wrote {len(summaries)} segments and the joined task path to {args.out}")
-    return 0 if plan.solved else 1
-
-
-def _out(path):
-    from pathlib import Path
-
-    p = Path(path)
-    p.mkdir(parents=True, exist_ok=True)
-    return p
+    return 0 if plan.solved else EXIT_NOT_SOLVED

@@ -7,7 +7,6 @@ Values the paper gives cite their table or equation; every other default is ours
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
@@ -15,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
-from .atomic import write_text
+from .atomic import write_json, write_text
 from .errors import InputError, _raise
 
 __all__ = [
@@ -193,7 +192,8 @@ class PlanResult:
 
     def write(self, out: str | Path, name: str = "path") -> list[Path]:
         """Writes ``NAME.csv`` (q and metrics per waypoint) and ``NAME.json``, each whole or
-        not at all."""
+        not at all. The JSON is strict: a non-finite number (an infinite distance when there is
+        nothing to measure) is written as null."""
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         dof = self.path.shape[1]
@@ -212,7 +212,7 @@ class PlanResult:
             "path": self.path.tolist(),
             "metrics": {k: v.tolist() for k, v in self.metrics.items()},
         }
-        json_path = write_text(out / f"{name}.json", json.dumps(doc, indent=1))
+        json_path = write_json(out / f"{name}.json", doc)
         return [csv_path, json_path]
 
 

@@ -43,18 +43,39 @@ __all__ = [
 LEVELS = 4
 #: Default radius of capsules along links without collision geometry [m] (ours).
 LINK_RADIUS = 0.05
+#: Largest coordinate or length a scene accepts, |x| <= 1e6 m (ours: far beyond any robot's
+#: workspace, and small enough that squared distances stay exact to micrometres).
+MAX_COORDINATE = 1e6
+#: Largest body height and seat height of a person in a scene file [m] (ours).
+MAX_HEIGHT = 3.0
+#: Largest body mass of a person in a scene file [kg] (ours).
+MAX_MASS = 500.0
+#: Deepest nesting of tables and arrays a scene file may have (ours: real files need 4).
+MAX_NESTING = 32
+#: Longest value quoted in an error message [characters] (ours).
+MAX_QUOTE = 200
 
 
 def _vec3(v, field_name: str) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
+    """A finite 3-vector [m] within MAX_COORDINATE."""
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        a = np.full(1, np.nan)
     if a.shape != (3,) or not np.isfinite(a).all():
         _raise(SceneError, field_name, np.asarray(v).tolist(), "expected a finite 3-vector [m]")
+    if np.abs(a).max() > MAX_COORDINATE:
+        _raise(SceneError, field_name, a.tolist(), f"|coordinate| must be <= {MAX_COORDINATE:g} m")
     return a
 
 
 def _positive(v, field_name: str) -> float:
-    if not (isinstance(v, int | float | np.floating) and math.isfinite(v) and v > 0):
+    """A finite length [m] in (0, MAX_COORDINATE]."""
+    ok = isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
+    if not (ok and math.isfinite(v) and v > 0):
         _raise(SceneError, field_name, v, "must be finite and > 0")
+    if v > MAX_COORDINATE:
+        _raise(SceneError, field_name, v, f"must be <= {MAX_COORDINATE:g} m")
     return float(v)
 
 
@@ -319,13 +340,26 @@ class Scene:
 
 # ----- scene files ----------------------------------------------------------------------------
 
-Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
+#: A coordinate [m] or an angle [rad]: finite, |x| <= MAX_COORDINATE (ours).
+Coordinate = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_COORDINATE, le=MAX_COORDINATE)]
+Vec3 = Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
+#: A length [m]: finite, in (0, MAX_COORDINATE] (ours).
+Positive = Annotated[float, Field(gt=0, le=MAX_COORDINATE, allow_inf_nan=False)]
+
+
+class _FieldError(ValueError):
+    """A model validator's complaint about one of its fields (``field``, ``value``)."""
+
+    def __init__(self, field_name: str, value: Any, reason: str):
+        super().__init__(reason)
+        self.field, self.value, self.reason = field_name, value, reason
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    # strict: a string or a boolean is not taken for a number ("0.05", true), nor a number
+    # for a boolean; an integer is still a float.
+    model_config = ConfigDict(extra="forbid", strict=True)
 
 
 class RobotModel(_Model):
@@ -346,7 +380,7 @@ class RobotModel(_Model):
         LINK_RADIUS, description="capsule radius for links without geometry [m]"
     )
     link_spheres: (
-        dict[str, list[Annotated[list[Finite], Field(min_length=4, max_length=4)]]] | None
+        dict[str, list[Annotated[list[Coordinate], Field(min_length=4, max_length=4)]]] | None
     ) = Field(
         None, description="explicit balls per link: {link: [[x, y, z, r], ...]}, link frame [m]"
     )
@@ -372,9 +406,15 @@ class HumanModel(_Model):
     pose: Literal["seated", "standing", "keypoints"] = "seated"
     position: Vec3 | None = Field(None, description="floor point under the hips [m]")
     facing: Vec3 = Field([1.0, 0.0, 0.0], description="direction the person faces")
-    height: Positive = Field(1.75, description="body height [m]")
-    mass: Positive = Field(75.0, description="body mass [kg]")
-    seat_height: Positive = Field(0.45, description="seat height above the floor [m] (seated)")
+    height: Annotated[float, Field(gt=0, le=MAX_HEIGHT, allow_inf_nan=False)] = Field(
+        1.75, description=f"body height [m], at most {MAX_HEIGHT} m (ours)"
+    )
+    mass: Annotated[float, Field(gt=0, le=MAX_MASS, allow_inf_nan=False)] = Field(
+        75.0, description=f"body mass [kg], at most {MAX_MASS} kg (ours)"
+    )
+    seat_height: Annotated[float, Field(gt=0, le=MAX_HEIGHT, allow_inf_nan=False)] = Field(
+        0.45, description="seat height above the floor [m] (seated)"
+    )
     right_hand: Vec3 | None = Field(None, description="where the right hand centre is held [m]")
     left_hand: Vec3 | None = Field(None, description="where the left hand centre is held [m]")
     keypoints: list[Vec3] | None = Field(
@@ -449,18 +489,47 @@ class TaskModel(_Model):
 Weights = Annotated[
     list[Annotated[float, Field(ge=0, allow_inf_nan=False)]], Field(min_length=3, max_length=3)
 ]
+#: Grid step of the search [rad]: the engine's range (1e-4, 1] (ours).
+MIN_RESOLUTION, MAX_RESOLUTION = 1e-4, 1.0
+#: Most node expansions a scene file may ask for (ours: about an hour of search).
+MAX_BUDGET = 100_000_000
 
 
 class PlannerModel(_Model):
-    """Planner settings (consumed by the planner; validated here). Weights are (W_G, W_O, W_D)
-    of eq. 11 per stage; defaults are the paper's Table 2."""
+    """Planner settings (consumed by the planner; validated here with the engine's rules).
+    Weights are (W_G, W_O, W_D) of eq. 11 per stage; defaults are the paper's Table 2."""
 
     danger: Literal["product", "sum"] = "product"
     stage1: Weights = [0.1, 0.2, 0.7]
     stage2: Weights = [0.7, 0.2, 0.1]
-    threshold: Positive = Field(0.3, description="danger level that ends stage 1 (ours)")
-    resolution: Positive = Field(0.1, description="grid step of the search [rad]")
-    budget: Annotated[int, Field(gt=0)] = Field(100_000, description="most node expansions")
+    threshold: Annotated[float, Field(gt=0, allow_inf_nan=False)] = Field(
+        0.3, description="danger level that ends stage 1 (ours); at most 1 for product"
+    )
+    resolution: Annotated[
+        float, Field(gt=MIN_RESOLUTION, le=MAX_RESOLUTION, allow_inf_nan=False)
+    ] = Field(0.1, description="grid step of the search [rad], in (1e-4, 1] (ours)")
+    budget: Annotated[int, Field(gt=0, le=MAX_BUDGET)] = Field(
+        100_000, description="most node expansions"
+    )
+
+    @model_validator(mode="after")
+    def _stage_rules(self):
+        s1, s2 = self.stage1, self.stage2
+        for name, w in (("stage1", s1), ("stage2", s2)):
+            if not any(v > 0 for v in w):
+                raise _FieldError(name, w, "at least one weight must be > 0")
+        # Sec. 3: stage 1 weighs danger above the goal, stage 2 the goal above danger.
+        if not s1[2] > s1[0]:
+            raise _FieldError("stage1", s1, "stage 1 needs W_D > W_G (Sec. 3)")
+        if not s2[0] > s2[2]:
+            raise _FieldError("stage2", s2, "stage 2 needs W_G > W_D (Sec. 3)")
+        if self.danger == "product" and self.threshold > 1:
+            raise _FieldError(
+                "threshold",
+                self.threshold,
+                "the product criterion lies in [0, 1] (eq. 8): the threshold must be in (0, 1]",
+            )
+        return self
 
 
 class SceneModel(_Model):
@@ -528,10 +597,66 @@ def _loc(loc) -> str:
     return out
 
 
+def _validation_failure(e: ValidationError) -> _Fail:
+    first = e.errors()[0]
+    key, inner = _loc(first["loc"]), first.get("ctx", {}).get("error")
+    if isinstance(inner, _FieldError):
+        return _Fail(f"{key}.{inner.field}" if key else inner.field, inner.value, inner.reason)
+    return _Fail(key, first.get("input"), first["msg"])
+
+
+def _quote(value: Any) -> str:
+    try:
+        text = repr(value)
+    except RecursionError:
+        text = f"<{type(value).__name__} nested too deeply>"
+    return text if len(text) <= MAX_QUOTE else text[: MAX_QUOTE - 3] + "..."
+
+
 def _scene_error(path: Path, key: str, value: Any, reason: str) -> SceneError:
-    err = SceneError(f"{path}: {key} = {value!r}: {reason}")
-    err.field, err.value, err.file = key, repr(value), str(path)
+    quoted = _quote(value)
+    err = SceneError(f"{path}: {key} = {quoted}: {reason}")
+    err.field, err.value, err.file = key, quoted, str(path)
     return err
+
+
+def _read_text(path: Path) -> str:
+    """The file as UTF-8 text (TOML is UTF-8, whatever the locale)."""
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise _Fail("file", str(path), f"cannot read: {e.strerror}") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        bad = data[e.start : e.start + 1]
+        raise _Fail("file", str(path), f"not UTF-8 text: byte {bad!r} on line {line}") from None
+
+
+def _nesting(text: str) -> int:
+    """The most brackets and braces open at once in TOML ``text`` (strings are not skipped:
+    brackets inside strings count too)."""
+    depth = deepest = 0
+    for ch in text:
+        if ch in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in "]}":
+            depth = max(depth - 1, 0)
+    return deepest
+
+
+def _parse_toml(path: Path) -> dict:
+    text = _read_text(path)
+    if _nesting(text) > MAX_NESTING:
+        raise _Fail("toml", str(path), f"nested more than {MAX_NESTING} levels deep (ours)")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise _Fail("toml", str(path), str(e)) from None
+    except RecursionError:
+        raise _Fail("toml", str(path), "nested too deeply") from None
 
 
 def load_scene(path: str | Path) -> SceneFile:
@@ -541,15 +666,11 @@ def load_scene(path: str | Path) -> SceneFile:
     try:
         if not path.is_file():
             raise _Fail("file", str(path), "no such file")
-        try:
-            data = tomllib.loads(path.read_text())
-        except tomllib.TOMLDecodeError as e:
-            raise _Fail("toml", str(path), str(e)) from None
+        data = _parse_toml(path)
         try:
             model = SceneModel.model_validate(data)
         except ValidationError as e:
-            first = e.errors()[0]
-            raise _Fail(_loc(first["loc"]), first.get("input"), first["msg"]) from None
+            raise _validation_failure(e) from None
         return _build(path, model)
     except _Fail as f:
         raise _scene_error(path, f.key, f.value, f.reason) from None

@@ -6,6 +6,7 @@ import argparse
 
 import numpy as np
 
+from .cli import EXIT_BAD_INPUT, command
 from .errors import SafeplanError
 
 
@@ -58,8 +59,11 @@ def summary(sf) -> str:
     return "\n".join(lines)
 
 
+@command("check")
 def check_main(argv: list[str]) -> int:
-    """Validates scene files and prints a summary of each; 1 when any is invalid."""
+    """Validates scene files and prints a summary of each; 1 when any is invalid. A scene is
+    valid when it loads and the planner that ``plan`` builds accepts its settings and goals."""
+    from .plan_cli import check_plannable
     from .scene import load_scene
 
     ap = argparse.ArgumentParser(
@@ -80,13 +84,17 @@ def check_main(argv: list[str]) -> int:
     status = 0
     for path in args.scenes:
         try:
-            print(summary(load_scene(path)))
+            sf = load_scene(path)
+            check_plannable(sf)
+            print(summary(sf))
         except SafeplanError as e:
-            print(f"error: {e}")
-            status = 1
+            # The verdict on each file is check's output, so it goes to standard output.
+            print("safeplan check: error: " + " ".join(str(e).split()))
+            status = EXIT_BAD_INPUT
     return status
 
 
+@command("show")
 def show_main(argv: list[str]) -> int:
     """Draws a scene as the planner sees it (balls at ``--level``) into a PNG."""
     from .scene import load_scene
@@ -102,11 +110,7 @@ def show_main(argv: list[str]) -> int:
     )
     ap.add_argument("--segment", type=int, default=0, help="task segment whose exclusions to show")
     args = ap.parse_args(argv)
-    try:
-        sf = load_scene(args.scene)
-        draw_scene(sf, args.out, level=args.level, segment=args.segment)
-    except SafeplanError as e:
-        print(f"error: {e}")
-        return 1
+    sf = load_scene(args.scene)
+    draw_scene(sf, args.out, level=args.level, segment=args.segment)
     print(f"wrote {args.out}")
     return 0

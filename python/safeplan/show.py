@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import write_with
+from .errors import InputError, _raise
 
 #: Colours per kind of object (ours).
 COLORS = {"robot": "#1f77b4", "person": "#ff7f0e", "excluded": "#2ca02c", "obstacle": "#7f7f7f"}
@@ -30,6 +31,17 @@ def _kind(label: str, excluded: set[str]) -> str:
     return "excluded" if label in excluded else "person"
 
 
+def _level(core, level) -> int:
+    """The hierarchy level to draw: 0 to ``core.max_level``, the finest when None."""
+    if level is None:
+        return core.max_level
+    if isinstance(level, bool) or not isinstance(level, int | np.integer):
+        _raise(InputError, "level", level, "expected an integer")
+    if not 0 <= level <= core.max_level:
+        _raise(InputError, "level", level, f"must be in 0..={core.max_level}")
+    return int(level)
+
+
 def draw_scene(sf, out: str | Path, *, level: int | None = None, segment: int = 0, q=None) -> Path:
     """Draws the scene file ``sf`` (robot at ``q``, default its start) with balls at ``level``
     (default: the finest) and the exclusions of task segment ``segment``; writes ``out``
@@ -42,12 +54,14 @@ def draw_scene(sf, out: str | Path, *, level: int | None = None, segment: int = 
 
     scene = sf.scene
     core = scene.core
-    level = core.max_level if level is None else int(level)
+    level = _level(core, level)
+    if not (0 <= segment < max(len(sf.goals), 1)):
+        _raise(InputError, "segment", segment, f"the task has {len(sf.goals)} segments (from 0)")
     q = sf.start if q is None else np.asarray(q, dtype=float)
     robot_balls, _ = core.link_spheres(q, level)
     env_balls, labels = core.object_spheres(level)
     excluded = set()
-    if sf.goals and 0 <= segment < len(sf.goals):
+    if sf.goals:
         excluded = {f"{scene.humans[i].name}/{r}" for i, r in sf.goals[segment]["excluded"]}
     items = [(b, "robot") for b in robot_balls] + [
         (b, _kind(lab, excluded)) for b, lab in zip(env_balls, labels, strict=True)

@@ -29,7 +29,7 @@ import numpy as np
 
 from ._core import Robot
 from ._core import Trajectory as _CoreTrajectory
-from .atomic import write_text
+from .atomic import write_json, write_text
 from .errors import InputError, _raise
 
 __all__ = [
@@ -279,7 +279,7 @@ class Trajectory:
 
     def to_json(self, path) -> Path:
         """Writes the exact trajectory (knots, cubic coefficients, limits, settings) as JSON."""
-        return write_text(path, json.dumps(self._json_dict(), indent=1))
+        return write_json(path, self._json_dict())
 
     def to_joint_trajectory(self, path, fmt: str | None = None, dt: float | None = None) -> Path:
         """Writes samples in the field layout of ROS ``trajectory_msgs/JointTrajectory``.
@@ -288,8 +288,9 @@ class Trajectory:
         """
         fmt = _format(path, fmt)
         msg = _joint_trajectory_dict(self.sample(dt))
-        text = json.dumps(msg, indent=1) if fmt == "json" else _joint_trajectory_yaml(msg)
-        return write_text(path, text)
+        if fmt == "json":
+            return write_json(path, msg)
+        return write_text(path, _joint_trajectory_yaml(msg))
 
     @staticmethod
     def read_csv(path) -> Samples:

@@ -5,9 +5,10 @@
 
 import argparse
 import sys
+from pathlib import Path
 
 from .errors import StudyError
-from .files import write_text_atomic
+from .files import output_folder, write_text_atomic
 from .paper import PAPER_TABLES, recompute
 from .result import analyze_csv
 from .settings import PAPER_SCALE, SimulationSettings, StudySettings
@@ -15,7 +16,12 @@ from .simulate import simulate_ratings
 
 PROG = "safeplan study"
 COMMANDS = ("analyze", "simulate", "paper")
+# The exit statuses of `safeplan` (see safeplan.cli).
 EXIT_BAD_INPUT = 1
+EXIT_OUTPUT = 3
+EXIT_INTERRUPTED = 130
+#: What `analyze` writes into its folder (a rerun may replace a folder holding only these).
+OUTPUTS = ("report.md", "result.json", "anova.csv", "*.png")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -27,8 +33,19 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.run(args)
     except StudyError as err:
-        print(f"{PROG}: error: {err}", file=sys.stderr)
+        _error(str(err))
         return EXIT_BAD_INPUT
+    except OSError as err:
+        reason = err.strerror or str(err)
+        _error(f"{err.filename}: {reason}" if err.filename else reason)
+        return EXIT_OUTPUT
+    except KeyboardInterrupt:
+        _error("interrupted")
+        return EXIT_INTERRUPTED
+
+
+def _error(message: str) -> None:
+    print(f"{PROG}: error: " + " ".join(message.split()), file=sys.stderr)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -55,7 +72,9 @@ def _level_order(text: str) -> tuple[str, tuple[str, ...]]:
 def _add_analyze(parser: argparse.ArgumentParser) -> None:
     d = StudySettings()
     parser.add_argument("ratings", help="long-format CSV, one row per subject and trial")
-    parser.add_argument("--out", default="study", help="output folder (default: study)")
+    parser.add_argument(
+        "--out", default="study", help="output folder, written whole (default: study)"
+    )
     parser.add_argument("--subject", default=d.subject, help="subject column")
     parser.add_argument("--factors", type=_names, default=d.factors, help="comma-separated")
     parser.add_argument("--responses", type=_names, default=d.responses, help="comma-separated")
@@ -87,9 +106,12 @@ def _run_analyze(args: argparse.Namespace) -> int:
         mixed=not args.no_mixed,
     )
     result = analyze_csv(args.ratings, settings)
-    written = result.write(args.out, plots=not args.no_plots)
+    # Written whole: a killed run leaves the old folder.
+    with output_folder(args.out, owns=OUTPUTS) as out:
+        written = result.write(out, plots=not args.no_plots)
     print(result.to_markdown())
-    print("wrote " + ", ".join(str(path) for path in written), file=sys.stderr)
+    final = [Path(args.out) / path.name for path in written]
+    print("wrote " + ", ".join(str(path) for path in final), file=sys.stderr)
     return 0
 
 

@@ -49,8 +49,10 @@ class MixedResult:
 
     @property
     def icc(self) -> float:
-        """Share of the variance that lies between subjects: s_u^2 / (s_u^2 + s_e^2)."""
-        return self.subject_var / (self.subject_var + self.residual_var)
+        """Share of the variance that lies between subjects: s_u^2 / (s_u^2 + s_e^2); NaN when
+        there is no variance at all."""
+        total = self.subject_var + self.residual_var
+        return self.subject_var / total if total > 0 else float("nan")
 
     def to_markdown(self) -> str:
         """Table of the remaining terms' likelihood-ratio tests."""
@@ -89,6 +91,11 @@ def mixed_analysis(
     """Eliminate terms of the random-intercept model from `terms` down, as the ANOVA does."""
     if subjects.nunique() < 2 or subjects.value_counts().max() < 2:
         raise StudyError("the mixed model needs two or more subjects with repeated ratings")
+    if len(y) and np.ptp(y) == 0:
+        raise StudyError(
+            f"every {response} rating is {y[0]:g}: there is no variance to split between "
+            "subjects and residual"
+        )
     fits = _MixedFits(design, y, subjects.to_numpy())
     elimination: Elimination = eliminate(
         terms, lambda model: {t.factors: t.p for t in _tests(fits, model)}, alpha

@@ -1,6 +1,7 @@
 """Read and check long-format ratings: one row per subject and trial, one column per response."""
 
 import csv
+import io
 import math
 import os
 import warnings
@@ -19,14 +20,26 @@ HEADER_LINE = 1  # CSV line of the column names; data starts on line 2
 def read_ratings(path: str | os.PathLike, settings: StudySettings) -> pd.DataFrame:
     """Read a ratings CSV and check it; errors name the 1-based CSV line and the column."""
     source = Path(path)
+    text = _read_text(source)
     try:
-        with source.open(newline="", encoding="utf-8-sig") as handle:
-            frame, lines = _parse(csv.reader(handle), source.name)
-    except OSError as err:
-        raise StudyError(f"cannot read ratings {source}: {err.strerror}") from err
+        frame, lines = _parse(csv.reader(io.StringIO(text, newline="")), source.name)
     except csv.Error as err:
         raise StudyError(f"{source.name}: malformed CSV: {err}") from err
     return check_ratings(frame, settings, lines=lines, source=source.name)
+
+
+def _read_text(source: Path) -> str:
+    """The file as UTF-8 text (a byte-order mark is skipped); bad bytes name their line."""
+    try:
+        data = source.read_bytes()
+    except OSError as err:
+        raise StudyError(f"cannot read ratings {source}: {err.strerror}") from err
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = data[: err.start].count(b"\n") + 1
+        bad = data[err.start : err.start + 1]
+        raise StudyError(f"{source.name} line {line}: not UTF-8 text (byte {bad!r})") from None
 
 
 def _parse(reader, name: str) -> tuple[pd.DataFrame, list[int]]:

@@ -2,7 +2,6 @@
 
 import csv
 import io
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,7 +13,7 @@ from .anova import TOTAL_MEANING, AnovaTable, anova_type2_design
 from .design import Design, Levels, all_terms, build_design
 from .elimination import EliminationStep, eliminate
 from .errors import StudyError
-from .files import write_text_atomic
+from .files import write_json, write_text_atomic
 from .levene import LeveneResult, levene_test
 from .mixed import MixedResult, mixed_analysis
 from .ratings import cell_counts, cell_grid, check_ratings, read_ratings
@@ -139,11 +138,12 @@ class StudyResult:
         }
 
     def write(self, out_dir: str | os.PathLike, plots: bool = True) -> list[Path]:
-        """Write report.md, result.json, anova.csv and one PNG per response; each file whole."""
+        """Write report.md, result.json, anova.csv and one PNG per response; each file whole.
+        result.json is strict JSON: a NaN (an F or p that cannot be computed) is null."""
         out = Path(out_dir)
         written = [
             write_text_atomic(out / "report.md", self.to_markdown()),
-            write_text_atomic(out / "result.json", json.dumps(self.to_dict(), indent=2) + "\n"),
+            write_json(out / "result.json", self.to_dict(), indent=2),
         ]
         self.to_csv(out / "anova.csv")
         written.append(out / "anova.csv")
