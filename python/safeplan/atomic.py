@@ -66,10 +66,13 @@ def clean_stale(where: str | os.PathLike) -> list[Path]:
         if m is None or _alive(int(m["pid"])):
             continue
         home = entry.with_name(m["name"])
-        if m["kind"] == "old" and entry.is_dir() and not home.exists():
-            os.rename(entry, home)
-        else:
-            _remove(entry)
+        try:
+            if m["kind"] == "old" and entry.is_dir() and not home.exists():
+                os.rename(entry, home)
+            else:
+                _remove(entry)
+        except OSError:
+            continue  # another cleaner got there first
         done.append(entry)
     return done
 

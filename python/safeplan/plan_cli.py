@@ -123,8 +123,8 @@ def main(argv: list[str]) -> int:
         err.field, err.file = "task", str(args.scene)
         raise err
     planner = planner_from(sf.planner, args.planner)
-    plan = plan_task(planner, sf.scene, sf.start, segments_from(sf))
     with atomic.folder(args.out, owns=OUTPUTS) as out:
+        plan = plan_task(planner, sf.scene, sf.start, segments_from(sf))
         summaries = _write(out, str(args.scene), sf, plan)
     print(f"wrote {len(summaries)} segments and the joined task path to {args.out}")
     return 0 if plan.solved else EXIT_NOT_SOLVED
