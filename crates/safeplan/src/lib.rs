@@ -21,6 +21,7 @@ pub mod geometry;
 pub mod ik;
 pub mod inertia;
 pub mod kinematics;
+pub mod limits;
 pub mod math;
 pub mod planning;
 pub mod robot;

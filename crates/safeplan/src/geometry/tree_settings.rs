@@ -1,13 +1,13 @@
 //! Settings of sphere-hierarchy generation, beside the algorithm that uses them (`cover.rs`).
 
 use crate::error::{Error, Result};
+pub use crate::limits::MAX_LEVELS;
+use crate::limits::MAX_OBJECT_SIZE;
 
 /// Default number of levels of a generated hierarchy, level 0 included (ours: at four levels a
 /// PUMA560 link capsule of 0.43 m and radius 0.10 m is covered by 8 balls of radius 0.127 m,
 /// within 3 cm of the surface, while the brute-force leaf count stays small enough to test).
 pub const DEFAULT_LEVELS: usize = 4;
-/// Most levels a generated hierarchy may have (ours: 8 levels split a box into up to 8^7 leaves).
-pub const MAX_LEVELS: usize = 8;
 /// Default radius of the capsules put along links that carry no collision geometry [m]
 /// (ours: a 10 cm thick arm, the size of a small laboratory arm's castings).
 pub const DEFAULT_LINK_RADIUS: f64 = 0.05;
@@ -36,8 +36,12 @@ impl TreeSettings {
         if self.levels == 0 || self.levels > MAX_LEVELS {
             return Err(Error::input("levels", self.levels, format!("must be in 1..={MAX_LEVELS}")));
         }
-        if !(self.link_radius.is_finite() && self.link_radius > 0.0) {
-            return Err(Error::input("link_radius", self.link_radius, "must be finite and > 0 [m]"));
+        if !(self.link_radius.is_finite() && self.link_radius > 0.0 && self.link_radius <= MAX_OBJECT_SIZE) {
+            return Err(Error::input(
+                "link_radius",
+                self.link_radius,
+                format!("must be finite, > 0 and at most {MAX_OBJECT_SIZE:e} [m] (MAX_OBJECT_SIZE, ours)"),
+            ));
         }
         Ok(())
     }

@@ -4,6 +4,7 @@
 pub mod builtin;
 pub mod dh;
 pub mod urdf;
+mod urdf_tree;
 mod validate;
 
 use crate::error::{Error, Result};

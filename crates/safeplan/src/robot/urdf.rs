@@ -6,11 +6,13 @@
 //! that are not on the chain (e.g. gripper fingers) are left out. Meshes are ignored; URDF
 //! `<collision>` spheres, boxes and cylinders become collision primitives.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
+use super::urdf_tree::{Edge, Tree};
 use super::{Joint, JointKind, JointLimits, Link, Robot, RobotOptions};
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
+use crate::limits::{MAX_URDF_DEPTH, MAX_URDF_JOINTS, MAX_URDF_LINKS, MAX_URDF_NODES};
 use crate::math::{mat_add, point_mass_inertia, rotate_symmetric, rpy, scale, sub, Mat3, Pose, Vec3, ZERO3};
 
 /// Limits that URDF cannot express, used for every joint of the chain.
@@ -38,7 +40,8 @@ struct UrdfJoint<'a> {
     child: &'a str,
     origin: Pose,
     axis: Vec3,
-    limit: (f64, f64, f64),
+    /// `<limit>`: lower [rad] or [m], upper, velocity; `None` when the element is missing.
+    limit: Option<(f64, f64, f64)>,
 }
 
 #[derive(Clone, Copy)]
@@ -53,7 +56,8 @@ struct UrdfLink {
     collision: Vec<Shape>,
 }
 
-/// Parses `xml` and builds the chain from `base` to `tip`.
+/// Parses `xml` and builds the chain from `base` to `tip`. Past the limits of
+/// [`crate::limits`] (links, joints, nesting depth, XML nodes) the URDF is refused.
 pub fn from_urdf(
     xml: &str,
     base: &str,
@@ -61,23 +65,26 @@ pub fn from_urdf(
     defaults: UrdfDefaults,
     options: RobotOptions,
 ) -> Result<Robot> {
-    let doc =
-        roxmltree::Document::parse(xml).map_err(|e| Error::Urdf(format!("not well-formed XML: {e}")))?;
+    let doc = parse_document(xml)?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(Error::Urdf(format!("root element is <{}>, expected <robot>", root.tag_name().name())));
     }
+    refuse_deep_nesting(&doc)?;
     let name = root.attribute("name").unwrap_or("urdf_robot").to_string();
-    let mut links = HashMap::new();
-    for node in root.children().filter(|n| n.has_tag_name("link")) {
-        let lname = attr(&node, "name", "link")?;
-        links.insert(lname, parse_link(&node, lname)?);
-    }
-    let mut joints = Vec::new();
-    for node in root.children().filter(|n| n.has_tag_name("joint")) {
-        joints.push(parse_joint(&node)?);
-    }
-    for j in &joints {
+    let links = parse_links(&root)?;
+    let joints = parse_joints(&root)?;
+    refuse_unknown_links(&links, &joints, &[base, tip])?;
+    let tree =
+        Tree::new(joints.iter().map(|j| Edge { name: j.name, parent: j.parent, child: j.child }).collect())?;
+    let chain = tree.chain_between(base, tip)?;
+    let urdf = Urdf { links: &links, joints: &joints, tree: &tree };
+    build(&name, &urdf, &chain, defaults, options)
+}
+
+/// Refuses a joint whose parent or child, or a requested link (`named`), is not a `<link>`.
+fn refuse_unknown_links(links: &HashMap<&str, UrdfLink>, joints: &[UrdfJoint], named: &[&str]) -> Result<()> {
+    for j in joints {
         for (role, l) in [("parent", j.parent), ("child", j.child)] {
             if !links.contains_key(l) {
                 return Err(Error::model(
@@ -88,13 +95,96 @@ pub fn from_urdf(
             }
         }
     }
-    for l in [base, tip] {
-        if !links.contains_key(l) {
-            return Err(Error::model("urdf.link", l, "no such link in the URDF"));
+    match named.iter().find(|l| !links.contains_key(*l)) {
+        Some(l) => Err(Error::model("urdf.link", l, "no such link in the URDF")),
+        None => Ok(()),
+    }
+}
+
+/// The parsed document: DTDs refused (XXE, billion laughs), at most `MAX_URDF_NODES` nodes.
+fn parse_document(xml: &str) -> Result<roxmltree::Document<'_>> {
+    let options =
+        roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: MAX_URDF_NODES, ..Default::default() };
+    roxmltree::Document::parse_with_options(xml, options).map_err(|e| match e {
+        roxmltree::Error::NodesLimitReached => Error::model(
+            "urdf",
+            format!("more than {MAX_URDF_NODES} XML nodes"),
+            "past the URDF node limit (MAX_URDF_NODES, ours)",
+        ),
+        e => Error::Urdf(format!("not well-formed XML: {e}")),
+    })
+}
+
+/// Refuses elements nested deeper than `MAX_URDF_DEPTH`: one pass in document order, where
+/// every node's parent comes first (no recursion).
+fn refuse_deep_nesting(doc: &roxmltree::Document) -> Result<()> {
+    let mut depth: Vec<u32> = Vec::new();
+    for n in doc.descendants() {
+        let id = n.id().get_usize();
+        if depth.len() <= id {
+            depth.resize(id + 1, 0);
+        }
+        let above = n.parent().map_or(0, |p| depth.get(p.id().get_usize()).copied().unwrap_or(0));
+        depth[id] = above + u32::from(n.is_element());
+        if depth[id] as usize > MAX_URDF_DEPTH {
+            return Err(Error::model(
+                "urdf.depth",
+                format!("{} at <{}> (line {})", depth[id], n.tag_name().name(), line(&n)),
+                format!("elements nest at most {MAX_URDF_DEPTH} deep (MAX_URDF_DEPTH, ours)"),
+            ));
         }
     }
-    let chain = chain_between(&joints, base, tip)?;
-    build(&name, &links, &joints, &chain, defaults, options)
+    Ok(())
+}
+
+/// Every `<link>` by name: at most `MAX_URDF_LINKS`, names unique.
+fn parse_links<'a>(root: &roxmltree::Node<'a, '_>) -> Result<HashMap<&'a str, UrdfLink>> {
+    let nodes: Vec<_> = root.children().filter(|n| n.has_tag_name("link")).collect();
+    if nodes.len() > MAX_URDF_LINKS {
+        return Err(Error::model(
+            "urdf.links",
+            format!("{} links", nodes.len()),
+            format!("a URDF has at most {MAX_URDF_LINKS} links (MAX_URDF_LINKS, ours)"),
+        ));
+    }
+    let mut links = HashMap::with_capacity(nodes.len());
+    for node in &nodes {
+        let lname = attr(node, "name", "link")?;
+        if links.insert(lname, parse_link(node, lname)?).is_some() {
+            return Err(Error::model(
+                format!("urdf.link[{lname}]"),
+                lname,
+                format!("a second <link> with this name (line {})", line(node)),
+            ));
+        }
+    }
+    Ok(links)
+}
+
+/// Every `<joint>`, in document order: at most `MAX_URDF_JOINTS`, names unique.
+fn parse_joints<'a>(root: &roxmltree::Node<'a, '_>) -> Result<Vec<UrdfJoint<'a>>> {
+    let nodes: Vec<_> = root.children().filter(|n| n.has_tag_name("joint")).collect();
+    if nodes.len() > MAX_URDF_JOINTS {
+        return Err(Error::model(
+            "urdf.joints",
+            format!("{} joints", nodes.len()),
+            format!("a URDF has at most {MAX_URDF_JOINTS} joints (MAX_URDF_JOINTS, ours)"),
+        ));
+    }
+    let mut names = HashSet::with_capacity(nodes.len());
+    let mut joints = Vec::with_capacity(nodes.len());
+    for node in &nodes {
+        let j = parse_joint(node)?;
+        if !names.insert(j.name) {
+            return Err(Error::model(
+                format!("urdf.joint[{}]", j.name),
+                j.name,
+                format!("a second <joint> with this name (line {})", line(node)),
+            ));
+        }
+        joints.push(j);
+    }
+    Ok(joints)
 }
 
 fn attr<'a>(node: &roxmltree::Node<'a, '_>, name: &str, what: &str) -> Result<&'a str> {
@@ -152,9 +242,17 @@ fn parse_link(node: &roxmltree::Node, name: &str) -> Result<UrdfLink> {
                     "<mass value> is required",
                 )
             })?;
-            let mass: f64 = mass.parse().map_err(|_| {
+            let mass: f64 = mass.trim().parse().map_err(|_| {
                 Error::model(format!("urdf.link[{name}].inertial.mass"), mass, "not a number")
             })?;
+            // Checked here, link by link: merged into a parent, a negative mass would hide.
+            if !(mass.is_finite() && mass >= 0.0) {
+                return Err(Error::model(
+                    format!("urdf.link[{name}].inertial.mass"),
+                    mass,
+                    "must be finite and >= 0 [kg]",
+                ));
+            }
             let t = child(&i, "inertia").ok_or_else(|| {
                 Error::model(
                     format!("urdf.link[{name}].inertial.inertia"),
@@ -166,6 +264,7 @@ fn parse_link(node: &roxmltree::Node, name: &str) -> Result<UrdfLink> {
             let (ixx, ixy, ixz, iyy, iyz, izz) =
                 (get("ixx")?, get("ixy")?, get("ixz")?, get("iyy")?, get("iyz")?, get("izz")?);
             let local = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+            super::validate::inertia(&format!("urdf.link[{name}].inertial.inertia"), &local, false)?;
             Some(Inertial {
                 mass,
                 com: frame.translation,
@@ -220,37 +319,15 @@ fn parse_joint<'a>(node: &roxmltree::Node<'a, '_>) -> Result<UrdfJoint<'a>> {
         None => [1.0, 0.0, 0.0],
     };
     let limit = match child(node, "limit") {
-        Some(l) => (
+        // The URDF spec: lower and upper default to 0.
+        Some(l) => Some((
             number(&l, "lower")?.unwrap_or(0.0),
             number(&l, "upper")?.unwrap_or(0.0),
             number(&l, "velocity")?.unwrap_or(0.0),
-        ),
-        None => (0.0, 0.0, 0.0),
+        )),
+        None => None,
     };
     Ok(UrdfJoint { name, kind, parent, child: childl, origin: origin(node)?, axis, limit })
-}
-
-/// Indices of the joints from `base` down to `tip`, in order.
-fn chain_between(joints: &[UrdfJoint], base: &str, tip: &str) -> Result<Vec<usize>> {
-    let by_child: HashMap<&str, usize> = joints.iter().enumerate().map(|(i, j)| (j.child, i)).collect();
-    let mut chain = Vec::new();
-    let mut at = tip;
-    while at != base {
-        let Some(&j) = by_child.get(at) else {
-            return Err(Error::model(
-                "urdf.tip",
-                tip,
-                format!("no path from base link '{base}' to tip link '{tip}'"),
-            ));
-        };
-        chain.push(j);
-        at = joints[j].parent;
-        if chain.len() > joints.len() {
-            return Err(Error::Urdf("the joints form a cycle".into()));
-        }
-    }
-    chain.reverse();
-    Ok(chain)
 }
 
 /// Mass properties and shapes accumulated into one moving link.
@@ -260,17 +337,31 @@ struct Body {
     collision: Vec<Shape>,
 }
 
+/// A parsed URDF: links by name, joints in document order, and their tree.
+struct Urdf<'u, 'a> {
+    links: &'u HashMap<&'a str, UrdfLink>,
+    joints: &'u [UrdfJoint<'a>],
+    tree: &'u Tree<'a>,
+}
+
 impl Body {
-    /// Merges `link`, posed at `body_from_link`, and everything fixed to it that is off the chain.
-    fn absorb(
-        &mut self,
-        links: &HashMap<&str, UrdfLink>,
-        joints: &[UrdfJoint],
-        name: &str,
-        body_from_link: &Pose,
-        on_chain: &[&str],
-    ) {
-        let link = &links[name];
+    /// Merges `name`, posed at `body_from_link`, and every link fixed below it that is off the
+    /// chain, parents before children as the URDF lists them (a loop over a stack: the tree
+    /// was checked to have no cycle, and no depth of it can overflow the stack).
+    fn absorb(&mut self, urdf: &Urdf, name: &str, body_from_link: &Pose, on_chain: &HashSet<&str>) {
+        let mut stack = vec![(name, *body_from_link)];
+        while let Some((name, pose)) = stack.pop() {
+            if let Some(link) = urdf.links.get(name) {
+                self.merge(link, &pose);
+            }
+            let fixed = urdf.tree.child_joints(name).iter().map(|&j| &urdf.joints[j]);
+            let fixed: Vec<_> = fixed.filter(|j| j.kind == "fixed" && !on_chain.contains(j.child)).collect();
+            stack.extend(fixed.into_iter().rev().map(|j| (j.child, pose.compose(&j.origin))));
+        }
+    }
+
+    /// Adds one link's mass properties and shapes, posed at `body_from_link`.
+    fn merge(&mut self, link: &UrdfLink, body_from_link: &Pose) {
         if let Some(i) = link.inertial {
             let moved = Inertial {
                 mass: i.mass,
@@ -283,11 +374,6 @@ impl Body {
             });
         }
         self.collision.extend(link.collision.iter().map(|s| s.transformed(body_from_link)));
-        for j in
-            joints.iter().filter(|j| j.parent == name && j.kind == "fixed" && !on_chain.contains(&j.child))
-        {
-            self.absorb(links, joints, j.child, &body_from_link.compose(&j.origin), on_chain);
-        }
     }
 }
 
@@ -312,66 +398,29 @@ fn combine(a: &Inertial, b: &Inertial) -> Inertial {
 
 fn build(
     name: &str,
-    links: &HashMap<&str, UrdfLink>,
-    joints: &[UrdfJoint],
+    urdf: &Urdf,
     chain: &[usize],
     defaults: UrdfDefaults,
     mut options: RobotOptions,
 ) -> Result<Robot> {
-    let on_chain: Vec<&str> = chain.iter().map(|&j| joints[j].child).collect();
+    let on_chain: HashSet<&str> = chain.iter().map(|&j| urdf.joints[j].child).collect();
     let mut out_joints = Vec::new();
     let mut bodies: Vec<Body> = Vec::new();
     // Transform from the current moving body's frame to the URDF link being walked.
     let mut pending = Pose::IDENTITY;
     for &ji in chain {
-        let j = &joints[ji];
-        let kind = match j.kind {
-            "revolute" | "continuous" => JointKind::Revolute,
-            "prismatic" => JointKind::Prismatic,
-            "fixed" => {
-                pending = pending.compose(&j.origin);
-                if let Some(body) = bodies.last_mut() {
-                    body.absorb(links, joints, j.child, &pending, &on_chain);
-                }
-                continue;
+        let j = &urdf.joints[ji];
+        if j.kind == "fixed" {
+            pending = pending.compose(&j.origin);
+            if let Some(body) = bodies.last_mut() {
+                body.absorb(urdf, j.child, &pending, &on_chain);
             }
-            other => {
-                return Err(Error::model(
-                    format!("urdf.joint[{}].type", j.name),
-                    other,
-                    "only revolute, continuous, prismatic and fixed joints are supported",
-                ));
-            }
-        };
-        let n = crate::math::norm(j.axis);
-        if !(n.is_finite() && n > 1e-12) {
-            return Err(Error::model(
-                format!("urdf.joint[{}].axis", j.name),
-                format!("{:?}", j.axis),
-                "must be non-zero",
-            ));
+            continue;
         }
-        let (lower, upper) =
-            if j.kind == "continuous" { (f64::NEG_INFINITY, f64::INFINITY) } else { (j.limit.0, j.limit.1) };
-        let velocity = if j.limit.2 > 0.0 { j.limit.2 } else { defaults.max_velocity };
-        out_joints.push(Joint {
-            name: j.name.to_string(),
-            kind,
-            pre: pending.compose(&j.origin),
-            axis: scale(1.0 / n, j.axis),
-            post: Pose::IDENTITY,
-            offset: 0.0,
-            limits: JointLimits {
-                lower,
-                upper,
-                max_velocity: velocity,
-                max_acceleration: defaults.max_acceleration,
-                max_jerk: defaults.max_jerk,
-            },
-        });
+        out_joints.push(moving_joint(j, &pending, defaults)?);
         pending = Pose::IDENTITY;
         let mut body = Body { name: j.child.to_string(), inertial: None, collision: Vec::new() };
-        body.absorb(links, joints, j.child, &Pose::IDENTITY, &on_chain);
+        body.absorb(urdf, j.child, &Pose::IDENTITY, &on_chain);
         bodies.push(body);
     }
     if out_joints.is_empty() {
@@ -382,26 +431,76 @@ fn build(
         ));
     }
     options.tool = pending.compose(&options.tool);
-    let mut out_links = Vec::new();
-    for b in bodies {
-        let inertial = match b.inertial {
-            Some(i) => i,
-            None if options.allow_massless => Inertial { mass: 0.0, com: [0.0; 3], inertia: ZERO3 },
-            None => {
-                return Err(Error::model(
-                    format!("urdf.link[{}].inertial", b.name),
-                    "missing",
-                    "a moving link needs <inertial> (or allow massless links explicitly)",
-                ));
-            }
-        };
-        out_links.push(Link {
-            name: b.name,
-            mass: inertial.mass,
-            com: inertial.com,
-            inertia: inertial.inertia,
-            collision: b.collision,
-        });
-    }
+    let out_links = bodies.into_iter().map(|b| moving_link(b, &options)).collect::<Result<Vec<_>>>()?;
     Robot::new(name, out_joints, out_links, options)
+}
+
+/// The engine's joint for a movable URDF joint of the chain, `pending` after the last body.
+fn moving_joint(j: &UrdfJoint, pending: &Pose, defaults: UrdfDefaults) -> Result<Joint> {
+    let field = |f: &str| format!("urdf.joint[{}].{f}", j.name);
+    let kind = match j.kind {
+        "revolute" | "continuous" => JointKind::Revolute,
+        "prismatic" => JointKind::Prismatic,
+        other => {
+            return Err(Error::model(
+                field("type"),
+                other,
+                "only revolute, continuous, prismatic and fixed joints are supported",
+            ));
+        }
+    };
+    let n = crate::math::norm(j.axis);
+    if !(n.is_finite() && n > 1e-12) {
+        return Err(Error::model(field("axis"), format!("{:?}", j.axis), "must be non-zero"));
+    }
+    let (lower, upper, velocity) = match (j.kind, j.limit) {
+        ("continuous", limit) => (f64::NEG_INFINITY, f64::INFINITY, limit.map_or(0.0, |l| l.2)),
+        (_, Some((lower, upper, velocity))) => (lower, upper, velocity),
+        (kind, None) => {
+            return Err(Error::model(
+                field("limit"),
+                "missing",
+                format!("a {kind} joint needs <limit> (URDF spec); an unlimited revolute joint is type=\"continuous\""),
+            ));
+        }
+    };
+    let velocity = if velocity > 0.0 { velocity } else { defaults.max_velocity };
+    Ok(Joint {
+        name: j.name.to_string(),
+        kind,
+        pre: pending.compose(&j.origin),
+        axis: scale(1.0 / n, j.axis),
+        post: Pose::IDENTITY,
+        offset: 0.0,
+        limits: JointLimits {
+            lower,
+            upper,
+            max_velocity: velocity,
+            max_acceleration: defaults.max_acceleration,
+            max_jerk: defaults.max_jerk,
+        },
+    })
+}
+
+/// The engine's link for a merged body; a body without `<inertial>` only when massless links
+/// are allowed.
+fn moving_link(b: Body, options: &RobotOptions) -> Result<Link> {
+    let inertial = match b.inertial {
+        Some(i) => i,
+        None if options.allow_massless => Inertial { mass: 0.0, com: [0.0; 3], inertia: ZERO3 },
+        None => {
+            return Err(Error::model(
+                format!("urdf.link[{}].inertial", b.name),
+                "missing",
+                "a moving link needs <inertial> (or allow massless links explicitly)",
+            ));
+        }
+    };
+    Ok(Link {
+        name: b.name,
+        mass: inertial.mass,
+        com: inertial.com,
+        inertia: inertial.inertia,
+        collision: b.collision,
+    })
 }

@@ -2,7 +2,8 @@
 
 use super::{InertiaMeasure, Joint, JointKind, Link, RobotOptions};
 use crate::error::{Error, Result};
-use crate::math::{norm, symmetric_eigenvalues, Mat3};
+use crate::limits::MAX_COORDINATE;
+use crate::math::{norm, symmetric_eigenvalues, Mat3, Vec3};
 
 /// Relative tolerance on inertia symmetry, positive semi-definiteness and the triangle inequality.
 const INERTIA_TOLERANCE: f64 = 1e-9;
@@ -37,10 +38,23 @@ pub(super) fn chain(joints: &[Joint], links: &[Link], options: &RobotOptions) ->
     if !options.tool.is_finite() {
         return Err(Error::model("tool", "non-finite", "tool frame must be finite"));
     }
+    far("tool", &options.tool.translation)?;
     if let InertiaMeasure::Sagittal { frame, axis } = options.inertia_measure {
         sagittal(frame, axis, joints.len())?;
     }
     Ok(())
+}
+
+/// A model error unless `p` is within `MAX_COORDINATE` [m], axis by axis.
+fn far(field: &str, p: &Vec3) -> Result<()> {
+    if p.iter().all(|v| v.abs() <= MAX_COORDINATE) {
+        return Ok(());
+    }
+    Err(Error::model(
+        field,
+        format!("{p:?}"),
+        format!("translations are at most {MAX_COORDINATE:e} m (MAX_COORDINATE, ours)"),
+    ))
 }
 
 pub(super) fn sagittal(frame: usize, axis: [f64; 3], dof: usize) -> Result<()> {
@@ -63,6 +77,9 @@ fn joint(i: usize, j: &Joint) -> Result<()> {
     if !j.pre.is_finite() || !j.post.is_finite() || !j.offset.is_finite() {
         return Err(Error::model(field("origin"), "non-finite", "transforms must be finite"));
     }
+    for (name, p) in [("origin", &j.pre.translation), ("post", &j.post.translation)] {
+        far(&field(name), p)?;
+    }
     let l = &j.limits;
     if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
         return Err(Error::model(
@@ -73,6 +90,13 @@ fn joint(i: usize, j: &Joint) -> Result<()> {
     }
     if j.kind == JointKind::Prismatic && !(l.lower.is_finite() && l.upper.is_finite()) {
         return Err(Error::model(field("limits"), l.lower, "prismatic limits must be finite"));
+    }
+    if j.kind == JointKind::Prismatic && l.lower.abs().max(l.upper.abs()) > MAX_COORDINATE {
+        return Err(Error::model(
+            field("limits"),
+            format!("[{}, {}]", l.lower, l.upper),
+            format!("prismatic limits are at most {MAX_COORDINATE:e} m (MAX_COORDINATE, ours)"),
+        ));
     }
     for (name, v) in
         [("max_velocity", l.max_velocity), ("max_acceleration", l.max_acceleration), ("max_jerk", l.max_jerk)]
@@ -112,7 +136,7 @@ fn link(i: usize, l: &Link, options: &RobotOptions) -> Result<()> {
 /// Symmetric, positive semi-definite and, for a rigid body, the triangle inequality on the
 /// principal moments. A massless link, or a model that allows lumped inertias, may carry motor
 /// and gearing inertia (as links 1 and 3 of Corke's PUMA560 do), which need not satisfy it.
-fn inertia(field: &str, m: &Mat3, rigid_body: bool) -> Result<()> {
+pub(super) fn inertia(field: &str, m: &Mat3, rigid_body: bool) -> Result<()> {
     if !m.iter().flatten().all(|v| v.is_finite()) {
         return Err(Error::model(field, format!("{m:?}"), "must be finite"));
     }
