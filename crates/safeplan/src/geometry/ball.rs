@@ -1,6 +1,7 @@
 //! A ball (solid sphere): the element every sphere hierarchy is made of.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::limits;
 use crate::math::{distance, Vec3};
 
 /// A solid sphere of `radius` [m] around `center` [m].
@@ -18,19 +19,11 @@ impl Ball {
         Ball { center, radius }
     }
 
-    /// Checks that the centre is finite and the radius finite and > 0; `field` names it in errors.
+    /// Checks that the centre is finite and within `MAX_COORDINATE`, the radius finite, > 0
+    /// and at most `MAX_OBJECT_SIZE` (`crate::limits`); `field` names it in errors.
     pub fn validate(&self, field: &str) -> Result<()> {
-        if !self.center.iter().all(|v| v.is_finite()) {
-            return Err(Error::scene(
-                format!("{field}.center"),
-                format!("{:?}", self.center),
-                "must be finite",
-            ));
-        }
-        if !(self.radius.is_finite() && self.radius > 0.0) {
-            return Err(Error::scene(format!("{field}.radius"), self.radius, "must be finite and > 0"));
-        }
-        Ok(())
+        limits::coordinates(&format!("{field}.center"), &self.center)?;
+        limits::size(&format!("{field}.radius"), self.radius, limits::MAX_OBJECT_SIZE)
     }
 
     /// True when `other` lies inside this ball (up to `slack` [m]).

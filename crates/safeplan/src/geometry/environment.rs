@@ -5,6 +5,7 @@ use super::sphere_tree::SphereTree;
 use super::tree_settings::TreeSettings;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
+use crate::limits;
 use crate::math::Vec3;
 
 /// A static obstacle (a table, a wall, a box) as a sphere hierarchy in the world frame.
@@ -112,12 +113,17 @@ impl Environment {
         Ok(env)
     }
 
-    /// Checks that obstacle and person names are unique, and region names within each person.
+    /// Checks that obstacle and person names are unique, region names within each person, and
+    /// that every person's centre of mass and named points are within `MAX_COORDINATE`.
     pub fn validate(&self) -> Result<()> {
         unique(self.obstacles.iter().map(|o| o.name.as_str()), "obstacles")?;
         unique(self.humans.iter().map(|h| h.name.as_str()), "humans")?;
         for h in &self.humans {
             unique(h.regions.iter().map(|r| r.name.as_str()), &format!("humans.{}.regions", h.name))?;
+            limits::coordinates(&format!("humans.{}.com", h.name), &h.com)?;
+            for (name, p) in &h.points {
+                limits::coordinates(&format!("humans.{}.points.{name}", h.name), p)?;
+            }
         }
         Ok(())
     }
@@ -220,6 +226,9 @@ fn prefix(e: Error, name: &str) -> Error {
     match e {
         Error::Scene { field, value, reason } => {
             Error::Scene { field: format!("{name}.{field}"), value, reason }
+        }
+        Error::Input { field, value, reason } => {
+            Error::Input { field, value, reason: format!("{name}: {reason}") }
         }
         other => other,
     }

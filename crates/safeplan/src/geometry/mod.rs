@@ -7,7 +7,7 @@
 //! bound, refining a pair of balls only where it could still beat the best distance found.
 //!
 //! One file per idea: `ball.rs`, `cover.rs` (splitting primitives), `sphere_tree.rs`,
-//! `tree_settings.rs`, `robot_geometry.rs`, `link_capsule.rs`, `environment.rs` (obstacles, people, exclusions),
+//! `tree_settings.rs`, `tree_budget.rs` (sizes counted before building), `robot_geometry.rs`, `link_capsule.rs`, `environment.rs` (obstacles, people, exclusions),
 //! `root_stage.rs` (its first level), `descend.rs` (the branch and bound), `leaf_block.rs`
 //! (small pairs compared leaf to leaf), `leaf_lattice.rs` (the nearest leaf of a grid in O(1)), `distance_ball_ball.rs`,
 //! `distance_robot_environment.rs`, `distance_self.rs`, `distance_batch.rs`.
@@ -27,6 +27,7 @@ pub mod robot_geometry;
 mod root_stage;
 pub mod shape;
 pub mod sphere_tree;
+pub mod tree_budget;
 pub mod tree_settings;
 
 pub use ball::Ball;
@@ -39,4 +40,5 @@ pub use robot_geometry::RobotGeometry;
 pub(crate) use root_stage::ObjectRoots;
 pub use shape::Shape;
 pub use sphere_tree::{Node, SphereTree};
+pub use tree_budget::TreeBudget;
 pub use tree_settings::TreeSettings;

@@ -3,6 +3,7 @@
 use super::leaf_lattice::LeafLine;
 use super::link_capsule::LinkCapsule;
 use super::sphere_tree::SphereTree;
+use super::tree_budget::TreeBudget;
 use super::tree_settings::TreeSettings;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
@@ -48,15 +49,21 @@ impl RobotGeometry {
     /// ```
     pub fn from_robot(robot: &Robot, settings: &TreeSettings) -> Result<RobotGeometry> {
         settings.validate()?;
-        let trees = (0..robot.dof())
-            .map(|i| {
-                let shapes = link_shapes(robot, i, settings.link_radius);
-                if shapes.is_empty() {
+        let shapes: Vec<Vec<Shape>> =
+            (0..robot.dof()).map(|i| link_shapes(robot, i, settings.link_radius)).collect();
+        // Every link's hierarchy counted before any is built: one budget for the robot.
+        let mut budget = TreeBudget::new();
+        for s in shapes.iter().filter(|s| !s.is_empty()) {
+            budget.charge_shapes(&format!("the hierarchies of robot '{}'", robot.name), s, settings)?;
+        }
+        let trees = shapes
+            .iter()
+            .zip(&robot.links)
+            .map(|(s, link)| {
+                if s.is_empty() {
                     return Ok(None);
                 }
-                SphereTree::from_shapes(&shapes, settings)
-                    .map(Some)
-                    .map_err(|e| rename(e, &robot.links[i].name))
+                SphereTree::from_shapes(s, settings).map(Some).map_err(|e| rename(e, &link.name))
             })
             .collect::<Result<Vec<_>>>()?;
         RobotGeometry::from_trees(robot, trees)
@@ -113,6 +120,10 @@ impl RobotGeometry {
     /// Hierarchies over explicit balls per link (centre [m] in the link frame, radius [m]),
     /// as spherized URDFs give them; an empty list leaves a link without geometry.
     pub fn from_link_spheres(robot: &Robot, spheres: Vec<Vec<(Vec3, f64)>>) -> Result<RobotGeometry> {
+        let mut budget = TreeBudget::new();
+        for s in &spheres {
+            budget.charge_spheres("link_spheres", s.len())?;
+        }
         let trees = spheres
             .into_iter()
             .enumerate()

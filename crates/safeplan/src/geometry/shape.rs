@@ -1,7 +1,8 @@
 //! Collision primitives, in the frame of the object that carries them.
 
 use crate::error::{Error, Result};
-use crate::math::{Pose, Vec3};
+use crate::limits::{self, MAX_OBJECT_SIZE};
+use crate::math::{distance, Pose, Vec3};
 
 /// A solid collision primitive. Coordinates are in the frame of its owner (a link or the world).
 #[derive(Debug, Clone, PartialEq)]
@@ -32,38 +33,37 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// Checks that every size is finite and positive; `field` names the shape in errors.
+    /// Checks that every size is finite, positive and at most `MAX_OBJECT_SIZE`, every
+    /// coordinate finite and at most `MAX_COORDINATE` in magnitude, and a box's rotation a
+    /// rotation (`crate::limits`); `field` names the shape in errors.
     pub fn validate(&self, field: &str) -> Result<()> {
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(Error::scene(format!("{field}.{name}"), v, "must be finite and > 0"))
-            }
-        };
-        let finite = |name: &str, p: &Vec3| {
-            if p.iter().all(|x| x.is_finite()) {
-                Ok(())
-            } else {
-                Err(Error::scene(format!("{field}.{name}"), format!("{p:?}"), "must be finite"))
-            }
-        };
+        let at = |name: &str| format!("{field}.{name}");
         match self {
             Shape::Sphere { center, radius } => {
-                finite("center", center)?;
-                positive("radius", *radius)
+                limits::coordinates(&at("center"), center)?;
+                limits::size(&at("radius"), *radius, MAX_OBJECT_SIZE)
             }
             Shape::Capsule { a, b, radius } => {
-                finite("a", a)?;
-                finite("b", b)?;
-                positive("radius", *radius)
+                limits::coordinates(&at("a"), a)?;
+                limits::coordinates(&at("b"), b)?;
+                limits::size(&at("radius"), *radius, MAX_OBJECT_SIZE)?;
+                let length = distance(*a, *b);
+                if length > MAX_OBJECT_SIZE {
+                    return Err(Error::scene(
+                        at("length"),
+                        length,
+                        format!(
+                            "the axis must be at most {MAX_OBJECT_SIZE:e} m long (MAX_OBJECT_SIZE, ours)"
+                        ),
+                    ));
+                }
+                Ok(())
             }
             Shape::Cuboid { pose, half_extents } => {
-                if !pose.is_finite() {
-                    return Err(Error::scene(format!("{field}.pose"), "non-finite", "must be finite"));
-                }
+                limits::coordinates(&at("pose.translation"), &pose.translation)?;
+                limits::rotation(&at("pose.rotation"), &pose.rotation)?;
                 for (axis, h) in ["x", "y", "z"].iter().zip(half_extents) {
-                    positive(&format!("half_extents.{axis}"), *h)?;
+                    limits::size(&at(&format!("half_extents.{axis}")), *h, 0.5 * MAX_OBJECT_SIZE)?;
                 }
                 Ok(())
             }

@@ -9,6 +9,7 @@ use super::ball::Ball;
 use super::cover::Piece;
 use super::leaf_block::LeafBlocks;
 use super::leaf_lattice::LeafLattice;
+use super::tree_budget::TreeBudget;
 use super::tree_settings::{TreeSettings, MAX_LEVELS};
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
@@ -95,7 +96,8 @@ impl SphereTree {
     }
 
     /// One hierarchy around several primitives: level 0 bounds them all, level k (k >= 1) is
-    /// the union of each primitive's level-k covering.
+    /// the union of each primitive's level-k covering. Its size is counted first and refused
+    /// past `MAX_TREE_BALLS` or `MAX_TREE_BYTES` (`crate::limits`).
     pub fn from_shapes(shapes: &[Shape], settings: &TreeSettings) -> Result<SphereTree> {
         settings.validate()?;
         if shapes.is_empty() {
@@ -104,6 +106,7 @@ impl SphereTree {
         for (i, s) in shapes.iter().enumerate() {
             s.validate(&format!("shapes[{i}]"))?;
         }
+        TreeBudget::new().charge_shapes("the hierarchy", shapes, settings)?;
         let drafts: Vec<Draft> =
             shapes.iter().map(|s| draft_piece(&Piece::from_shape(s), 0, settings.levels)).collect();
         let leaf_counts: Vec<usize> = drafts.iter().map(Draft::leaf_count).collect();
@@ -118,6 +121,7 @@ impl SphereTree {
         if spheres.is_empty() {
             return Err(Error::scene("spheres", "[]", "a sphere tree needs at least one sphere"));
         }
+        TreeBudget::new().charge_spheres("the hierarchy", spheres.len())?;
         let balls: Vec<Ball> = spheres.into_iter().map(|(c, r)| Ball::new(c, r)).collect();
         for (i, b) in balls.iter().enumerate() {
             b.validate(&format!("spheres[{i}]"))?;
@@ -236,14 +240,19 @@ impl SphereTree {
 /// `MAX_LEVELS`) while the piece is still elongated, so thin slabs and long poles get leaves
 /// that fit them.
 fn draft_piece(piece: &Piece, level: usize, levels: usize) -> Draft {
-    let deeper = level + 1 < levels || (!piece.is_compact() && level + 1 < MAX_LEVELS);
-    let children: Vec<Draft> = if deeper {
+    let children: Vec<Draft> = if splits_further(piece, level, levels) {
         piece.split().iter().map(|p| draft_piece(p, level + 1, levels)).collect()
     } else {
         Vec::new()
     };
     let ball = enclose(piece.bounding_ball(), &children);
     Draft { ball, children }
+}
+
+/// True when `piece`, at `level` of a hierarchy of `levels`, has children: above the last
+/// level, or still elongated and above `MAX_LEVELS`.
+pub(crate) fn splits_further(piece: &Piece, level: usize, levels: usize) -> bool {
+    level + 1 < levels || (!piece.is_compact() && level + 1 < MAX_LEVELS)
 }
 
 /// One root over several hierarchies; their roots give way to their level-1 nodes.
