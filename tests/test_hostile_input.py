@@ -4,6 +4,7 @@ accepts exactly what ``plan`` accepts. Each test is named after the item it cove
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from dataclasses import replace
@@ -326,3 +327,32 @@ def test_coordinates_up_to_1e6_m_are_still_accepted():
     assert sp.Sphere([MAX_COORDINATE, 0, 0], 0.1).center[0] == MAX_COORDINATE
     human = sp.Human.standing([1e5, 0, 0], [1, 0, 0])
     assert np.isfinite(human.com).all()
+
+
+DH_SCENE = """
+[robot]
+dh = [
+  { a = 0.5, alpha = 0, d = 0, mass = 1.0, qlim = [-3, 3], inertia = [0.01, 0.01, 0.01] },
+  { a = 0.5, alpha = 0.0, d = 0.0, mass = 1.0, com = [0.25, 0, 0] },
+  { a = 0.3, alpha = 0.0, d = 0.0, mass = 0.5, max_velocity = 2 },
+]
+"""
+
+
+def test_strings_and_booleans_are_not_coerced_to_numbers_in_dh_rows(tmp_path):
+    assert load_scene(scene(tmp_path, DH_SCENE)).scene.robot.dof == 3
+    for old, new, key in [
+        ("a = 0.3", 'a = "0.3"', "robot.dh[2].a"),
+        ("mass = 0.5", "mass = true", "robot.dh[2].mass"),
+        ("max_velocity = 2", "max_velocity = inf", "robot.dh[2].max_velocity"),
+        ("mass = 0.5", "mass = 0.5, colour = 1", "robot.dh[2].colour"),
+    ]:
+        with pytest.raises(sp.SceneError, match=re.escape(key)):
+            load_scene(scene(tmp_path, DH_SCENE.replace(old, new)))
+
+
+def test_invalid_utf8_in_a_scene_files_urdf_is_a_scene_error(tmp_path):
+    (tmp_path / "bad.urdf").write_bytes(b'<robot name="r">\n\xff</robot>')
+    text = '[robot]\nurdf = "bad.urdf"\nbase = "a"\ntip = "b"\n'
+    with pytest.raises(sp.SceneError, match=r"robot.urdf.*not UTF-8 text.*line 2"):
+        load_scene(scene(tmp_path, text))

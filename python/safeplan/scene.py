@@ -362,6 +362,31 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
+Rate = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+
+
+class DhRowModel(_Model):
+    """One row of a DH table, as ``safeplan.robots.from_dh`` takes it."""
+
+    a: Coordinate = Field(description="link length [m]")
+    alpha: Coordinate = Field(description="link twist [rad]")
+    d: Coordinate = Field(description="link offset [m]")
+    theta: Coordinate | None = Field(None, description="joint angle offset [rad]")
+    offset: Coordinate | None = Field(None, description="the same as theta [rad]")
+    prismatic: bool = False
+    mass: Annotated[float, Field(ge=0, allow_inf_nan=False)] = Field(description="[kg]")
+    com: Vec3 | None = Field(None, description="centre of mass in the link frame [m]")
+    inertia: (
+        list[Finite] | list[Annotated[list[Finite], Field(min_length=3, max_length=3)]] | None
+    ) = Field(None, description="about the CoM [kg m^2]: 3, 6 or 3x3 values")
+    qlim: Annotated[list[Coordinate], Field(min_length=2, max_length=2)] | None = Field(
+        None, description="joint limits (lower, upper) [rad or m]"
+    )
+    max_velocity: Rate | None = Field(None, description="[rad/s or m/s]")
+    max_acceleration: Rate | None = Field(None, description="[rad/s^2 or m/s^2]")
+    max_jerk: Rate | None = Field(None, description="[rad/s^3 or m/s^3]")
+
+
 class RobotModel(_Model):
     """The robot: exactly one of ``builtin``, ``urdf`` (with ``base`` and ``tip``) or ``dh``."""
 
@@ -369,7 +394,7 @@ class RobotModel(_Model):
     urdf: str | None = Field(None, description="URDF path, relative to the scene file")
     base: str | None = Field(None, description="URDF base link")
     tip: str | None = Field(None, description="URDF tip link")
-    dh: list[dict[str, Any]] | None = Field(
+    dh: list[DhRowModel] | None = Field(
         None, description="DH rows as safeplan.robots.from_dh takes them"
     )
     convention: Literal["standard", "modified"] = "standard"
@@ -620,18 +645,18 @@ def _scene_error(path: Path, key: str, value: Any, reason: str) -> SceneError:
     return err
 
 
-def _read_text(path: Path) -> str:
-    """The file as UTF-8 text (TOML is UTF-8, whatever the locale)."""
+def _read_text(path: Path, key: str = "file") -> str:
+    """The file as UTF-8 text (TOML is UTF-8, whatever the locale; so are our URDFs)."""
     try:
         data = path.read_bytes()
     except OSError as e:
-        raise _Fail("file", str(path), f"cannot read: {e.strerror}") from None
+        raise _Fail(key, str(path), f"cannot read: {e.strerror}") from None
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
         bad = data[e.start : e.start + 1]
-        raise _Fail("file", str(path), f"not UTF-8 text: byte {bad!r} on line {line}") from None
+        raise _Fail(key, str(path), f"not UTF-8 text: byte {bad!r} on line {line}") from None
 
 
 def _nesting(text: str) -> int:
@@ -694,8 +719,10 @@ def _robot(path: Path, m: RobotModel) -> Robot:
         urdf = (path.parent / m.urdf).resolve()
         if not urdf.is_file():
             raise _Fail("robot.urdf", m.urdf, f"no such file ({urdf})")
-        return _guard("robot.urdf", m.urdf, robots.from_urdf, urdf, m.base, m.tip)
-    return _guard("robot.dh", m.dh, robots.from_dh, m.dh, convention=m.convention)
+        text = _read_text(urdf, "robot.urdf")
+        return _guard("robot.urdf", m.urdf, robots.from_urdf, text, m.base, m.tip)
+    rows = [row.model_dump(exclude_unset=True) for row in m.dh or []]
+    return _guard("robot.dh", rows, robots.from_dh, rows, convention=m.convention)
 
 
 def _human(i: int, m: HumanModel) -> Human:
