@@ -57,6 +57,15 @@ impl TreeBudget {
 
 /// Balls of `SphereTree::from_shapes(shapes)` at `levels`: each primitive's count, less the
 /// roots that `merge` replaces by their children, plus the common root.
+///
+/// ```
+/// use safeplan::geometry::{tree_budget::shape_balls, Shape, SphereTree, TreeSettings};
+/// use safeplan::math::Pose;
+/// let cube = Shape::Cuboid { pose: Pose::IDENTITY, half_extents: [0.5; 3] };
+/// assert_eq!(shape_balls(&[cube.clone()], 3), 1 + 8 + 64);
+/// let tree = SphereTree::from_shape(&cube, &TreeSettings { levels: 3, ..Default::default() }).unwrap();
+/// assert_eq!(tree.nodes().len(), 73);
+/// ```
 pub fn shape_balls(shapes: &[Shape], levels: usize) -> u64 {
     let counts: Vec<(u64, bool)> =
         shapes.iter().map(|s| piece_balls(&Piece::from_shape(s), levels)).collect();
