@@ -356,3 +356,14 @@ def test_invalid_utf8_in_a_scene_files_urdf_is_a_scene_error(tmp_path):
     text = '[robot]\nurdf = "bad.urdf"\nbase = "a"\ntip = "b"\n'
     with pytest.raises(sp.SceneError, match=r"robot.urdf.*not UTF-8 text.*line 2"):
         load_scene(scene(tmp_path, text))
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["--noise-sd", "nan"], ["--subject-sd", "inf"], ["--plan", "inf"], ["--subjects", "10001"]],
+)
+def test_simulated_ratings_refuse_non_finite_effects_and_absurd_sizes(tmp_path, capsys, args):
+    out = tmp_path / "r.csv"
+    assert main(["study", "simulate", *args, "--out", str(out)]) == EXIT_BAD_INPUT
+    assert_one_line_error(capsys.readouterr().err, "study")
+    assert not out.exists()

@@ -1,5 +1,6 @@
 """Settings of the study analysis and of the synthetic-ratings generator."""
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -66,6 +67,10 @@ def _check_names(settings: StudySettings) -> None:
         raise StudyError("column names must not be empty")
 
 
+#: Most subjects a simulation may have (ours: 12 ratings each, 120 000 rows at most).
+MAX_SUBJECTS = 10_000
+
+
 @dataclass(frozen=True)
 class SimulationSettings:
     """Effects of the synthetic ratings, in rating points (see `simulate.simulate_ratings`).
@@ -86,9 +91,15 @@ class SimulationSettings:
     scale: tuple[float, float] = PAPER_SCALE  # ratings are rounded and clipped to this
 
     def __post_init__(self) -> None:
-        if self.subjects < 2:
-            raise StudyError(f"need at least 2 subjects, got {self.subjects}")
-        if self.subject_sd < 0.0 or self.noise_sd < 0.0:
-            raise StudyError("standard deviations must be non-negative")
+        if not 2 <= self.subjects <= MAX_SUBJECTS:
+            raise StudyError(f"need 2 to {MAX_SUBJECTS} subjects (ours), got {self.subjects}")
+        effects = (self.plan, self.speed, self.plan_speed, self.task)
+        if not all(math.isfinite(v) for v in (*effects, *self.scale)):
+            raise StudyError("effects and the rating scale must be finite numbers")
+        if not (0.0 <= self.subject_sd < math.inf and 0.0 <= self.noise_sd < math.inf):
+            raise StudyError(
+                f"standard deviations must be finite and non-negative, got subject_sd = "
+                f"{self.subject_sd}, noise_sd = {self.noise_sd}"
+            )
         if not self.scale[0] < self.scale[1]:
             raise StudyError(f"rating scale must be (low, high) with low < high, got {self.scale}")
