@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::geometry::{
     distance_batch_each, DistanceQuery, Environment, Excluded, Human, HumanRegion, ObjectRef, Obstacle,
-    RobotGeometry, Shape, SphereTree, TreeSettings,
+    RobotGeometry, Shape, SphereTree, TreeBudget, TreeSettings,
 };
 use safeplan::kinematics::{forward_kinematics_into, Frames};
 use safeplan::math::{Pose, Vec3};
@@ -61,6 +61,27 @@ fn human(args: &HumanArgs, settings: &TreeSettings) -> Result<Human, Error> {
         .map(|(r, s)| HumanRegion::from_shapes(r.clone(), &shapes(s, &format!("{name}.{r}"))?, settings))
         .collect::<Result<Vec<_>, Error>>()?;
     Ok(Human { name: name.clone(), regions, com: *com, points: points.clone() })
+}
+
+/// Counts every obstacle's and body region's balls, each against its own cap and all against
+/// one scene budget, before any hierarchy is built: many objects, each within its cap, are
+/// refused together past `MAX_SCENE_BALLS`.
+fn scene_budget(obstacles: &[ObjectArgs], humans: &[HumanArgs], settings: &TreeSettings) -> Result<(), Error> {
+    let mut scene = TreeBudget::scene();
+    let mut charge = |what: &str, args: &[ShapeArgs]| -> Result<(), Error> {
+        let shapes = shapes(args, what)?;
+        TreeBudget::new().charge_shapes(what, &shapes, settings)?;
+        scene.charge_shapes(&format!("the scene, up to {what},"), &shapes, settings)
+    };
+    for (name, s) in obstacles {
+        charge(name, s)?;
+    }
+    for (human, regions, _, _) in humans {
+        for (region, s) in regions {
+            charge(&format!("{human}.{region}"), s)?;
+        }
+    }
+    Ok(())
 }
 
 fn geometry(
@@ -262,6 +283,7 @@ impl CoreScene {
         guard(|| {
             let settings = TreeSettings { levels, link_radius };
             settings.validate()?;
+            scene_budget(&obstacles, &humans, &settings)?;
             let obstacles = obstacles
                 .iter()
                 .map(|(name, s)| Obstacle::from_shapes(name.clone(), &shapes(s, name)?, &settings))

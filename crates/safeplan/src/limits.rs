@@ -29,6 +29,11 @@ pub const MAX_LEVELS: usize = 8;
 /// a 1 m box at 7 levels has 299 593).
 pub const MAX_TREE_BALLS: u64 = 1 << 20;
 
+/// Most balls in all of a scene's obstacle and people hierarchies together, counted before any
+/// is built (ours: 4 x `MAX_TREE_BALLS`, about 1 GB and a few seconds; a person and a table at
+/// the default levels have a few thousand).
+pub const MAX_SCENE_BALLS: u64 = 4 * MAX_TREE_BALLS;
+
 /// Estimated memory of one ball while a hierarchy is built and kept [bytes] (ours: measured,
 /// the draft, the flat node, its leaf run and its leaf coordinates).
 pub const BYTES_PER_BALL: u64 = 240;

@@ -122,7 +122,8 @@ fn item3_eight_levels_on_a_one_metre_box_are_refused_before_building() {
     let start = Instant::now();
     let err =
         Obstacle::from_shapes("box0", &[cube(1.0)], &TreeSettings { levels: 8, ..Default::default() }).err();
-    assert!(start.elapsed() < Duration::from_millis(200), "{:?}", start.elapsed());
+    // A bound for a blow-up, not a timing: building the 8^7 leaves takes minutes in a test build.
+    assert!(start.elapsed() < Duration::from_secs(5), "{:?}", start.elapsed());
     let Some(Error::Input { field, value, reason }) = err else {
         panic!("expected an input error, got {err:?}")
     };

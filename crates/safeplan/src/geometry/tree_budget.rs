@@ -7,20 +7,39 @@ use super::sphere_tree::splits_further;
 use super::tree_settings::TreeSettings;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
-use crate::limits::{BYTES_PER_BALL, MAX_TREE_BALLS, MAX_TREE_BYTES};
+use crate::limits::{BYTES_PER_BALL, MAX_SCENE_BALLS, MAX_TREE_BALLS, MAX_TREE_BYTES};
 
-/// Balls counted so far for hierarchies that are built together (one object, or every link of
-/// a robot); refuses a charge that takes the total past the caps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Balls counted so far for hierarchies that are built together (one object, every link of a
+/// robot, or every object of a scene); refuses a charge that takes the total past its caps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TreeBudget {
     /// Balls charged so far.
     pub balls: u64,
+    /// Most balls allowed in all.
+    pub max_balls: u64,
+    /// Most estimated memory allowed in all [bytes].
+    pub max_bytes: u64,
+}
+
+impl Default for TreeBudget {
+    fn default() -> TreeBudget {
+        TreeBudget { balls: 0, max_balls: MAX_TREE_BALLS, max_bytes: MAX_TREE_BYTES }
+    }
 }
 
 impl TreeBudget {
-    /// An empty budget.
+    /// An empty budget for one hierarchy (`MAX_TREE_BALLS`, `MAX_TREE_BYTES`).
     pub fn new() -> TreeBudget {
         TreeBudget::default()
+    }
+
+    /// An empty budget for all of a scene's obstacles and people (`MAX_SCENE_BALLS`).
+    pub fn scene() -> TreeBudget {
+        TreeBudget {
+            balls: 0,
+            max_balls: MAX_SCENE_BALLS,
+            max_bytes: MAX_SCENE_BALLS.saturating_mul(BYTES_PER_BALL),
+        }
     }
 
     /// Charges the hierarchy of `shapes` at `settings` (`SphereTree::from_shapes`); `what`
@@ -37,16 +56,21 @@ impl TreeBudget {
     fn charge(&mut self, balls: u64, field: &str, value: impl ToString, what: &str) -> Result<()> {
         let total = self.balls.saturating_add(balls);
         let bytes = total.saturating_mul(BYTES_PER_BALL);
-        if total > MAX_TREE_BALLS || bytes > MAX_TREE_BYTES {
+        if total > self.max_balls || bytes > self.max_bytes {
+            let caps = if self.max_balls == MAX_SCENE_BALLS {
+                "MAX_SCENE_BALLS"
+            } else {
+                "MAX_TREE_BALLS, MAX_TREE_BYTES"
+            };
             return Err(Error::input(
                 field,
                 value,
                 format!(
-                    "{what} would take about {total} balls and {} MiB, past the caps of {MAX_TREE_BALLS} \
-                     balls (MAX_TREE_BALLS) and {} MiB (MAX_TREE_BYTES), ours; use fewer levels or \
-                     fewer, smaller primitives",
+                    "{what} would take about {total} balls and {} MiB, past the caps of {} balls and \
+                     {} MiB ({caps}), ours; use fewer levels or fewer, smaller primitives",
                     bytes >> 20,
-                    MAX_TREE_BYTES >> 20
+                    self.max_balls,
+                    self.max_bytes >> 20
                 ),
             ));
         }
