@@ -179,18 +179,24 @@ def _exchange(a: Path, b: Path) -> bool:
     raise OSError(code, os.strerror(code), str(b))
 
 
-def _swap_in(tmp: Path, target: Path) -> None:
-    """Puts the finished folder ``tmp`` at ``target`` and removes the old one."""
+def _swap_in(tmp: Path, target: Path, owns: tuple[str, ...]) -> None:
+    """Puts the finished folder ``tmp`` at ``target`` and removes the old one (best effort:
+    what a failed removal leaves, the next run's ``clean_stale`` removes)."""
     if not target.exists():
         os.rename(tmp, target)
         return
+    _check_replaceable(target, owns)  # again: it may have appeared while we wrote
     if _exchange(tmp, target):
-        shutil.rmtree(tmp)  # now the old folder
+        shutil.rmtree(tmp, ignore_errors=True)  # now the old folder
         return
     old = _temp_path(target, kind="old")
     os.rename(target, old)
-    os.rename(tmp, target)
-    shutil.rmtree(old)
+    try:
+        os.rename(tmp, target)
+    except BaseException:
+        os.rename(old, target)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
 
 
 @contextmanager
@@ -205,7 +211,8 @@ def folder(path: str | os.PathLike, owns: Iterable[str] = ()) -> Iterator[Path]:
     target = Path(path)
     if target.is_symlink():
         target = target.resolve()
-    _check_replaceable(target, tuple(owns))
+    owns = tuple(owns)
+    _check_replaceable(target, owns)
     target.parent.mkdir(parents=True, exist_ok=True)
     clean_stale(target.parent)
     tmp = _temp_path(target)
@@ -215,7 +222,7 @@ def folder(path: str | os.PathLike, owns: Iterable[str] = ()) -> Iterator[Path]:
         raise _about(e, target) from None
     try:
         yield tmp
-        _swap_in(tmp, target)
+        _swap_in(tmp, target, owns)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
