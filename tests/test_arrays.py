@@ -205,3 +205,37 @@ def test_evaluating_a_trajectory_at_a_bool_array_is_refused():
     )
     with pytest.raises(sp.InputError):
         traj.evaluate(np.array([True, False]))
+
+
+def test_a_planner_refuses_a_bool_start_and_a_complex_goal_naming_them():
+    scene = puma_scene()
+    goal = scene.humans[0].hand_position("right")
+    with pytest.raises(sp.InputError) as info:
+        sp.SafePlanner().plan(scene, [True, False, True, False, True, False], goal)
+    assert info.value.field == "start"
+    with pytest.raises(sp.InputError) as info:
+        sp.SafePlanner().plan(scene, scene.robot.q_home, np.asarray(goal, dtype=complex))
+    assert info.value.field == "goal"
+    with pytest.raises(sp.InputError) as info:
+        sp.SafePlanner().plan(scene, scene.robot.q_home, {"configuration": [True] * 6})
+    assert info.value.field == "goal.configuration"
+
+
+def test_a_trajectory_refuses_a_bool_path_naming_it():
+    robot = sp.robots.puma560()
+    with pytest.raises(sp.InputError) as info:
+        sp.Trajectory.from_path(np.ones((3, 6), dtype=bool), robot)
+    assert info.value.field == "path"
+
+
+def test_a_trajectory_of_a_fortran_path_equals_the_c_order_one():
+    robot = sp.robots.puma560()
+    path = np.array(
+        [robot.q_home, np.add(robot.q_home, 0.3), np.add(robot.q_home, [0.5, 0, 0, 0, 0, 0])]
+    )
+    c, f = (
+        sp.Trajectory.from_path(path, robot),
+        sp.Trajectory.from_path(np.asfortranarray(path), robot),
+    )
+    assert c.duration == f.duration
+    np.testing.assert_array_equal(c.sample().q, f.sample().q)

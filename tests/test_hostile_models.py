@@ -110,11 +110,11 @@ def test_item4_a_scene_on_a_four_hundred_link_chain_is_built_in_well_under_a_sec
     [
         (lambda: sp.Box(center=[0, 0, 0], size=[1e300, 1, 1]), ("size", "half_extents.x")),
         (lambda: sp.Box(center=[0, 0, 0], size=[1, 1e20, 1]), ("size", "half_extents.y")),
-        (lambda: sp.Box(center=[0, 0, 0], size=[1, 1, 4e3]), ("size", "half_extents.z")),
+        (lambda: sp.Box(center=[0, 0, 0], size=[1, 1, 4e3]), ("size.z", "half_extents.z")),
         (lambda: sp.Box(center=[2e6, 0, 0], size=[1, 1, 1]), ("center", "pose.translation")),
         (lambda: sp.Sphere(center=[0, 0, 0], radius=1e6), ("radius",)),
         (lambda: sp.Sphere(center=[0, -3e6, 0], radius=0.1), ("center",)),
-        (lambda: sp.Capsule(a=[0, 0, 0], b=[0, 0, 5e3], radius=0.1), ("length",)),
+        (lambda: sp.Capsule(a=[0, 0, 0], b=[0, 0, 5e3], radius=0.1), ("b", "length")),
     ],
 )
 def test_item5_huge_or_far_obstacles_are_scene_errors_naming_the_field(make, field):
@@ -170,3 +170,33 @@ def test_item3_many_boxes_each_within_its_cap_are_refused_together_past_the_scen
         sp.Scene(sp.robots.puma560(), obstacles=boxes, levels=7)
     assert e.value.field == "levels"
     assert "MAX_SCENE_BALLS" in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: sp.Sphere([0.0, 0.0, 0.0], 2e3),
+        lambda: sp.Box([0.0, 0.0, 0.0], [1.0, 5e3, 1.0]),
+        lambda: sp.Capsule([0.0, 0.0, 0.0], [0.0, 0.0, 5e3], 0.1),
+    ],
+    ids=["sphere_radius", "box_side", "capsule_length"],
+)
+def test_item5_an_object_larger_than_max_object_size_is_refused_in_python_with_its_own_number(make):
+    with pytest.raises(sp.SceneError) as e:
+        make()
+    assert "MAX_OBJECT_SIZE" in str(e.value)
+    assert "5000" in str(e.value) or "2000" in str(e.value)
+
+
+def test_item5_python_checks_the_engines_limits():
+    from safeplan import _core, scene
+
+    assert scene.MAX_OBJECT_SIZE == _core.MAX_OBJECT_SIZE == 1e3
+    assert scene.MAX_COORDINATE == _core.MAX_COORDINATE == 1e6
+
+
+def test_a_urdf_file_that_is_not_utf8_is_a_model_error_naming_the_line(tmp_path):
+    path = tmp_path / "bad.urdf"
+    path.write_bytes(b'<?xml version="1.0"?>\n<robot name="r">\n<link name="\xff"/>\n</robot>\n')
+    with pytest.raises(sp.ModelError, match="line 3"):
+        sp.robots.from_urdf(path, "base", "tip")

@@ -21,6 +21,8 @@ def _stubbed() -> dict[str, set[str]]:
             out[""].add(node.name)
         elif isinstance(node, ast.FunctionDef):
             out[""].add(node.name)
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            out[""].add(node.target.id)
     return out
 
 

@@ -6,6 +6,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __version__: str
+#: The largest radius, box side or capsule length a scene accepts [m] (limits.rs, ours).
+MAX_OBJECT_SIZE: float
+#: The largest |coordinate| a scene or model accepts [m] (limits.rs, ours).
+MAX_COORDINATE: float
 
 class Robot:
     """A serial robot arm; every method taking q accepts (dof,) or (N, dof)."""

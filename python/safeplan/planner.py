@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core
+from ._arrays import real_array
 from .atomic import write_json, write_text
 from .errors import InputError, _raise
 
@@ -235,8 +236,8 @@ def _goal(goal) -> tuple[tuple[float, float, float] | None, list[float] | None]:
         if "position" in goal:
             return _goal(goal["position"])
         if "configuration" in goal:
-            return None, [float(v) for v in goal["configuration"]]
-    g = np.asarray(goal, dtype=float)
+            return None, real_array(goal["configuration"], "goal.configuration").tolist()
+    g = real_array(goal, "goal")
     if g.shape == (3,):
         return (float(g[0]), float(g[1]), float(g[2])), None
     _raise(InputError, "goal", goal, "expected a position (3,) or {'configuration': q}")
@@ -266,7 +267,7 @@ class _BestFirstBase:
         excluded = scene.excluded(target) if interactive and target is not None else []
         return _Request(
             method=method,
-            start=[float(v) for v in np.asarray(start, dtype=float)],
+            start=real_array(start, "start").tolist(),
             goal_position=goal_position,
             goal_configuration=goal_configuration,
             goal_tolerance=s.goal_tolerance if goal_position else s.resolution / 2,

@@ -189,6 +189,17 @@ def from_dh(
     return Robot._from_dh(name, convention, parsed, _options(options, **option_overrides))
 
 
+def _read_utf8(path: Path) -> str:
+    """A URDF file's text; a byte that is not UTF-8 is a ModelError naming its line."""
+    data = path.read_bytes()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data[: err.start].count(b"\n") + 1
+        _raise(ModelError, "urdf", str(path), f"line {line}: not UTF-8 ({err.reason})")
+        raise AssertionError from None
+
+
 def from_urdf(
     source: str | Path,
     base: str,
@@ -213,7 +224,7 @@ def from_urdf(
         path = Path(text)
         if not path.is_file():
             _raise(ModelError, "urdf", text, "no such file")
-        text = path.read_text()
+        text = _read_utf8(path)
     return Robot._from_urdf(
         text,
         base,

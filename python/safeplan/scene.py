@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ._core import CoreScene, Robot
+from ._core import MAX_COORDINATE, MAX_OBJECT_SIZE, CoreScene, Robot
 from .errors import SafeplanError, SceneError, _raise
 
 if TYPE_CHECKING:
@@ -43,9 +43,9 @@ __all__ = [
 LEVELS = 4
 #: Default radius of capsules along links without collision geometry [m] (ours).
 LINK_RADIUS = 0.05
-#: Largest coordinate or length a scene accepts, |x| <= 1e6 m (ours: far beyond any robot's
-#: workspace, and small enough that squared distances stay exact to micrometres).
-MAX_COORDINATE = 1e6
+# MAX_COORDINATE (1e6 m) and MAX_OBJECT_SIZE (1e3 m), ours, come from the engine
+# (crates/safeplan/src/limits.rs): the largest |coordinate| and the largest radius, box side
+# or capsule length a scene accepts.
 #: Largest body height and seat height of a person in a scene file [m] (ours).
 MAX_HEIGHT = 3.0
 #: Largest body mass of a person in a scene file [kg] (ours).
@@ -70,12 +70,12 @@ def _vec3(v, field_name: str) -> np.ndarray:
 
 
 def _positive(v, field_name: str) -> float:
-    """A finite length [m] in (0, MAX_COORDINATE]."""
+    """A finite size [m] in (0, MAX_OBJECT_SIZE]."""
     ok = isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
     if not (ok and math.isfinite(v) and v > 0):
         _raise(SceneError, field_name, v, "must be finite and > 0")
-    if v > MAX_COORDINATE:
-        _raise(SceneError, field_name, v, f"must be <= {MAX_COORDINATE:g} m")
+    if v > MAX_OBJECT_SIZE:
+        _raise(SceneError, field_name, v, f"must be <= {MAX_OBJECT_SIZE:g} m (MAX_OBJECT_SIZE)")
     return float(v)
 
 
@@ -125,6 +125,10 @@ class Capsule:
         object.__setattr__(self, "a", _vec3(a, "a"))
         object.__setattr__(self, "b", _vec3(b, "b"))
         object.__setattr__(self, "radius", _positive(radius, "radius"))
+        length = float(np.linalg.norm(self.b - self.a))
+        if length > MAX_OBJECT_SIZE:
+            _raise(SceneError, "b", self.b.tolist(), f"the axis |b - a| = {length:g} m is longer "
+                   f"than {MAX_OBJECT_SIZE:g} m (MAX_OBJECT_SIZE)")  # fmt: skip
 
     def _core(self):
         return ("capsule", [*map(float, self.a), *map(float, self.b), self.radius])
@@ -344,8 +348,8 @@ Finite = Annotated[float, Field(allow_inf_nan=False)]
 #: A coordinate [m] or an angle [rad]: finite, |x| <= MAX_COORDINATE (ours).
 Coordinate = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_COORDINATE, le=MAX_COORDINATE)]
 Vec3 = Annotated[list[Coordinate], Field(min_length=3, max_length=3)]
-#: A length [m]: finite, in (0, MAX_COORDINATE] (ours).
-Positive = Annotated[float, Field(gt=0, le=MAX_COORDINATE, allow_inf_nan=False)]
+#: A size [m]: finite, in (0, MAX_OBJECT_SIZE] (ours).
+Positive = Annotated[float, Field(gt=0, le=MAX_OBJECT_SIZE, allow_inf_nan=False)]
 
 
 class _FieldError(ValueError):
@@ -706,6 +710,10 @@ def _guard(key: str, value: Any, fn, *args, **kwargs):
         return fn(*args, **kwargs)
     except SafeplanError as e:
         inner = e.field or ""
+        # "robot.urdf" and the engine's "urdf.link[a]" name the same file once.
+        last = key.rsplit(".", 1)[-1]
+        if inner.startswith(f"{last}."):
+            inner = inner[len(last) + 1 :]
         full = inner if inner.startswith(key) else f"{key}.{inner}" if inner else key
         raise _Fail(full, value, str(e)) from None
 

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._arrays import real_array
 from ._core import Robot
 from ._core import Trajectory as _CoreTrajectory
 from .atomic import write_json, write_text
@@ -147,7 +148,7 @@ class Trajectory:
         (0.1 / 0.5 / 1.0, Sec. 6.1.1).
         """
         settings = settings or TrajectorySettings()
-        q = np.asarray(path, dtype=float)
+        q = real_array(path, "path")
         if q.ndim != 2 or q.shape[1] == 0:
             _raise(InputError, "path", q.shape, "expected an array (N, dof)")
         robot = limits_or_robot if isinstance(limits_or_robot, Robot) else None

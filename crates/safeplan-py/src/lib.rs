@@ -14,6 +14,9 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The engine's limits (crates/safeplan/src/limits.rs), so Python checks the same numbers.
+    m.add("MAX_OBJECT_SIZE", safeplan::limits::MAX_OBJECT_SIZE)?;
+    m.add("MAX_COORDINATE", safeplan::limits::MAX_COORDINATE)?;
     robot::register(m)?;
     geometry::register(m)?;
     planning::register(m)?;

@@ -1,0 +1,30 @@
+"""Array arguments read once, the way the engine reads them: real numbers only. A bool array
+is not radians, a complex one would lose its imaginary part, and text or objects are not
+numbers; each is refused naming the argument instead of being cast."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import InputError, _raise
+
+#: numpy dtype kinds that are real numbers: signed and unsigned integers, floating point.
+REAL_KINDS = "iuf"
+
+
+def real_array(value, field: str) -> np.ndarray:
+    """``value`` as a float64 array, or an InputError naming ``field`` when it is not made of
+    real numbers (bool, complex, text, objects) or cannot be an array at all (ragged)."""
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError) as err:
+        _raise(InputError, field, value, f"expected an array of real numbers ({err})")
+    if raw.dtype.kind not in REAL_KINDS:
+        _raise(
+            InputError,
+            field,
+            f"dtype {raw.dtype}",
+            "expected real numbers (an integer or floating array), "
+            "not bool, complex, text or objects",
+        )
+    return raw.astype(np.float64, copy=False)
