@@ -1,0 +1,58 @@
+//! The distance query on a random scene and configuration: the branch and bound must equal
+//! brute force over the finest balls (distance to 1e-12 m, the collision flag exactly), for the
+//! environment and for self-distance, one query at a time and in a batch.
+
+use safeplan::geometry::{
+    distance_batch, robot_distance, robot_distance_brute_force, self_distance, self_distance_brute_force,
+    DistanceQuery, DistanceScratch, Environment, Excluded,
+};
+use safeplan::kinematics::forward_kinematics;
+
+use super::input::Input;
+use super::scene;
+
+/// Ours: levels of the fuzzed trees (deeper ones only slow the fuzzer down; the engine's
+/// test `distance.rs` covers levels up to 5).
+const MAX_FUZZ_LEVELS: usize = 3;
+/// Tolerance of the comparison with brute force [m], as in `crates/safeplan/tests/distance.rs`.
+const TOLERANCE: f64 = 1e-12;
+
+/// Builds a scene, poses the robot and compares the hierarchical query with brute force.
+pub fn distance_query(data: &[u8]) {
+    let mut input = Input::new(data);
+    let settings = scene::tree_settings(&mut input, MAX_FUZZ_LEVELS);
+    let arm = scene::robot_with_geometry(&mut input, 3, &settings);
+    let (robot, geometry) = (&arm.0, &arm.1);
+    let env = scene::environment(&mut input, &settings);
+    let excluded = excluded(&mut input, &env);
+    let q = scene::configuration(&mut input, robot);
+    let frames = forward_kinematics(robot, &q).expect("q is within the limits");
+    let links = &frames.links[1..];
+    let mut scratch = DistanceScratch::new(geometry);
+    let fast = robot_distance(geometry, links, &env, &excluded, &mut scratch);
+    let slow = robot_distance_brute_force(geometry, links, &env, &excluded, &mut scratch);
+    assert_eq!(fast.collision, slow.collision, "{q:?}: {fast:?} vs {slow:?}");
+    assert!(agree(fast.distance, slow.distance), "{q:?}: {fast:?} vs {slow:?}");
+    let fast_self = self_distance(geometry, links, &mut scratch);
+    let slow_self = self_distance_brute_force(geometry, links);
+    assert_eq!(fast_self.collision, slow_self.collision, "{q:?}: {fast_self:?} vs {slow_self:?}");
+    assert!(agree(fast_self.distance, slow_self.distance), "{q:?}: {fast_self:?} vs {slow_self:?}");
+    let batch = distance_batch(robot, geometry, &env, &excluded, &q, DistanceQuery::Hierarchical)
+        .expect("one valid configuration");
+    assert_eq!(batch[0], fast, "{q:?}");
+}
+
+fn agree(a: f64, b: f64) -> bool {
+    (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= TOLERANCE
+}
+
+/// Now and then one region of a person left out, as in an interactive segment.
+fn excluded(input: &mut Input, env: &Environment) -> Excluded {
+    let Some((i, h)) = env.humans.iter().enumerate().find(|(_, h)| !h.regions.is_empty()) else {
+        return Excluded::none();
+    };
+    if input.one_in(2) {
+        return Excluded::none();
+    }
+    Excluded::region(i, h.regions[input.below(h.regions.len())].name.clone())
+}
