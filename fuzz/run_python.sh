@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Runs each Python fuzz target for FUZZ_SECONDS (default 60) under atheris and prints its
+# execution count. PY is the interpreter of the venv that has safeplan and atheris installed.
+# New inputs go to fuzz/corpus-work/py-<target> (not committed); crashes to fuzz/artifacts/py/.
+# FUZZ_PY_TARGETS picks targets (default: all). Exits non-zero if any target crashed.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+seconds=${FUZZ_SECONDS:-60}
+py=${PY:-.venv/bin/python}
+targets=${FUZZ_PY_TARGETS:-scene_loader study_csv urdf_path}
+mkdir -p fuzz/artifacts/py
+status=0
+for t in $targets; do
+    mkdir -p "fuzz/corpus-work/py-$t"
+    log="fuzz/corpus-work/py-$t.log"
+    "$py" fuzz/python/run_atheris.py "$t" "fuzz/corpus-work/py-$t" "fuzz/corpus-py/$t" \
+        -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+        -artifact_prefix=fuzz/artifacts/py/"$t"- >"$log" 2>&1
+    rc=$?
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    if [ "$rc" -ne 0 ]; then
+        status=1
+        echo "fuzz py $t: CRASH after ${runs:-?} executions in ${seconds}s; see $log and fuzz/artifacts/py/"
+    else
+        echo "fuzz py $t: ${runs:-?} executions in ${seconds}s, no crash"
+    fi
+done
+exit $status
