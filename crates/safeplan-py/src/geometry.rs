@@ -66,7 +66,11 @@ fn human(args: &HumanArgs, settings: &TreeSettings) -> Result<Human, Error> {
 /// Counts every obstacle's and body region's balls, each against its own cap and all against
 /// one scene budget, before any hierarchy is built: many objects, each within its cap, are
 /// refused together past `MAX_SCENE_BALLS`.
-fn scene_budget(obstacles: &[ObjectArgs], humans: &[HumanArgs], settings: &TreeSettings) -> Result<(), Error> {
+fn scene_budget(
+    obstacles: &[ObjectArgs],
+    humans: &[HumanArgs],
+    settings: &TreeSettings,
+) -> Result<(), Error> {
     let mut scene = TreeBudget::scene();
     let mut charge = |what: &str, args: &[ShapeArgs]| -> Result<(), Error> {
         let shapes = shapes(args, what)?;
