@@ -74,7 +74,6 @@ fn a_row() -> DhRow {
 }
 
 #[test]
-#[ignore = "issue 16: coordinates above 1e6 m are accepted (here a robot's tool offset)"]
 fn a_tool_offset_near_f64_max_is_refused() {
     let row = a_row();
     let tool = Pose::from_translation([f64::MAX, f64::MAX, 0.0]);
@@ -88,7 +87,6 @@ fn a_tool_offset_near_f64_max_is_refused() {
 }
 
 #[test]
-#[ignore = "issue 16: coordinates above 1e6 m are accepted (here a DH offset)"]
 fn a_prismatic_offset_near_f64_max_is_refused() {
     let mut row = a_row();
     row.kind = JointKind::Prismatic;
@@ -100,6 +98,43 @@ fn a_prismatic_offset_near_f64_max_is_refused() {
         let mp = safeplan::inertia::mass_properties(&robot, &frames);
         assert!(mp.com.iter().all(|v| v.is_finite()), "the model was accepted and its CoM is {:?}", mp.com);
     }
+}
+
+#[test]
+fn a_prismatic_offset_near_f64_max_is_refused_naming_the_dh_field_in_both_conventions() {
+    let mut row = a_row();
+    row.kind = JointKind::Prismatic;
+    row.d = -f64::MAX;
+    for convention in [DhConvention::Standard, DhConvention::Modified] {
+        let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+        let err = from_dh("far slide", convention, &[row.clone()], options).unwrap_err();
+        assert!(err.to_string().contains("dh[0].d"), "{err}");
+    }
+}
+
+#[test]
+fn a_dh_length_or_com_past_the_coordinate_limit_is_refused() {
+    let mut long = a_row();
+    long.a = 2e6;
+    let mut far_com = a_row();
+    far_com.com = [0.0, 0.0, -1e300];
+    for (row, field) in [(long, "dh[0].a"), (far_com, "links[0] (link1).com")] {
+        let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+        let err = from_dh("far", DhConvention::Standard, &[row], options).unwrap_err();
+        assert!(err.to_string().contains(field), "{err}");
+    }
+}
+
+#[test]
+fn a_joint_with_a_prismatic_offset_past_the_coordinate_limit_is_refused_however_built() {
+    let mut row = a_row();
+    row.kind = JointKind::Prismatic;
+    let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+    let robot = from_dh("slide", DhConvention::Standard, &[row], options.clone()).unwrap();
+    let mut joints = robot.joints.clone();
+    joints[0].offset = 1e7;
+    let err = safeplan::robot::Robot::new("slide", joints, robot.links.clone(), options).unwrap_err();
+    assert!(err.to_string().contains("joints[0] (joint1).offset"), "{err}");
 }
 
 #[test]

@@ -2,8 +2,9 @@
 //! Robotics Toolbox) or modified (Craig 1986).
 
 use super::{Joint, JointKind, JointLimits, Link, Robot, RobotOptions};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::geometry::Shape;
+use crate::limits::MAX_COORDINATE;
 use crate::math::{mat_mul, rot_x, rot_z, Mat3, Pose, Vec3};
 
 /// Which DH convention a table follows.
@@ -42,7 +43,12 @@ pub struct DhRow {
 }
 
 /// Builds a robot from a DH table. Link i is named `link{i+1}`, joint i `joint{i+1}`.
+/// Refuses a row whose length a or offset d is not finite or past `MAX_COORDINATE` [m],
+/// naming `dh[i].a` or `dh[i].d`; the robot's own validation checks everything else.
 pub fn from_dh(name: &str, convention: DhConvention, rows: &[DhRow], options: RobotOptions) -> Result<Robot> {
+    for (i, r) in rows.iter().enumerate() {
+        lengths(i, r)?;
+    }
     let joints = rows.iter().enumerate().map(|(i, r)| joint(i, convention, r)).collect();
     let links = rows
         .iter()
@@ -56,6 +62,22 @@ pub fn from_dh(name: &str, convention: DhConvention, rows: &[DhRow], options: Ro
         })
         .collect();
     Robot::new(name, joints, links, options)
+}
+
+/// A model error unless the row's a and d [m] are finite and at most `MAX_COORDINATE`.
+fn lengths(i: usize, r: &DhRow) -> Result<()> {
+    for (name, v) in [("a", r.a), ("d", r.d)] {
+        if !(v.is_finite() && v.abs() <= MAX_COORDINATE) {
+            return Err(Error::model(
+                format!("dh[{i}].{name}"),
+                v,
+                format!(
+                    "must be finite and at most {MAX_COORDINATE:e} m in magnitude (MAX_COORDINATE, ours)"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn joint(i: usize, convention: DhConvention, r: &DhRow) -> Joint {

@@ -25,8 +25,12 @@ pub(super) fn chain(joints: &[Joint], links: &[Link], options: &RobotOptions) ->
     for (i, l) in links.iter().enumerate() {
         link(i, l, options)?;
     }
-    if links.iter().map(|l| l.mass).sum::<f64>() <= 0.0 {
+    let total_mass = links.iter().map(|l| l.mass).sum::<f64>();
+    if total_mass <= 0.0 {
         return Err(Error::model("links.mass", 0.0, "total mass must be > 0"));
+    }
+    if !total_mass.is_finite() {
+        return Err(Error::model("links.mass", total_mass, "total mass must be finite"));
     }
     if options.gross_joints == 0 || options.gross_joints > joints.len() {
         return Err(Error::model(
@@ -74,11 +78,22 @@ fn joint(i: usize, j: &Joint) -> Result<()> {
     if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
         return Err(Error::model(field("axis"), format!("{:?}", j.axis), "must be a unit vector"));
     }
-    if !j.pre.is_finite() || !j.post.is_finite() || !j.offset.is_finite() {
-        return Err(Error::model(field("origin"), "non-finite", "transforms must be finite"));
+    for (name, finite) in
+        [("pre", j.pre.is_finite()), ("post", j.post.is_finite()), ("offset", j.offset.is_finite())]
+    {
+        if !finite {
+            return Err(Error::model(field(name), "non-finite", "transforms and offsets must be finite"));
+        }
     }
-    for (name, p) in [("origin", &j.pre.translation), ("post", &j.post.translation)] {
+    for (name, p) in [("pre.translation", &j.pre.translation), ("post.translation", &j.post.translation)] {
         far(&field(name), p)?;
+    }
+    if j.kind == JointKind::Prismatic && j.offset.abs() > MAX_COORDINATE {
+        return Err(Error::model(
+            field("offset"),
+            j.offset,
+            format!("prismatic offsets are at most {MAX_COORDINATE:e} m (MAX_COORDINATE, ours)"),
+        ));
     }
     let l = &j.limits;
     if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
@@ -125,6 +140,7 @@ fn link(i: usize, l: &Link, options: &RobotOptions) -> Result<()> {
     if !l.com.iter().all(|v| v.is_finite()) {
         return Err(Error::model(field("com"), format!("{:?}", l.com), "must be finite"));
     }
+    far(&field("com"), &l.com)?;
     inertia(&field("inertia"), &l.inertia, l.mass > 0.0 && !options.allow_lumped_inertia)?;
     for (k, s) in l.collision.iter().enumerate() {
         s.validate(&field(&format!("collision[{k}]")))
