@@ -138,7 +138,6 @@ fn a_joint_with_a_prismatic_offset_past_the_coordinate_limit_is_refused_however_
 }
 
 #[test]
-#[ignore = "found by the trajectory property (issue 16 follow-up): engine fix pending"]
 fn a_path_with_a_subnormal_joint_move_times_to_a_finite_duration_and_samples() {
     let limits = KinematicLimits {
         max_velocity: vec![1.0; 2],
@@ -148,6 +147,45 @@ fn a_path_with_a_subnormal_joint_move_times_to_a_finite_duration_and_samples() {
     let settings = TrajectorySettings { tolerance: 0.0, ..TrajectorySettings::default() };
     let trajectory = time_path(&[0.0, 0.0, 1.0, 5e-324], 2, &limits, 1.0, &settings).unwrap();
     assert!(trajectory.duration().is_finite(), "duration {}", trajectory.duration());
-    // Today this panics with "capacity overflow".
+    // This panicked with "capacity overflow" while the duration was inf.
     trajectory.sample(Some(1e-3)).unwrap();
+}
+
+fn unit_limits(dof: usize) -> KinematicLimits {
+    KinematicLimits {
+        max_velocity: vec![1.0; dof],
+        max_acceleration: vec![1.0; dof],
+        max_jerk: vec![10.0; dof],
+    }
+}
+
+#[test]
+fn a_joint_moving_a_tiny_or_subnormal_distance_beside_a_1_rad_move_takes_the_single_joint_duration() {
+    let settings = TrajectorySettings { tolerance: 0.0, ..TrajectorySettings::default() };
+    let single = time_path(&[0.0, 1.0], 1, &unit_limits(1), 1.0, &settings).unwrap().duration();
+    for tiny in [1e-13, 1e-300, 2.2e-308, 1e-320, 5e-324, -5e-324, -1e-300] {
+        let trajectory = time_path(&[0.0, 0.0, 1.0, tiny], 2, &unit_limits(2), 1.0, &settings).unwrap();
+        let duration = trajectory.duration();
+        assert!((duration - single).abs() <= 1e-12, "{tiny:e}: {duration} vs {single}");
+        let samples = trajectory.sample(Some(1e-3)).unwrap();
+        let all = samples.q.iter().chain(&samples.qd).chain(&samples.qdd).chain(&samples.qddd);
+        assert!(all.into_iter().all(|v| v.is_finite()), "{tiny:e}: non-finite samples");
+        let (lo, hi) = (tiny.min(0.0), tiny.max(0.0));
+        assert!(samples.q.iter().skip(1).step_by(2).all(|q| (lo..=hi).contains(q)), "{tiny:e}");
+        assert_eq!(&samples.q[samples.q.len() - 2..], &[1.0, tiny], "{tiny:e}");
+    }
+}
+
+#[test]
+fn a_tiny_or_subnormal_joint_move_between_blended_corners_times_to_a_finite_duration() {
+    let settings = TrajectorySettings { tolerance: 1e-2, ..TrajectorySettings::default() };
+    for tiny in [1e-300, 1e-320, 5e-324] {
+        // Three corners, so the ends where the segments meet are softened (unequal ends).
+        let path = [0.0, 0.0, 1.0, tiny, 0.0, 2.0 * tiny];
+        let trajectory = time_path(&path, 2, &unit_limits(2), 1.0, &settings).unwrap();
+        let duration = trajectory.duration();
+        assert!(duration.is_finite() && duration > 0.0 && duration < 10.0, "{tiny:e}: {duration}");
+        let samples = trajectory.sample(Some(1e-3)).unwrap();
+        assert!(samples.q.iter().all(|v| v.is_finite()), "{tiny:e}");
+    }
 }

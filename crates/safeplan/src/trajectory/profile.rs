@@ -32,6 +32,18 @@ pub const PHASES: usize = 7;
 /// resolution of f64).
 const STRETCH_STEPS: usize = 200;
 
+/// A point strictly inside (lo, hi) for bisection over speeds that may span hundreds of
+/// orders of magnitude: the geometric mean while lo > 0, so that a subnormal or tiny
+/// distance's peak is reached in a few hundred steps; the midpoint otherwise. Either may round
+/// onto an end, which ends the bisection.
+fn between(lo: f64, hi: f64) -> f64 {
+    if lo > 0.0 {
+        lo.sqrt() * hi.sqrt()
+    } else {
+        0.5 * (lo + hi)
+    }
+}
+
 /// The limits of one joint: velocity [rad/s], acceleration [rad/s^2], jerk [rad/s^3].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointBounds {
@@ -63,6 +75,15 @@ impl JointBounds {
         }
     }
 
+    /// The lower acceleration and jerk of two bounds (and the velocity of `self`).
+    fn min(&self, other: &JointBounds) -> JointBounds {
+        JointBounds {
+            velocity: self.velocity,
+            acceleration: self.acceleration.min(other.acceleration),
+            jerk: self.jerk.min(other.jerk),
+        }
+    }
+
     /// The peak of a symmetric move of `distance` that never cruises (closed form).
     fn symmetric_peak(&self, distance: f64) -> f64 {
         let (a, j) = (self.acceleration, self.jerk);
@@ -71,8 +92,9 @@ impl JointBounds {
         if peak * j >= a * a {
             peak
         } else {
-            // Only jerk-limited: 2 peak sqrt(peak / j) = distance.
-            (0.5 * distance * j.sqrt()).powf(2.0 / 3.0)
+            // Only jerk-limited: 2 peak sqrt(peak / j) = distance. The distance's power is
+            // taken alone: 0.5 * distance underflows to 0 for the smallest subnormal.
+            distance.powf(2.0 / 3.0) * (0.5 * j.sqrt()).powf(2.0 / 3.0)
         }
     }
 
@@ -118,10 +140,11 @@ impl Ends {
         if self.head == self.tail {
             return self.head.symmetric_peak(distance);
         }
-        // The ramps' distance rises monotonically with the peak.
-        let (mut lo, mut hi) = (0.0, v);
+        // The ramps' distance rises monotonically with the peak. Under the lower of the two
+        // ends' limits the ramps are longer, so that symmetric peak covers at most `distance`.
+        let (mut lo, mut hi) = (self.head.min(&self.tail).symmetric_peak(distance).min(v), v);
         for _ in 0..STRETCH_STEPS {
-            let mid = 0.5 * (lo + hi);
+            let mid = between(lo, hi);
             if mid <= lo || mid >= hi {
                 break;
             }
@@ -189,10 +212,12 @@ impl Profile {
         if bounds.duration_at_peak(d, fastest) >= duration {
             return Profile::with_peak(distance, fastest, bounds);
         }
-        // At peak = d / duration the cruise alone takes the whole duration: too slow.
-        let (mut slow, mut fast) = (d / duration, fastest);
+        // At peak = d / duration the cruise alone takes the whole duration: too slow. For a
+        // subnormal d that quotient may round to 0; the smallest positive speed is used then
+        // (the joint may end a little early: `fast` always fits the duration).
+        let (mut slow, mut fast) = ((d / duration).max(f64::from_bits(1)), fastest);
         for _ in 0..STRETCH_STEPS {
-            let mid = 0.5 * (slow + fast);
+            let mid = between(slow, fast);
             if mid <= slow || mid >= fast {
                 break;
             }
@@ -303,6 +328,31 @@ mod tests {
             let end = p.states[PHASES - 1].advance(p.jerks[PHASES - 1], p.durations[PHASES - 1]);
             assert!((end.p - d).abs() < 1e-9 && end.v.abs() < 1e-9 && end.a.abs() < 1e-9, "{end:?}");
             assert!((p.duration - ends.min_time(d)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_tiny_or_subnormal_distance_has_a_finite_positive_minimum_time_at_both_kinds_of_ends() {
+        let soft = Ends { head: JOINT, tail: JOINT.softened(0.5) };
+        for ends in [BOUNDS, soft] {
+            for d in [1e-13, 1e-300, 2.2e-308, 1e-320, 5e-324] {
+                let t = ends.min_time(d);
+                assert!(t.is_finite() && t > 0.0 && t < 1e-3, "{d:e}: {t}");
+                let p = Profile::fastest(d, &ends);
+                assert!(p.duration.is_finite() && p.durations.iter().all(|x| x.is_finite()), "{d:e}: {p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_tiny_distance_stretched_to_a_second_lasts_it_and_a_subnormal_one_never_longer() {
+        for d in [1e-13, 1e-100, 1e-300, 1e-310] {
+            let p = Profile::stretched(d, 1.0, &BOUNDS);
+            assert!((p.duration - 1.0).abs() < 1e-9, "{d:e}: {}", p.duration);
+        }
+        for d in [1e-320, 5e-324] {
+            let p = Profile::stretched(d, 1.0, &BOUNDS);
+            assert!(p.duration.is_finite() && p.duration <= 1.0, "{d:e}: {}", p.duration);
         }
     }
 
