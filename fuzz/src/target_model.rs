@@ -25,8 +25,8 @@ pub fn model_builder(data: &[u8]) {
     let q = scene::configuration(&mut input, &robot);
     let frames = forward_kinematics(&robot, &q).expect("q is within the limits");
     let mp = mass_properties(&robot, &frames);
-    // Positions and masses the builder accepted are at most 1e6 (see `Input::number` ranges
-    // and the odd numbers it lets through); the model's products must then stay finite.
+    // The engine refuses coordinates past 1e6 m (MAX_COORDINATE) in every model; masses have
+    // no cap, so the model's products must stay finite where they are at most 1e6 kg too.
     if all_moderate(&robot) {
         assert!(frames.tool.translation.iter().all(|v| v.is_finite()), "{q:?}: {:?}", frames.tool);
         assert!(mp.mass.is_finite() && mp.com.iter().all(|v| v.is_finite()), "{q:?}: {mp:?}");
@@ -34,17 +34,12 @@ pub fn model_builder(data: &[u8]) {
     let _ = RobotGeometry::from_robot(&robot, &TreeSettings { levels: 2, ..TreeSettings::default() });
 }
 
+/// Whether every link's mass is at most 1e6 kg: a mass near f64::MAX times a metre overflows
+/// the first moment. Coordinates need no guard any more: the engine refuses a tool, a joint
+/// transform, a prismatic offset or a CoM past MAX_COORDINATE (issue 16, "coordinates above
+/// 1e6 m are accepted"; crates/safeplan/tests/fuzz_findings.rs).
 fn all_moderate(robot: &Robot) -> bool {
-    let ok = |v: f64| v.is_finite() && v.abs() <= 1e6;
-    // A tool offset or a prismatic joint's offset near f64::MAX is accepted, and FK or the CoM
-    // is then infinite (issue 16, "coordinates above 1e6 m are accepted";
-    // crates/safeplan/tests/fuzz_findings.rs).
-    robot.tool.translation.iter().all(|v| ok(*v))
-        && robot
-            .joints
-            .iter()
-            .all(|j| ok(j.offset) && j.pre.translation.iter().chain(&j.post.translation).all(|v| ok(*v)))
-        && robot.links.iter().all(|l| ok(l.mass) && l.com.iter().all(|v| ok(*v)))
+    robot.links.iter().all(|l| l.mass.is_finite() && l.mass <= 1e6)
 }
 
 fn limits(input: &mut Input) -> JointLimits {
