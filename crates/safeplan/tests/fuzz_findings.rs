@@ -74,7 +74,6 @@ fn a_row() -> DhRow {
 }
 
 #[test]
-#[ignore = "issue 16: coordinates above 1e6 m are accepted (here a robot's tool offset)"]
 fn a_tool_offset_near_f64_max_is_refused() {
     let row = a_row();
     let tool = Pose::from_translation([f64::MAX, f64::MAX, 0.0]);
@@ -88,7 +87,6 @@ fn a_tool_offset_near_f64_max_is_refused() {
 }
 
 #[test]
-#[ignore = "issue 16: coordinates above 1e6 m are accepted (here a DH offset)"]
 fn a_prismatic_offset_near_f64_max_is_refused() {
     let mut row = a_row();
     row.kind = JointKind::Prismatic;
@@ -103,7 +101,43 @@ fn a_prismatic_offset_near_f64_max_is_refused() {
 }
 
 #[test]
-#[ignore = "found by the trajectory property (issue 16 follow-up): engine fix pending"]
+fn a_prismatic_offset_near_f64_max_is_refused_naming_the_dh_field_in_both_conventions() {
+    let mut row = a_row();
+    row.kind = JointKind::Prismatic;
+    row.d = -f64::MAX;
+    for convention in [DhConvention::Standard, DhConvention::Modified] {
+        let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+        let err = from_dh("far slide", convention, &[row.clone()], options).unwrap_err();
+        assert!(err.to_string().contains("dh[0].d"), "{err}");
+    }
+}
+
+#[test]
+fn a_dh_length_or_com_past_the_coordinate_limit_is_refused() {
+    let mut long = a_row();
+    long.a = 2e6;
+    let mut far_com = a_row();
+    far_com.com = [0.0, 0.0, -1e300];
+    for (row, field) in [(long, "dh[0].a"), (far_com, "links[0] (link1).com")] {
+        let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+        let err = from_dh("far", DhConvention::Standard, &[row], options).unwrap_err();
+        assert!(err.to_string().contains(field), "{err}");
+    }
+}
+
+#[test]
+fn a_joint_with_a_prismatic_offset_past_the_coordinate_limit_is_refused_however_built() {
+    let mut row = a_row();
+    row.kind = JointKind::Prismatic;
+    let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+    let robot = from_dh("slide", DhConvention::Standard, &[row], options.clone()).unwrap();
+    let mut joints = robot.joints.clone();
+    joints[0].offset = 1e7;
+    let err = safeplan::robot::Robot::new("slide", joints, robot.links.clone(), options).unwrap_err();
+    assert!(err.to_string().contains("joints[0] (joint1).offset"), "{err}");
+}
+
+#[test]
 fn a_path_with_a_subnormal_joint_move_times_to_a_finite_duration_and_samples() {
     let limits = KinematicLimits {
         max_velocity: vec![1.0; 2],
@@ -113,6 +147,45 @@ fn a_path_with_a_subnormal_joint_move_times_to_a_finite_duration_and_samples() {
     let settings = TrajectorySettings { tolerance: 0.0, ..TrajectorySettings::default() };
     let trajectory = time_path(&[0.0, 0.0, 1.0, 5e-324], 2, &limits, 1.0, &settings).unwrap();
     assert!(trajectory.duration().is_finite(), "duration {}", trajectory.duration());
-    // Today this panics with "capacity overflow".
+    // This panicked with "capacity overflow" while the duration was inf.
     trajectory.sample(Some(1e-3)).unwrap();
+}
+
+fn unit_limits(dof: usize) -> KinematicLimits {
+    KinematicLimits {
+        max_velocity: vec![1.0; dof],
+        max_acceleration: vec![1.0; dof],
+        max_jerk: vec![10.0; dof],
+    }
+}
+
+#[test]
+fn a_joint_moving_a_tiny_or_subnormal_distance_beside_a_1_rad_move_takes_the_single_joint_duration() {
+    let settings = TrajectorySettings { tolerance: 0.0, ..TrajectorySettings::default() };
+    let single = time_path(&[0.0, 1.0], 1, &unit_limits(1), 1.0, &settings).unwrap().duration();
+    for tiny in [1e-13, 1e-300, 2.2e-308, 1e-320, 5e-324, -5e-324, -1e-300] {
+        let trajectory = time_path(&[0.0, 0.0, 1.0, tiny], 2, &unit_limits(2), 1.0, &settings).unwrap();
+        let duration = trajectory.duration();
+        assert!((duration - single).abs() <= 1e-12, "{tiny:e}: {duration} vs {single}");
+        let samples = trajectory.sample(Some(1e-3)).unwrap();
+        let all = samples.q.iter().chain(&samples.qd).chain(&samples.qdd).chain(&samples.qddd);
+        assert!(all.into_iter().all(|v| v.is_finite()), "{tiny:e}: non-finite samples");
+        let (lo, hi) = (tiny.min(0.0), tiny.max(0.0));
+        assert!(samples.q.iter().skip(1).step_by(2).all(|q| (lo..=hi).contains(q)), "{tiny:e}");
+        assert_eq!(&samples.q[samples.q.len() - 2..], &[1.0, tiny], "{tiny:e}");
+    }
+}
+
+#[test]
+fn a_tiny_or_subnormal_joint_move_between_blended_corners_times_to_a_finite_duration() {
+    let settings = TrajectorySettings { tolerance: 1e-2, ..TrajectorySettings::default() };
+    for tiny in [1e-300, 1e-320, 5e-324] {
+        // Three corners, so the ends where the segments meet are softened (unequal ends).
+        let path = [0.0, 0.0, 1.0, tiny, 0.0, 2.0 * tiny];
+        let trajectory = time_path(&path, 2, &unit_limits(2), 1.0, &settings).unwrap();
+        let duration = trajectory.duration();
+        assert!(duration.is_finite() && duration > 0.0 && duration < 10.0, "{tiny:e}: {duration}");
+        let samples = trajectory.sample(Some(1e-3)).unwrap();
+        assert!(samples.q.iter().all(|v| v.is_finite()), "{tiny:e}");
+    }
 }
