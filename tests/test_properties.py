@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
@@ -96,8 +95,7 @@ def _layouts(q: np.ndarray):
     yield "float16", q.astype(np.float16)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 16: array layout, fixed in main")
-@_settings(EXAMPLES, shrink=False)  # while it is known to fail, shrinking only costs time
+@_settings(EXAMPLES)
 @given(
     name=st.sampled_from(sorted(ROBOTS)),
     rows=st.integers(2, 6),
@@ -146,11 +144,6 @@ def test_trajectories_stay_within_their_limits(
     assert np.abs(s.qddd).max() <= jerk * speed**3 * slack
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="found by the trajectory property (issue 16 follow-up): a joint move of 5e-324 rad "
-    "gives an infinite duration, and sampling it panics (capacity overflow); engine fix pending",
-)
 def test_a_path_with_a_subnormal_joint_move_times_to_a_finite_duration():
     limits = {"max_velocity": 1.0, "max_acceleration": 1.0, "max_jerk": 10.0}
     path = np.array([[0.0, 0.0], [1.0, 5e-324]])

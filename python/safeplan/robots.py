@@ -191,7 +191,11 @@ def from_dh(
 
 def _read_utf8(path: Path) -> str:
     """A URDF file's text; a byte that is not UTF-8 is a ModelError naming its line."""
-    data = path.read_bytes()
+    try:
+        data = path.read_bytes()
+    except OSError as err:
+        _raise(ModelError, "urdf", str(path), f"cannot be read ({err.strerror})")
+        raise AssertionError from None
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as err:
@@ -222,8 +226,12 @@ def from_urdf(
     text = str(source)
     if not text.lstrip().startswith("<"):
         path = Path(text)
-        if not path.is_file():
-            _raise(ModelError, "urdf", text, "no such file")
+        try:
+            is_file = path.is_file()
+        except (OSError, ValueError):  # a name too long, or with a NUL: no file of ours
+            is_file = False
+        if not is_file:
+            _raise(ModelError, "urdf", text[:200], "no such file, and not URDF text (no '<')")
         text = _read_utf8(path)
     return Robot._from_urdf(
         text,

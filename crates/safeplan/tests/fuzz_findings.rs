@@ -1,5 +1,5 @@
 //! What fuzzing and the property tests found (issue 16), each pinned as a test that fails
-//! today and is ignored until its fix is merged: run them with `cargo test -- --ignored`.
+//! today and was ignored until its fix was merged; all are fixed and run now.
 //! Inputs past the size limits are skipped by the fuzz targets meanwhile
 //! (`fuzz/src/known_issues.rs`).
 
@@ -11,7 +11,6 @@ use safeplan::robot::{builtin, JointKind, JointLimits, RobotOptions};
 use safeplan::trajectory::{time_path, KinematicLimits, TrajectorySettings};
 
 #[test]
-#[ignore = "issue 16: coordinates above 1e6 m are accepted (size limits, fixed on another branch)"]
 fn a_sphere_at_minus_f64_max_is_refused_or_gets_a_finite_root_ball() {
     let spheres =
         [[0.0, 0.0, -f64::MAX], [0.0, 0.0, 0.0]].map(|center| Shape::Sphere { center, radius: 0.1 });
@@ -21,7 +20,6 @@ fn a_sphere_at_minus_f64_max_is_refused_or_gets_a_finite_root_ball() {
 }
 
 #[test]
-#[ignore = "issue 16: a 1e20 m object (size limits, fixed on another branch)"]
 fn a_capsule_1e20_m_long_is_refused_or_measured_alike_by_the_hierarchy_and_brute_force() {
     let robot = builtin::puma560().unwrap();
     let mut failures = Vec::new();
