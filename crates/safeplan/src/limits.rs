@@ -16,6 +16,14 @@ pub const MAX_OBJECT_SIZE: f64 = 1e3;
 /// resolution at 1e6 m).
 pub const MAX_COORDINATE: f64 = 1e6;
 
+/// Smallest mass of a link that has mass [kg] (ours: a microgram; below it the robot's centre
+/// of mass, a sum of m c over a subnormal total, is NaN). A massless link has mass 0.
+pub const MIN_LINK_MASS: f64 = 1e-9;
+
+/// Largest mass of one link [kg] (ours: the heaviest industrial arms weigh a few tonnes; past
+/// it the first moments m c overflow long before any coordinate limit).
+pub const MAX_LINK_MASS: f64 = 1e6;
+
 /// Largest departure of a primitive's rotation from orthonormal, entry by entry of R^T R - I
 /// (ours: a rotation built from roll, pitch and yaw in f64 is within 1e-15).
 pub const ROTATION_TOLERANCE: f64 = 1e-6;

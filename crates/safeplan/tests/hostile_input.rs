@@ -388,3 +388,36 @@ fn item2_a_urdf_past_the_node_limit_is_refused() {
     assert_eq!(field, "urdf");
     assert!(why.contains("MAX_URDF_NODES"), "{why}");
 }
+
+#[test]
+fn a_subnormal_or_enormous_link_mass_is_refused_naming_the_link() {
+    use safeplan::robot::dh::{from_dh, DhConvention, DhRow};
+    use safeplan::robot::{JointKind, JointLimits, RobotOptions};
+    let row = |mass: f64| DhRow {
+        a: 0.3,
+        alpha: 0.0,
+        d: 0.0,
+        theta: 0.0,
+        kind: JointKind::Revolute,
+        mass,
+        com: [0.1, 0.0, 0.0],
+        inertia: [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]],
+        limits: JointLimits {
+            lower: -1.0,
+            upper: 1.0,
+            max_velocity: 1.0,
+            max_acceleration: 1.0,
+            max_jerk: 10.0,
+        },
+        collision: vec![],
+    };
+    let options = || RobotOptions { gross_joints: 1, allow_lumped_inertia: true, ..RobotOptions::default() };
+    for mass in [5e-324, 1e-12, 1e7, f64::MAX] {
+        let err = from_dh("odd mass", DhConvention::Standard, &[row(mass)], options()).err();
+        let Some(Error::Model { field, .. }) = err else {
+            panic!("mass {mass}: expected a model error, got {err:?}")
+        };
+        assert!(field.ends_with(".mass"), "{field}");
+    }
+    assert!(from_dh("one kilo", DhConvention::Standard, &[row(1.0)], options()).is_ok());
+}

@@ -2,7 +2,7 @@
 
 use super::{InertiaMeasure, Joint, JointKind, Link, RobotOptions};
 use crate::error::{Error, Result};
-use crate::limits::MAX_COORDINATE;
+use crate::limits::{MAX_COORDINATE, MAX_LINK_MASS, MIN_LINK_MASS};
 use crate::math::{norm, symmetric_eigenvalues, Mat3, Vec3};
 
 /// Relative tolerance on inertia symmetry, positive semi-definiteness and the triangle inequality.
@@ -135,6 +135,13 @@ fn link(i: usize, l: &Link, options: &RobotOptions) -> Result<()> {
             } else {
                 "must be finite and > 0"
             },
+        ));
+    }
+    if l.mass != 0.0 && !(MIN_LINK_MASS..=MAX_LINK_MASS).contains(&l.mass) {
+        return Err(Error::model(
+            field("mass"),
+            l.mass,
+            format!("must be 0 or in [{MIN_LINK_MASS:e}, {MAX_LINK_MASS:e}] kg (MIN_LINK_MASS, MAX_LINK_MASS, ours)"),
         ));
     }
     if !l.com.iter().all(|v| v.is_finite()) {
