@@ -45,10 +45,11 @@ fuzz: build
 # (coverage.py over pytest). cargo-llvm-cov and llvm-tools are installed on first use.
 coverage: build
 	rustup component add llvm-tools-preview
-	command -v cargo-llvm-cov >/dev/null || cargo install cargo-llvm-cov --locked
+	# Not --locked: its lock names a crate version the registry here no longer serves.
+	command -v cargo-llvm-cov >/dev/null || cargo install cargo-llvm-cov
 	cargo llvm-cov -p safeplan --summary-only -q | tee target/coverage-rust.txt
-	$(PY) -m coverage run --source=safeplan -m pytest tests -q
-	$(PY) -m coverage report | tee target/coverage-python.txt
+	COVERAGE_FILE=target/.coverage $(PY) -m coverage run --source=safeplan -m pytest tests -q
+	COVERAGE_FILE=target/.coverage $(PY) -m coverage report | tee target/coverage-python.txt
 	@echo "Rust engine lines: $$(awk '/^TOTAL/ {print $$10}' target/coverage-rust.txt)"
 	@echo "Python package lines: $$(awk '/^TOTAL/ {print $$NF}' target/coverage-python.txt)"
 

@@ -44,7 +44,10 @@ fn all_moderate(robot: &Robot) -> bool {
             .joints
             .iter()
             .all(|j| ok(j.offset) && j.pre.translation.iter().chain(&j.post.translation).all(|v| ok(*v)))
-        && robot.links.iter().all(|l| ok(l.mass) && l.com.iter().all(|v| ok(*v)))
+        // Subnormal masses (5e-324 kg) are accepted and make the CoM NaN (found here;
+        // crates/safeplan/tests/fuzz_findings.rs): only masses of 0 or >= 1e-9 kg are checked.
+        && robot.links.iter().all(|l| ok(l.mass) && (l.mass == 0.0 || l.mass >= 1e-9))
+        && robot.links.iter().all(|l| l.com.iter().all(|v| ok(*v)))
 }
 
 fn limits(input: &mut Input) -> JointLimits {

@@ -103,6 +103,19 @@ fn a_prismatic_offset_near_f64_max_is_refused() {
 }
 
 #[test]
+#[ignore = "found by fuzzing (issue 16 follow-up): subnormal link masses are accepted"]
+fn links_of_subnormal_mass_are_refused_or_give_a_finite_centre_of_mass() {
+    let mut row = a_row();
+    row.mass = 5e-324;
+    let options = RobotOptions { gross_joints: 1, ..RobotOptions::default() };
+    if let Ok(robot) = from_dh("feather", DhConvention::Standard, &[row], options) {
+        let frames = forward_kinematics(&robot, &[0.5]).unwrap();
+        let mp = safeplan::inertia::mass_properties(&robot, &frames);
+        assert!(mp.com.iter().all(|v| v.is_finite()), "mass {:e} kg: CoM {:?}", mp.mass, mp.com);
+    }
+}
+
+#[test]
 #[ignore = "found by the trajectory property (issue 16 follow-up): engine fix pending"]
 fn a_path_with_a_subnormal_joint_move_times_to_a_finite_duration_and_samples() {
     let limits = KinematicLimits {
