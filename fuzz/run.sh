@@ -21,6 +21,8 @@ for t in $targets; do
         -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 >"$log" 2>&1
     rc=$?
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    # Without final stats (a crash), libFuzzer's last progress line "#N ..." gives the count.
+    runs=${runs:-$(grep -o '^#[0-9]*' "$log" | tr -d '#' | tail -1)}
     if [ "$rc" -ne 0 ]; then
         status=1
         echo "fuzz $t: CRASH after ${runs:-?} executions in ${seconds}s; see $log and fuzz/artifacts/$t/"

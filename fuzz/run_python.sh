@@ -18,6 +18,8 @@ for t in $targets; do
         -artifact_prefix=fuzz/artifacts/py/"$t"- >"$log" 2>&1
     rc=$?
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    # Without final stats (a crash), libFuzzer's last progress line "#N ..." gives the count.
+    runs=${runs:-$(grep -o '^#[0-9]*' "$log" | tr -d '#' | tail -1)}
     if [ "$rc" -ne 0 ]; then
         status=1
         echo "fuzz py $t: CRASH after ${runs:-?} executions in ${seconds}s; see $log and fuzz/artifacts/py/"
