@@ -20,8 +20,8 @@ from safeplan.study.ratings import read_ratings
 from safeplan.study.settings import StudySettings
 
 #: Issue 16, "Tracebacks: invalid UTF-8 in a scene or CSV file (UnicodeDecodeError); deeply
-#: nested TOML (RecursionError)": filed, and skipped here until fixed, so that a run can find
-#: new bugs. FUZZ_KNOWN_ISSUES=1 turns the skipping off (see `known`).
+#: nested TOML (RecursionError)": fixed; FUZZ_SKIP_KNOWN=1 skips them again, to fuzz an older
+#: revision past its known crashes (see `_known`).
 KNOWN_EXCEPTIONS: tuple[type[BaseException], ...] = (UnicodeDecodeError, RecursionError)
 #: Ours: well above any real arm, below the depth at which the URDF merge overflowed the stack.
 MANY_JOINTS = 2000
@@ -37,7 +37,7 @@ _JOINT = re.compile(
 def _known(exc: BaseException) -> bool:
     import os
 
-    return os.environ.get("FUZZ_KNOWN_ISSUES") != "1" and isinstance(exc, KNOWN_EXCEPTIONS)
+    return os.environ.get("FUZZ_SKIP_KNOWN") == "1" and isinstance(exc, KNOWN_EXCEPTIONS)
 
 
 def _refused(fn, *args) -> None:
@@ -56,7 +56,7 @@ def urdf_is_known_crash(xml: str) -> bool:
     crash cannot be caught, so these inputs are skipped until the fix is merged)."""
     import os
 
-    if os.environ.get("FUZZ_KNOWN_ISSUES") == "1":
+    if os.environ.get("FUZZ_SKIP_KNOWN") != "1":
         return False
     edges = _JOINT.findall(xml)
     if len(edges) > MANY_JOINTS or xml.count("<joint") > MANY_JOINTS:

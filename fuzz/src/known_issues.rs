@@ -1,6 +1,6 @@
-//! Inputs that hit crashes already filed in issue 16 and being fixed on another branch. The
-//! targets skip them so a fuzzing run can go on to find new ones; each guard goes once its fix
-//! is merged (the reproducers are in `fuzz/crashes-found/`).
+//! Inputs that hit the crashes filed in issue 16 (the reproducers are in `fuzz/crashes-found/`).
+//! All are fixed and the targets run them; `FUZZ_SKIP_KNOWN=1` skips them again, to fuzz an
+//! older revision past its known crashes.
 
 use std::collections::HashMap;
 
@@ -9,10 +9,10 @@ use safeplan::geometry::Shape;
 /// Issue 16's proposed size limit ("object sizes, e.g. at most 1e3 m") [m].
 pub const SIZE_LIMIT: f64 = 1e3;
 
-/// Whether known issues are skipped: yes, unless `FUZZ_KNOWN_ISSUES=1` (to check their fixes).
+/// Whether known issues are skipped: only with `FUZZ_SKIP_KNOWN=1` (their fixes are merged).
 fn skipping() -> bool {
     static SKIP: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *SKIP.get_or_init(|| std::env::var_os("FUZZ_KNOWN_ISSUES").is_none_or(|v| v != "1"))
+    *SKIP.get_or_init(|| std::env::var_os("FUZZ_SKIP_KNOWN").is_some_and(|v| v == "1"))
 }
 
 /// Ours: well above any real arm, below the depth at which the URDF merge overflowed the stack.

@@ -34,12 +34,15 @@ pub fn model_builder(data: &[u8]) {
     let _ = RobotGeometry::from_robot(&robot, &TreeSettings { levels: 2, ..TreeSettings::default() });
 }
 
-/// Whether every link's mass is at most 1e6 kg: a mass near f64::MAX times a metre overflows
-/// the first moment. Coordinates need no guard any more: the engine refuses a tool, a joint
-/// transform, a prismatic offset or a CoM past MAX_COORDINATE (issue 16, "coordinates above
-/// 1e6 m are accepted"; crates/safeplan/tests/fuzz_findings.rs).
+/// Whether every link's mass is within the engine's limits. No guard is needed any more: the
+/// engine refuses a tool, a joint transform, a prismatic offset or a CoM past MAX_COORDINATE,
+/// and a mass outside [MIN_LINK_MASS, MAX_LINK_MASS] (issue 16; fuzz_findings.rs); a model that
+/// validates must give finite results, so this asserts it.
 fn all_moderate(robot: &Robot) -> bool {
-    robot.links.iter().all(|l| l.mass.is_finite() && l.mass <= 1e6)
+    let within =
+        |m: f64| m == 0.0 || (safeplan::limits::MIN_LINK_MASS..=safeplan::limits::MAX_LINK_MASS).contains(&m);
+    assert!(robot.links.iter().all(|l| within(l.mass)), "a link mass past the limits was accepted");
+    true
 }
 
 fn limits(input: &mut Input) -> JointLimits {
