@@ -42,8 +42,12 @@ pub fn distance_query(data: &[u8]) {
     assert_eq!(batch[0], fast, "{q:?}");
 }
 
+/// Equal to `TOLERANCE`, or to a few ulps of the distance: objects may lie up to
+/// `MAX_COORDINATE` (1e6 m) away, where one ulp is 1.2e-10 m and the two queries round apart
+/// (found by fuzzing: 999999.1460547177 vs ...178 m).
 fn agree(a: f64, b: f64) -> bool {
-    (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= TOLERANCE
+    let ulps = 4.0 * f64::EPSILON * a.abs().max(b.abs());
+    (a.is_infinite() && b.is_infinite()) || (a - b).abs() <= TOLERANCE.max(ulps)
 }
 
 /// Now and then one region of a person left out, as in an interactive segment.
