@@ -107,6 +107,12 @@ fn split_cuboid(pose: &Pose, h: Vec3) -> Vec<Piece> {
     out
 }
 
+/// True when `piece`, at `level` of a hierarchy of `levels`, has children: above the last
+/// level, or still elongated and above `crate::limits::MAX_LEVELS`.
+pub(crate) fn splits_further(piece: &Piece, level: usize, levels: usize) -> bool {
+    level + 1 < levels || (!piece.is_compact() && level + 1 < crate::limits::MAX_LEVELS)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,11 +6,11 @@
 //! of the surface distance of every pair of leaves below it.
 
 use super::ball::Ball;
-use super::cover::Piece;
+use super::cover::{splits_further, Piece};
 use super::leaf_block::LeafBlocks;
 use super::leaf_lattice::LeafLattice;
 use super::tree_budget::TreeBudget;
-use super::tree_settings::{TreeSettings, MAX_LEVELS};
+use super::tree_settings::TreeSettings;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
 use crate::math::{add, distance, scale, Vec3};
@@ -247,12 +247,6 @@ fn draft_piece(piece: &Piece, level: usize, levels: usize) -> Draft {
     };
     let ball = enclose(piece.bounding_ball(), &children);
     Draft { ball, children }
-}
-
-/// True when `piece`, at `level` of a hierarchy of `levels`, has children: above the last
-/// level, or still elongated and above `MAX_LEVELS`.
-pub(crate) fn splits_further(piece: &Piece, level: usize, levels: usize) -> bool {
-    level + 1 < levels || (!piece.is_compact() && level + 1 < MAX_LEVELS)
 }
 
 /// One root over several hierarchies; their roots give way to their level-1 nodes.

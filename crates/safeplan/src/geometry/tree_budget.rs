@@ -2,8 +2,7 @@
 //! caps of `crate::limits` (`MAX_TREE_BALLS`, `MAX_TREE_BYTES`): a hostile `levels` or a
 //! thousand primitives get a clear error instead of gigabytes.
 
-use super::cover::Piece;
-use super::sphere_tree::splits_further;
+use super::cover::{splits_further, Piece};
 use super::tree_settings::TreeSettings;
 use crate::error::{Error, Result};
 use crate::geometry::Shape;
