@@ -6,30 +6,11 @@ use safeplan::kinematics::forward_kinematics;
 use safeplan::math::{rpy, Pose, Vec3};
 use safeplan::robot::{builtin, Robot};
 
-/// SplitMix64: a small seeded generator, so the cases are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn point(&mut self, half: f64) -> Vec3 {
-        [self.uniform(-half, half), self.uniform(-half, half), self.uniform(-half, half)]
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-}
+mod common;
+use common::Rng;
 
 fn cases() -> usize {
-    std::env::var("SAFEPLAN_DISTANCE_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(1000)
+    common::cases("SAFEPLAN_DISTANCE_CASES", 1000)
 }
 
 fn random_shape(rng: &mut Rng) -> Shape {

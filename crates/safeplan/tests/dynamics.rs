@@ -9,30 +9,11 @@ use safeplan::math::{mat_vec, rotate_symmetric, Vec3};
 use safeplan::robot::{builtin, Robot};
 use safeplan::Error;
 
-/// SplitMix64: a small seeded generator, so the cases are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn q(&mut self, robot: &Robot) -> Vec<f64> {
-        robot.joints.iter().map(|j| self.uniform(j.limits.lower.max(-3.0), j.limits.upper.min(3.0))).collect()
-    }
-    fn vec(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(-1.0, 1.0)).collect()
-    }
-}
+mod common;
+use common::Rng;
 
 fn cases() -> usize {
-    std::env::var("SAFEPLAN_DYNAMICS_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(200)
+    common::cases("SAFEPLAN_DYNAMICS_CASES", 200)
 }
 
 fn robots() -> Vec<Robot> {

@@ -5,27 +5,11 @@ use safeplan::trajectory::profile::JointBounds;
 use safeplan::trajectory::{time_path, KinematicLimits, Trajectory, TrajectorySettings};
 use safeplan::Error;
 
-/// SplitMix64: a small seeded generator, so the tests need no crate.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+mod common;
+use common::Rng;
 
 fn cases() -> usize {
-    std::env::var("SAFEPLAN_RANDOM_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(150)
+    common::cases("SAFEPLAN_RANDOM_CASES", 150)
 }
 
 fn random_limits(rng: &mut Rng, dof: usize) -> KinematicLimits {

@@ -40,47 +40,41 @@ def _configurations(robot, n: int) -> np.ndarray:
     return np.random.default_rng(SEED).uniform(lim["lower"], lim["upper"], size=(n, robot.dof))
 
 
-def _distance_rows(runs: int) -> list[tuple[str, float, float]]:
-    scene = puma_scene()
-    batch = _configurations(scene.robot, CONFIGS)
+def _call_rows(name: str, batch_fn, call_fn, fields: tuple[str, ...], batch, runs: int):
+    """Rows for one small call: the engine's batch per configuration beside one Python call per
+    configuration, with its result's ``fields`` read ("+ read") or not."""
     singles = list(batch)
-    core = scene.core
-    engine = best_us(lambda: core.distance(batch), CONFIGS, runs)
+    engine = best_us(lambda: batch_fn(batch), CONFIGS, runs)
 
     def call():
         for q in singles:
-            scene.distance(q)
+            call_fn(q)
 
     def read():
         for q in singles:
-            d = scene.distance(q)
-            d.distance, d.collision, d.closest  # noqa: B018 (the fields are read)
+            result = call_fn(q)
+            for f in fields:
+                getattr(result, f)
 
     return [
-        ("scene.distance(q)", engine, best_us(call, CONFIGS, runs)),
-        ("scene.distance(q) + read", engine, best_us(read, CONFIGS, runs)),
+        (name, engine, best_us(call, CONFIGS, runs)),
+        (f"{name} + read", engine, best_us(read, CONFIGS, runs)),
     ]
+
+
+def _distance_rows(runs: int) -> list[tuple[str, float, float]]:
+    scene = puma_scene()
+    batch = _configurations(scene.robot, CONFIGS)
+    fields = ("distance", "collision", "closest")
+    return _call_rows("scene.distance(q)", scene.core.distance, scene.distance, fields, batch, runs)
 
 
 def _mass_rows(runs: int) -> list[tuple[str, float, float]]:
     robot = robots.puma560()
     batch = _configurations(robot, CONFIGS)
-    singles = list(batch)
-    engine = best_us(lambda: robot.mass_properties(batch), CONFIGS, runs)
-
-    def call():
-        for q in singles:
-            robot.mass_properties(q)
-
-    def read():
-        for q in singles:
-            m = robot.mass_properties(q)
-            m.com, m.base_inertia, m.inertia  # noqa: B018 (the fields are read)
-
-    return [
-        ("robot.mass_properties(q)", engine, best_us(call, CONFIGS, runs)),
-        ("robot.mass_properties(q) + read", engine, best_us(read, CONFIGS, runs)),
-    ]
+    fields = ("com", "base_inertia", "inertia")
+    fn = robot.mass_properties
+    return _call_rows("robot.mass_properties(q)", fn, fn, fields, batch, runs)
 
 
 def trajectory_rows(runs: int, robot_name: str = "puma560") -> list[tuple[str, float, float]]:

@@ -11,24 +11,11 @@ import numpy as np
 
 from safeplan import robots
 from safeplan.cli.bench import machine
+from safeplan.cli.bench.timing import stats as _stats
+from safeplan.cli.bench.timing import time_each
 
 #: The direction u of the benchmark (ours: any fixed unit vector does).
 DIRECTION = np.array([0.48, -0.6, 0.64])
-
-
-def _stats(samples_ns: list[float]) -> tuple[float, float, float]:
-    """Median, p90 and best: on a shared machine the best is the closest to the cost alone."""
-    a = np.asarray(samples_ns)
-    return float(np.median(a)), float(np.percentile(a, 90)), float(a.min())
-
-
-def _time_single(fn, qs: np.ndarray) -> list[float]:
-    out = []
-    for q in qs:
-        t0 = time.perf_counter_ns()
-        fn(q)
-        out.append(time.perf_counter_ns() - t0)
-    return out
 
 
 def _time_batch(fn, qs: np.ndarray, reps: int, chunk: int) -> list[float]:
@@ -92,7 +79,7 @@ def main(argv: list[str]) -> int:
             f"safeplan effective mass, batched ({args.chunk:,} per call)",
             *_stats(_time_batch(ours, qs, args.reps, args.chunk)),
         ),
-        ("safeplan effective mass, single call", *_stats(_time_single(ours, qs[: args.singles]))),
+        ("safeplan effective mass, single call", *_stats(time_each(ours, qs[: args.singles]))),
         (
             "safeplan FK + CoM + I_b, batched (load reference)",
             *_stats(_time_batch(robot.mass_properties, qs, args.reps, args.chunk)),
@@ -110,12 +97,10 @@ def main(argv: list[str]) -> int:
         rows.append(
             (
                 "Pinocchio effective mass, Python loop",
-                *_stats(_time_single(pin_mu, qs[: args.singles])),
+                *_stats(time_each(pin_mu, qs[: args.singles])),
             )
         )
-        rows.append(
-            ("Pinocchio crba, Python loop", *_stats(_time_single(pin_m, qs[: args.singles])))
-        )
+        rows.append(("Pinocchio crba, Python loop", *_stats(time_each(pin_m, qs[: args.singles]))))
     print("Panda, effective mass at the TCP along u and M(q), per configuration, one thread.")
     print(f"Machine: {machine()}")
     print(f"{'implementation':<46} {'median [ns]':>12} {'p90 [ns]':>12} {'best [ns]':>12}")

@@ -10,22 +10,14 @@ import numpy as np
 
 from safeplan import robots
 from safeplan.cli.bench import machine
+from safeplan.cli.bench.timing import stats, time_each
 
 BATCH = 100_000
 
 
 def _stats(samples_ns: list[float]) -> tuple[float, float]:
-    a = np.asarray(samples_ns)
-    return float(np.median(a)), float(np.percentile(a, 90))
-
-
-def _time_single(fn, qs: np.ndarray) -> list[float]:
-    out = []
-    for q in qs:
-        t0 = time.perf_counter_ns()
-        fn(q)
-        out.append(time.perf_counter_ns() - t0)
-    return out
+    """Median and p90."""
+    return stats(samples_ns)[:2]
 
 
 def _pinocchio():
@@ -62,7 +54,7 @@ def main(argv: list[str]) -> int:
     lim = robot.limits
     qs = rng.uniform(np.maximum(lim["lower"], -np.pi), np.minimum(lim["upper"], np.pi), (BATCH, 6))
     rows = []
-    single = _time_single(robot.mass_properties, qs[: args.singles])
+    single = time_each(robot.mass_properties, qs[: args.singles])
     rows.append(("safeplan, single call (Python -> Rust)", *_stats(single)))
     robot.mass_properties(qs[:1000])  # warm up
     batch = []
@@ -76,7 +68,7 @@ def main(argv: list[str]) -> int:
         rows.append(
             (
                 "Pinocchio crba WORLD, Python loop",
-                *_stats(_time_single(pin_work, qs[: args.singles])),
+                *_stats(time_each(pin_work, qs[: args.singles])),
             )
         )
     else:
