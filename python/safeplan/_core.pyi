@@ -161,7 +161,12 @@ class Trajectory:
     ) -> Trajectory: ...
     @staticmethod
     def _time_path_for(
-        path: ArrayLike, robot: Robot, speed: float, control_period: float, tolerance: float
+        path: ArrayLike,
+        robot: Robot,
+        speed: float,
+        control_period: float,
+        tolerance: float,
+        segment_speeds: list[float] | None = None,
     ) -> Trajectory: ...
     @staticmethod
     def _from_parts(*args: Any) -> Trajectory: ...

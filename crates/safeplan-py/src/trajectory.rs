@@ -3,7 +3,7 @@
 use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use safeplan::trajectory::{time_path, KinematicLimits, Trajectory, TrajectorySettings};
+use safeplan::trajectory::{time_path, time_path_scaled, KinematicLimits, Trajectory, TrajectorySettings};
 use safeplan::Error;
 use std::borrow::Cow;
 
@@ -95,9 +95,10 @@ impl PyTrajectory {
 
     /// Times `path` (N, dof) [rad] under `robot`'s joint limits, read in the engine (no
     /// Python dict of limits is built), at speed factor `speed` (eq. 14), with the GIL
-    /// released.
+    /// released. `segment_speeds`: a speed factor per path segment (N - 1), each in (0, 1],
+    /// on top of `speed` (the engine's `time_path_scaled`).
     #[staticmethod]
-    #[pyo3(name = "_time_path_for")]
+    #[pyo3(name = "_time_path_for", signature = (path, robot, speed, control_period, tolerance, segment_speeds = None))]
     fn time_path_for(
         py: Python<'_>,
         path: RealArray<'_>,
@@ -105,6 +106,7 @@ impl PyTrajectory {
         speed: f64,
         control_period: f64,
         tolerance: f64,
+        segment_speeds: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         path.get("path")?;
         let dof = robot.inner.dof();
@@ -126,7 +128,8 @@ impl PyTrajectory {
             max_jerk: joints.iter().map(|j| j.limits.max_jerk).collect(),
         };
         let settings = TrajectorySettings { control_period, tolerance };
-        let inner = detached(py, || time_path(&values, dof, &limits, speed, &settings))?;
+        let factors = segment_speeds.as_deref();
+        let inner = detached(py, || time_path_scaled(&values, dof, &limits, speed, &settings, factors))?;
         Ok(PyTrajectory { inner })
     }
 

@@ -2,7 +2,7 @@
 //! `SAFEPLAN_RANDOM_CASES` (default 150).
 
 use safeplan::trajectory::profile::JointBounds;
-use safeplan::trajectory::{time_path, KinematicLimits, Trajectory, TrajectorySettings};
+use safeplan::trajectory::{time_path, time_path_scaled, KinematicLimits, Trajectory, TrajectorySettings};
 use safeplan::Error;
 
 /// SplitMix64: a small seeded generator, so the tests need no crate.
@@ -270,4 +270,52 @@ fn bad_input_is_an_error_that_names_the_argument() {
     assert_eq!(call(&[0.0, 0.0, 1.0, 1.0], &limits, 1.0, &bad), "control_period");
     let bad = TrajectorySettings { control_period: 0.01, tolerance: -1.0 };
     assert_eq!(call(&[0.0, 0.0, 1.0, 1.0], &limits, 1.0, &bad), "tolerance");
+}
+
+#[test]
+fn segment_speed_factors_keep_the_limits_and_slow_only_their_segments() {
+    let mut rng = Rng(7);
+    for case in 0..cases() {
+        let (path, dof, limits, k, settings) = random_case(&mut rng);
+        let n = path.len() / dof;
+        let factors: Vec<f64> =
+            (0..n - 1).map(|_| [1.0, 0.5, rng.uniform(0.05, 1.0)][rng.below(3)]).collect();
+        let Ok(plain) = time_path(&path, dof, &limits, k, &settings) else { continue };
+        let ones = vec![1.0; n - 1];
+        let same = time_path_scaled(&path, dof, &limits, k, &settings, Some(&ones)).unwrap();
+        assert_eq!(same.knots, plain.knots, "case {case}: all factors 1 is time_path");
+        assert_eq!(same.coefficients, plain.coefficients, "case {case}");
+        let traj = time_path_scaled(&path, dof, &limits, k, &settings, Some(&factors)).unwrap();
+        let peaks = traj.peaks();
+        for j in 0..dof {
+            let slack = 1.0 + 1e-8;
+            assert!(peaks.velocity[j] <= limits.max_velocity[j] * k * slack, "case {case}");
+            assert!(peaks.acceleration[j] <= limits.max_acceleration[j] * k * k * slack, "case {case}");
+            assert!(peaks.jerk[j] <= limits.max_jerk[j] * k.powi(3) * slack, "case {case}");
+        }
+        let end = &path[(n - 1) * dof..];
+        assert!(traj.corners[traj.corners.len() - dof..].iter().zip(end).all(|(a, b)| (a - b).abs() < 1e-12));
+    }
+}
+
+#[test]
+fn a_single_segment_at_factor_c_is_the_unscaled_move_slowed_by_one_over_c() {
+    let limits = KinematicLimits {
+        max_velocity: vec![1.0, 2.0],
+        max_acceleration: vec![2.0, 3.0],
+        max_jerk: vec![10.0, 20.0],
+    };
+    let s = TrajectorySettings::default();
+    let path = [0.0, 0.0, 1.0, -0.7];
+    let plain = time_path(&path, 2, &limits, 1.0, &s).unwrap();
+    let slow = time_path_scaled(&path, 2, &limits, 1.0, &s, Some(&[0.4])).unwrap();
+    assert!((slow.duration() - plain.duration() / 0.4).abs() < 1e-9 * plain.duration());
+    let (p, q) = (plain.peaks(), slow.peaks());
+    for j in 0..2 {
+        assert!((q.velocity[j] - 0.4 * p.velocity[j]).abs() < 1e-9);
+    }
+    let err = time_path_scaled(&path, 2, &limits, 1.0, &s, Some(&[0.0])).unwrap_err();
+    assert_eq!(field_of(err), "segment_speeds[0]");
+    let err = time_path_scaled(&path, 2, &limits, 1.0, &s, Some(&[1.0, 1.0])).unwrap_err();
+    assert_eq!(field_of(err), "segment_speeds");
 }

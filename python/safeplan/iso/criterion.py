@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import InputError, SceneError, invalid
 from .body_model import BodyModel, load_body_model
-from .nearest import nearest_per_sample
+from .nearest import nearest_per_sample, robot_balls
 from .speed import reduced_mass
 
 #: v_ref: ISO 10218-1's reduced speed of 250 mm/s (ours as the default reference).
@@ -87,12 +87,13 @@ def iso_danger(
     if qs.ndim != 2 or qs.shape[1] != robot.dof:
         raise invalid(InputError, "q", np.shape(q), f"expected ({robot.dof},) or (N, {robot.dof})")
     level = scene.core.max_level if level is None else level
-    frames = robot.forward_kinematics(qs)
+    frames = np.asarray(robot.forward_kinematics(qs))
+    balls = robot_balls(scene, qs, level, frames)
     ratios, factors, dists = {}, {}, {}
     for human in scene.humans:
         for name, prims in human.regions.items():
             iso = body.region(name)
-            link, point, direction, dist = nearest_per_sample(scene, qs, prims, level)
+            link, point, direction, dist = nearest_per_sample(scene, qs, prims, level, balls)
             poses = frames[np.arange(len(qs)), link + 1]
             local = np.einsum("nji,nj->ni", poses[:, :3, :3], point - poses[:, :3, 3])
             m_r = np.asarray(robot.effective_mass(qs, link + 1, local, direction))

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import InputError, SceneError, invalid
 from .body_model import BodyModel, IsoRegion, load_body_model
-from .nearest import nearest_per_sample
+from .nearest import nearest_per_sample, robot_balls, world_points
 from .speed import iso_robot_mass, permissible_speed
 
 #: How m_R is found: the reflected mass at the nearest point along the direction to the
@@ -132,17 +132,29 @@ def _check(scene, q: np.ndarray, robot_mass: str, payload: float) -> None:
         raise invalid(InputError, "trajectory", q.shape, f"expected samples (N, {scene.robot.dof})")
 
 
-def _approach(robot, qs, qds, frames, link, point, direction):
+#: Step of the central difference that gives a point's velocity, relative to the joint
+#: speed [s] (ours: its error, of order h^2, is below 1e-10 m/s).
+VELOCITY_STEP = 1e-6
+
+
+def _shifted_frames(robot, qs, qds):
+    """Forward kinematics a small step h ahead of and behind each sample along qd, and h."""
+    scale = np.maximum(np.abs(qds).max(axis=1, initial=0.0), 1.0)
+    h = (VELOCITY_STEP / scale)[:, None]
+    ahead = np.asarray(robot.forward_kinematics(qs + h * qds))
+    behind = np.asarray(robot.forward_kinematics(qs - h * qds))
+    return ahead, behind, h
+
+
+def _approach(frames, shifted, link, point, direction):
     """The speed of each point toward its region, u . (J_v qd) [m/s], and the points in their
-    link frames (for the effective mass)."""
-    local = np.zeros_like(point)
-    speed = np.zeros(len(qs))
-    for k in range(len(qs)):
-        pose = frames[k, link[k] + 1]
-        local[k] = pose[:3, :3].T @ (point[k] - pose[:3, 3])
-        jv = robot.jacobian(qs[k], int(link[k]) + 1, tuple(local[k]))[:3]
-        speed[k] = float(direction[k] @ (jv @ qds[k]))
-    return speed, local
+    link frames (for the effective mass); all samples at once. The point's velocity J_v qd is
+    the central difference of its position along qd (exact up to ~1e-10 m/s)."""
+    poses = frames[np.arange(len(frames)), link + 1]
+    local = np.einsum("nji,nj->ni", poses[:, :3, :3], point - poses[:, :3, 3])
+    ahead, behind, h = shifted
+    velocity = (world_points(ahead, link, local) - world_points(behind, link, local)) / (2 * h)
+    return np.einsum("ni,ni->n", direction, velocity), local
 
 
 def margins(
@@ -170,14 +182,16 @@ def margins(
     body = body_model or load_body_model()
     robot = scene.robot
     level = scene.core.max_level if level is None else level
-    frames = robot.forward_kinematics(qs)
+    frames = np.asarray(robot.forward_kinematics(qs))
+    balls = robot_balls(scene, qs, level, frames)
+    shifted = _shifted_frames(robot, qs, qds)
     fixed = iso_robot_mass(robot.total_mass, payload) if robot_mass == "iso" else None
     out = {}
     for human in scene.humans:
         for name, prims in human.regions.items():
             iso = body.region(name)
-            link, point, direction, dist = nearest_per_sample(scene, qs, prims, level)
-            speed, local = _approach(robot, qs, qds, frames, link, point, direction)
+            link, point, direction, dist = nearest_per_sample(scene, qs, prims, level, balls)
+            speed, local = _approach(frames, shifted, link, point, direction)
             if fixed is None:
                 m_r = np.asarray(robot.effective_mass(qs, link + 1, local, direction))
             else:

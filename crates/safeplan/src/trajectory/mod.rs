@@ -23,7 +23,7 @@ pub use settings::{
     check_speed, KinematicLimits, TrajectorySettings, DEFAULT_CONTROL_PERIOD, DEFAULT_TOLERANCE, SPEED_FAST,
     SPEED_MEDIUM, SPEED_SLOW,
 };
-pub use time_path::{time_path, COLLINEAR_TOLERANCE, LIMIT_SLACK, REPEAT_TOLERANCE};
+pub use time_path::{time_path, time_path_scaled, COLLINEAR_TOLERANCE, LIMIT_SLACK, REPEAT_TOLERANCE};
 
 use crate::error::{Error, Result};
 

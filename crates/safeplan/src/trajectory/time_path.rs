@@ -15,6 +15,12 @@
 //! 5. add the segments into one piecewise cubic (eq. 13) over the union of their phase knots;
 //! 6. scale time by the speed factor, r = k t (eq. 14).
 //!
+//! [`time_path_scaled`] gives each path segment its own speed factor c in (0, 1] on top of k:
+//! that segment is timed under the limits scaled as eq. 14 scales them (velocity by c,
+//! acceleration by c^2, jerk by c^3), so alone it is the unscaled move slowed by 1/c; the
+//! placement (step 4) still checks the summed motion against the robot's own limits.
+//! Collinear points merge only between segments of equal factor.
+//!
 //! Why the tolerance holds: when segment k starts, the distance the earlier segments still
 //! have to go, summed per joint as magnitudes, is at most `tolerance`; that sum only falls
 //! afterwards (every rest-to-rest move is monotone per joint), so every corner is passed within
@@ -54,9 +60,27 @@ pub fn time_path(
     speed: f64,
     settings: &TrajectorySettings,
 ) -> Result<Trajectory> {
+    time_path_scaled(path, dof, limits, speed, settings, None)
+}
+
+/// [`time_path`] with a speed factor per path segment (N - 1 of them, each in (0, 1], the
+/// move from point i to point i + 1; all 1 when `None`): the segment is timed under `limits`
+/// scaled by c (velocity), c^2 (acceleration) and c^3 (jerk), and blended with its neighbours
+/// within the robot's own limits. With every factor 1 the result is `time_path`'s.
+pub fn time_path_scaled(
+    path: &[f64],
+    dof: usize,
+    limits: &KinematicLimits,
+    speed: f64,
+    settings: &TrajectorySettings,
+    segment_speeds: Option<&[f64]>,
+) -> Result<Trajectory> {
     let started = Instant::now();
     step1_validate(path, dof, limits, speed, settings)?;
-    let corners = step2_corners(path, dof);
+    if let Some(factors) = segment_speeds {
+        check_segment_speeds(factors, path.len() / dof)?;
+    }
+    let corners = step2_corners(path, dof, segment_speeds);
     let n = corners.points.len() / dof;
     if n < 2 {
         return Err(Error::input(
@@ -107,6 +131,27 @@ fn timed(corners: &Corners, dof: usize, limits: &KinematicLimits, tolerance: f64
     Timing { segments, placement, end }
 }
 
+/// The segment factors: one per path segment (N - 1), each in (0, 1].
+fn check_segment_speeds(factors: &[f64], points: usize) -> Result<()> {
+    if factors.len() + 1 != points {
+        return Err(Error::input(
+            "segment_speeds",
+            format!("{} values", factors.len()),
+            format!("expected {}, one per path segment", points.saturating_sub(1)),
+        ));
+    }
+    if let Some((i, c)) =
+        factors.iter().enumerate().find(|(_, c)| !(c.is_finite() && **c > 0.0 && **c <= 1.0))
+    {
+        return Err(Error::input(
+            format!("segment_speeds[{i}]"),
+            c,
+            "a segment's speed factor must lie in (0, 1]",
+        ));
+    }
+    Ok(())
+}
+
 /// Step 1: shapes, finiteness, limits, speed factor and settings.
 fn step1_validate(
     path: &[f64],
@@ -139,22 +184,33 @@ struct Corners {
     /// Per segment (M - 1): whether it stands for several collinear path points, so it must
     /// move along its chord.
     straight: Vec<bool>,
+    /// Per segment (M - 1): its speed factor (1 unless `time_path_scaled` gave one).
+    factors: Vec<f64>,
 }
 
 /// Step 2: drops repeated points and merges exactly collinear runs (same direction) into one
-/// chord.
-fn step2_corners(path: &[f64], dof: usize) -> Corners {
-    let mut c = Corners { points: Vec::with_capacity(path.len()), straight: Vec::new() };
-    for p in path.chunks_exact(dof) {
+/// chord (of equal segment factors).
+fn step2_corners(path: &[f64], dof: usize, segment_speeds: Option<&[f64]>) -> Corners {
+    let mut c = Corners { points: Vec::with_capacity(path.len()), straight: Vec::new(), factors: Vec::new() };
+    for (i, p) in path.chunks_exact(dof).enumerate() {
         let n = c.points.len() / dof;
         if n >= 1 && max_gap(&c.points[(n - 1) * dof..], p) <= REPEAT_TOLERANCE {
             continue;
         }
-        if n >= 2 && on_chord(&c.points[(n - 2) * dof..(n - 1) * dof], &c.points[(n - 1) * dof..], p) {
+        // The factor of the move from the previous path point to this one.
+        let factor = match segment_speeds {
+            Some(f) if i > 0 => f[i - 1],
+            _ => 1.0,
+        };
+        if n >= 2
+            && c.factors[n - 2] == factor
+            && on_chord(&c.points[(n - 2) * dof..(n - 1) * dof], &c.points[(n - 1) * dof..], p)
+        {
             c.points.truncate((n - 1) * dof);
             c.straight[n - 2] = true;
         } else if n >= 1 {
             c.straight.push(false);
+            c.factors.push(factor);
         }
         c.points.extend_from_slice(p);
     }
@@ -190,11 +246,18 @@ fn step3_segments(corners: &Corners, dof: usize, limits: &KinematicLimits, softe
     points
         .chunks_exact(dof)
         .zip(points.chunks_exact(dof).skip(1))
-        .zip(&corners.straight)
+        .zip(corners.straight.iter().zip(&corners.factors))
         .enumerate()
-        .map(|(i, ((a, b), straight))| {
+        .map(|(i, ((a, b), (straight, factor)))| {
             let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
             let soft = Softening { head: soften && i > 0, tail: soften && i < last };
+            let scaled;
+            let limits = if *factor == 1.0 {
+                limits
+            } else {
+                scaled = scaled_limits(limits, *factor);
+                &scaled
+            };
             if *straight {
                 Segment::straight(&delta, limits, soft)
             } else {
@@ -202,6 +265,17 @@ fn step3_segments(corners: &Corners, dof: usize, limits: &KinematicLimits, softe
             }
         })
         .collect()
+}
+
+/// The limits as a speed factor c scales them (eq. 14): velocity by c, acceleration by c^2,
+/// jerk by c^3.
+fn scaled_limits(limits: &KinematicLimits, c: f64) -> KinematicLimits {
+    let scale = |v: &[f64], p: f64| v.iter().map(|x| x * p).collect();
+    KinematicLimits {
+        max_velocity: scale(&limits.max_velocity, c),
+        max_acceleration: scale(&limits.max_acceleration, c * c),
+        max_jerk: scale(&limits.max_jerk, c * c * c),
+    }
 }
 
 /// Start times of the segments and the deviation bound they reach.
