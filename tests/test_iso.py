@@ -250,3 +250,119 @@ def test_bad_criterion_parameters_are_input_errors(kwargs, field):
     with pytest.raises(sp.InputError) as err:
         iso.iso_danger(scene, scene.robot.q_home, **kwargs)
     assert err.value.field == field
+
+
+# -- harm-aware timing (speed_limit="iso_ts_15066") -------------------------------------------
+
+
+def _iso_case(speed: float):
+    scene, _ = _scene_and_path()
+    robot = scene.robot
+    q0 = np.array(robot.q_home)
+    path = np.array([q0, q0 + [0.8, 0.3, -0.3, 0, 0.2, 0], q0 + [1.2, 0.5, -0.4, 0.3, 0.2, 0]])
+    return scene, path
+
+
+def test_iso_timing_keeps_every_approach_speed_within_v_max_on_dense_samples():
+    scene, path = _iso_case(1.0)
+    robot = scene.robot
+    plain = sp.Trajectory.from_path(path, robot, speed=1.0)
+    traj = sp.Trajectory.from_path(path, robot, speed=1.0, speed_limit="iso_ts_15066", scene=scene)
+    assert traj.iso.bound and traj.iso.rounds >= 1
+    assert iso.margins(scene, plain, dt=0.001, allow_head_contact=True).min_margin < 0
+    # Ten times denser than the samples the timing checked: within 1 mm/s of v_max.
+    dense = iso.margins(scene, traj, dt=iso.timing.CHECK_PERIOD / 10, allow_head_contact=True)
+    assert dense.min_margin >= -1e-3
+    assert traj.duration > plain.duration
+    peaks = traj.peaks()
+    for name, key in (("velocity", "max_velocity"), ("acceleration", "max_acceleration"),
+                      ("jerk", "max_jerk")):  # fmt: skip
+        assert (peaks[name] <= np.asarray(robot.limits[key]) * (1 + 1e-8)).all()
+    q = traj.sample().q
+    np.testing.assert_allclose(q[0], path[0], atol=1e-12)
+    np.testing.assert_allclose(q[-1], path[-1], atol=1e-12)
+
+
+def test_iso_timing_without_a_binding_region_is_the_unlimited_trajectory():
+    scene, path = _iso_case(0.1)
+    plain = sp.Trajectory.from_path(path, scene.robot, speed=0.1)
+    traj = sp.Trajectory.from_path(path, scene.robot, speed=0.1, speed_limit="iso_ts_15066",
+                                   scene=scene)  # fmt: skip
+    assert not traj.iso.bound and traj.iso.factors is None
+    np.testing.assert_array_equal(traj.knots, plain.knots)
+    np.testing.assert_array_equal(traj.coefficients, plain.coefficients)
+
+
+def test_metrics_show_the_iso_margin_per_region_and_where_it_binds():
+    scene, path = _iso_case(1.0)
+    traj = sp.Trajectory.from_path(path, scene.robot, speed=1.0, speed_limit="iso_ts_15066",
+                                   scene=scene)  # fmt: skip
+    m = traj.metrics()
+    assert set(m.iso.regions) == {f"person/{r}" for r in REGIONS}
+    table = m.iso_table()
+    assert [row["margin"] for row in table] == sorted(row["margin"] for row in table)
+    worst = table[0]
+    assert 0 <= worst["t"] <= traj.duration and 0 <= worst["link"] < scene.robot.dof
+    # Within the limit, and not far below it where it binds (the slowing is by whole steps).
+    assert worst["margin"] >= -1e-9 and worst["approach_speed"] > 0.5 * worst["v_max"]
+    assert sp.Trajectory.from_path(path, scene.robot).metrics().iso is None
+
+
+def test_the_segment_speed_factors_slow_only_where_a_region_binds():
+    scene, path = _iso_case(1.0)
+    traj = sp.Trajectory.from_path(path, scene.robot, speed=1.0, speed_limit="iso_ts_15066",
+                                   scene=scene)  # fmt: skip
+    f = traj.iso.factors
+    assert len(f) == len(traj.iso.path) - 1 and (f > 0).all() and (f <= 1).all()
+    assert f.min() < 1
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "field"),
+    [
+        ({"speed_limit": "iso"}, sp.InputError, "speed_limit"),
+        ({"speed_limit": "iso_ts_15066"}, sp.InputError, "scene"),
+        ({"speed_limit": "iso_ts_15066", "scene": "empty"}, sp.SceneError, "humans"),
+        (
+            {"speed_limit": "iso_ts_15066", "scene": "ok", "iso_options": {"mass": 1}},
+            sp.InputError,
+            "iso_options",
+        ),  # fmt: skip
+        (
+            {"speed_limit": "iso_ts_15066", "scene": "ok", "iso_options": {"robot_mass": "heavy"}},
+            sp.InputError,
+            "robot_mass",
+        ),  # fmt: skip
+    ],
+)
+def test_bad_speed_limit_input_is_an_error_naming_the_field(kwargs, error, field):
+    scene, path = _iso_case(1.0)
+    scenes = {"empty": sp.Scene(scene.robot), "ok": scene}
+    if "scene" in kwargs:
+        kwargs = {**kwargs, "scene": scenes[kwargs["scene"]]}
+    with pytest.raises(error) as err:
+        sp.Trajectory.from_path(path, scene.robot, **kwargs)
+    assert err.value.field == field
+    if field == "humans":
+        assert "nothing to limit" in str(err.value)
+
+
+def test_iso_timing_of_a_robot_without_inertials_is_a_model_error_naming_its_joint():
+    rows = [
+        {"a": 0.5, "alpha": 0.0, "d": 0.0, "mass": 2.0, "com": (-0.25, 0, 0)},
+        {"a": 0.4, "alpha": 0.0, "d": 0.0, "mass": 0.0},
+    ]
+    robot = sp.robots.from_dh(rows, allow_massless=True, gross_joints=2)
+    scene = sp.Scene(robot, [sp.Human.standing([0.6, 0.6, -1.0])])
+    with pytest.raises(sp.ModelError) as err:
+        sp.Trajectory.from_path([[0.0, 0.3], [0.8, 0.6]], robot, speed_limit="iso_ts_15066",
+                                scene=scene)  # fmt: skip
+    assert err.value.field == "joints[1]"
+
+
+def test_iso_danger_of_a_batch_is_that_of_each_configuration():
+    scene, path = _iso_case(1.0)
+    qs = iso.timing.split(path, 0.2)
+    batch = iso.iso_danger(scene, qs)
+    one = [float(iso.iso_danger(scene, q).value[0]) for q in qs[:4]]
+    np.testing.assert_allclose(batch.value[:4], one, rtol=1e-12)

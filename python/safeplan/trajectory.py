@@ -31,6 +31,9 @@ from ._core import Robot
 from ._core import Trajectory as _CoreTrajectory
 from .atomic import write_json, write_text
 from .errors import InputError, invalid
+from .iso.margins import margins as iso_margins
+from .iso.timing import DEFAULT_OPTIONS as ISO_DEFAULT_OPTIONS
+from .iso.timing import check_scene, check_speed_limit, iso_time
 from .trajectory_files import QUANTITIES, Samples
 
 __all__ = [
@@ -45,6 +48,9 @@ __all__ = [
 
 #: The paper's speed factors k (Sec. 6.1.1): slow, medium and fast.
 SPEEDS = {"slow": 0.1, "medium": 0.5, "fast": 1.0}
+
+#: The options ``from_path`` passes to ``safeplan.iso.timing.iso_time``.
+ISO_OPTIONS = ("robot_mass", "payload", "allow_head_contact", "body_model", "check_period")
 
 #: Version of the JSON layout written by :meth:`Trajectory.to_json`.
 JSON_FORMAT = "safeplan.trajectory/1"
@@ -110,6 +116,9 @@ class Trajectory:
     def __init__(self, core: _CoreTrajectory, joint_names=None, robot: Robot | None = None):
         self._core = core
         self.robot = robot
+        #: How the ISO/TS 15066 speed limit timed it (``safeplan.iso.IsoTiming``), or None.
+        self.iso = None
+        self._scene = None
         self._joint_names = list(joint_names) if joint_names else None
 
     @property
@@ -133,6 +142,9 @@ class Trajectory:
         settings: TrajectorySettings | None = None,
         *,
         joint_names: list[str] | None = None,
+        speed_limit: str | None = None,
+        scene=None,
+        iso_options: dict | None = None,
     ) -> Trajectory:
         """Times ``path`` (N, dof) [rad] under per-joint limits.
 
@@ -140,6 +152,12 @@ class Trajectory:
         ``max_velocity`` [rad/s], ``max_acceleration`` [rad/s^2] and ``max_jerk`` [rad/s^3]
         (arrays of dof, or scalars). speed: k in (0, 1] or "slow" / "medium" / "fast"
         (0.1 / 0.5 / 1.0, Sec. 6.1.1).
+
+        speed_limit: None (the joint limits only) or "iso_ts_15066": also every robot point's
+        approach speed toward every body region of ``scene``'s people at most that region's
+        permissible speed v_max (:mod:`safeplan.iso.timing`; needs a Robot with inertials).
+        iso_options: robot_mass, payload, allow_head_contact, body_model, check_period of
+        :func:`safeplan.iso.timing.iso_time`. The result's ``iso`` says how it was timed.
         """
         settings = settings or _DEFAULT_SETTINGS
         q = real_array(path, "path")
@@ -147,6 +165,8 @@ class Trajectory:
             raise invalid(InputError, "path", q.shape, "expected an array (N, dof)")
         k = _speed_factor(speed)
         period, tolerance = settings.control_period, settings.tolerance
+        if check_speed_limit(speed_limit) is not None:
+            return cls._iso_timed(q, limits_or_robot, k, settings, joint_names, scene, iso_options)
         if isinstance(limits_or_robot, Robot):
             # The engine reads the robot's limits itself: no dict of lists per call.
             core = _CoreTrajectory._time_path_for(q, limits_or_robot, k, period, tolerance)
@@ -154,6 +174,28 @@ class Trajectory:
         v, a, j = _limit_arrays(limits_or_robot, q.shape[1])
         core = _CoreTrajectory._time_path(q, v, a, j, k, float(period), float(tolerance))
         return cls(core, joint_names)
+
+    @classmethod
+    def _iso_timed(cls, q, robot, k, settings, joint_names, scene, iso_options) -> Trajectory:
+        """``from_path`` with ``speed_limit="iso_ts_15066"``."""
+        if not isinstance(robot, Robot):
+            raise invalid(InputError, "limits_or_robot", type(robot).__name__,
+                   "speed_limit='iso_ts_15066' needs a Robot (kinematics, inertials)")  # fmt: skip
+        check_scene(scene, robot)
+        options = dict(iso_options or {})
+        unknown = sorted(set(options) - set(ISO_OPTIONS))
+        if unknown:
+            raise invalid(InputError, "iso_options", unknown, f"unknown; known: {ISO_OPTIONS}")
+        period, tolerance = settings.control_period, settings.tolerance
+
+        def time_fn(path, factors):
+            core = _CoreTrajectory._time_path_for(path, robot, k, period, tolerance, factors)
+            return cls(core, joint_names, robot)
+
+        traj, timing = iso_time(q, scene, time_fn, **options)
+        traj.iso = timing
+        traj._scene = scene
+        return traj
 
     # -- properties ---------------------------------------------------------------------
 
@@ -237,12 +279,15 @@ class Trajectory:
         robot: Robot | None = None,
         evaluate: Callable[[np.ndarray], dict] | None = None,
         dt: float | None = None,
+        scene=None,
     ) -> TrajectoryMetrics:
         """End-effector speed along the samples, and per-sample metrics from ``evaluate``.
 
         robot: the arm (the one the trajectory was built with when None). evaluate:
         ``evaluate(q_samples (N, dof)) -> dict of (N,) arrays`` (e.g. the danger criterion,
-        I_s, D_CM, obstacle distance), stored in ``metrics.extra``.
+        I_s, D_CM, obstacle distance), stored in ``metrics.extra``. scene: a scene with people
+        (the one of ``speed_limit="iso_ts_15066"`` when None): ``metrics.iso`` then holds the
+        ISO margin per body region on the same samples (``safeplan.iso.margins``).
         """
         robot = robot or self.robot
         if robot is None:
@@ -258,7 +303,15 @@ class Trajectory:
                         InputError, f"evaluate()[{name!r}]", arr.shape, f"expected ({len(s)},)"
                     )
                 extra[name] = arr
-        return TrajectoryMetrics(t=s.t, tool_speed=speed, duration=self.duration, extra=extra)
+        scene = scene if scene is not None else self._scene
+        iso = None
+        if scene is not None:
+            check_scene(scene, robot)
+            options = self.iso.options if self.iso is not None else ISO_DEFAULT_OPTIONS
+            iso = iso_margins(scene, s, **options)
+        return TrajectoryMetrics(
+            t=s.t, tool_speed=speed, duration=self.duration, extra=extra, iso=iso
+        )
 
     # -- export -------------------------------------------------------------------------
 
@@ -348,13 +401,21 @@ class TrajectoryMetrics:
     """Metrics along a sampled trajectory.
 
     t: sample times [s]; tool_speed: end-effector speed per sample [m/s]; duration [s];
-    extra: per-sample arrays added by the ``evaluate`` hook.
+    extra: per-sample arrays added by the ``evaluate`` hook. iso: the ISO margin per body
+    region (``Trajectory.metrics(scene=...)``, or of an ISO-timed trajectory), else None.
     """
 
     t: np.ndarray
     tool_speed: np.ndarray
     duration: float
     extra: dict[str, np.ndarray] = field(default_factory=dict)
+    #: The ISO margin per body region (``safeplan.iso.IsoMargins``) when a scene was given.
+    iso: object = None
+
+    def iso_table(self) -> list[dict]:
+        """Per body region, worst first: its smallest ISO margin [m/s] and where it binds
+        (time [s], robot link, approach speed and v_max [m/s]); [] without ``iso``."""
+        return self.iso.table() if self.iso is not None else []
 
     @property
     def peak_speed(self) -> float:
