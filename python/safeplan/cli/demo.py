@@ -659,6 +659,7 @@ def write_page(out: Path, plans, speed_rows, figs, seconds: float) -> Path:
                    for f in figs[k])
          + "<h3>Matches the paper?</h3>"
          + report.table(claims["traj"], CLAIM_COLUMNS, "trajectories-matches")),
+        iso_section(by, out),
         ("Parameters", report.table(parameters(), ("parameter", "value", "source"), "parameters")),
         ("Run", f"<p>computed in {seconds:.1f} s by safeplan {sp.__version__}; nothing is "
          "precomputed. Robots are drawn as the planner sees them: the balls of its finest "
@@ -670,8 +671,88 @@ def write_page(out: Path, plans, speed_rows, figs, seconds: float) -> Path:
     return write_text(out / "index.html", report.page("safeplan demo", sections))
 
 
+# ----- ISO/TS 15066 (issue 14): harm-aware timing and the quasi-static ISO criterion ------------
+
+ISO_PLANS = ("puma_safe", "PP-S", "RR-S")
+ISO_COLUMNS = (
+    "plan", "k", "speed limit", "duration [s]", "peak tool speed [m/s]",
+    "min ISO margin [m/s]", "binding region", "at [s]", "link", "timing [s]",
+)  # fmt: skip
+ISO_CRITERION_COLUMNS = (
+    "plan", "criterion", "waypoints", "max DC_ISO", "mean DC_ISO", "max criterion",
+    "correlation", "region of max DC_ISO", "DC_ISO [us/config]",
+)  # fmt: skip
+
+
+def _iso_rows(plan: Plan) -> list[dict]:
+    """The plan timed per segment at each k, with and without speed_limit="iso_ts_15066":
+    duration, peak tool speed and the smallest ISO margin over regions and segments."""
+    scene, robot, rows = plan.setup.scene, plan.setup.scene.robot, []
+    for k in SPEED_FACTORS.values():
+        for limit in (None, "iso_ts_15066"):
+            started, dur, peak, worst, t0 = time.perf_counter(), 0.0, 0.0, None, 0.0
+            for r in plan.results:
+                traj = sp.Trajectory.from_path(r.path, robot, speed=k, speed_limit=limit,
+                                               scene=scene)  # fmt: skip
+                m = traj.metrics(robot, scene=scene)
+                row = m.iso_table()[0]
+                if worst is None or row["margin"] < worst["margin"]:
+                    worst = {**row, "t": row["t"] + t0}
+                dur, peak, t0 = dur + traj.duration, max(peak, m.peak_speed), t0 + traj.duration
+            rows.append({
+                "plan": plan.key, "k": k, "speed limit": limit or "joint limits only",
+                "duration [s]": dur, "peak tool speed [m/s]": peak,
+                "min ISO margin [m/s]": worst["margin"], "binding region": worst["region"],
+                "at [s]": worst["t"], "link": robot.link_names[worst["link"]],
+                "timing [s]": time.perf_counter() - started,
+            })  # fmt: skip
+    return rows
+
+
+def _iso_criterion_row(plan: Plan) -> dict:
+    """DC_ISO (safeplan.iso.criterion) along the plan's waypoints beside the plan's own
+    criterion, their Pearson correlation, and DC_ISO's cost per configuration."""
+    from ..iso import iso_danger
+
+    path, danger = plan.path, plan.metrics["danger"]
+    started = time.perf_counter()
+    d = iso_danger(plan.setup.scene, path)
+    cost = (time.perf_counter() - started) / len(path) * 1e6
+    corr = float(np.corrcoef(d.value, danger)[0, 1]) if np.std(d.value) * np.std(danger) else np.nan
+    return {
+        "plan": plan.key, "criterion": plan.criterion, "waypoints": len(path),
+        "max DC_ISO": float(d.value.max()), "mean DC_ISO": float(d.value.mean()),
+        "max criterion": float(np.max(danger)), "correlation": corr,
+        "region of max DC_ISO": d.region[int(np.argmax(d.value))], "DC_ISO [us/config]": cost,
+    }  # fmt: skip
+
+
+def iso_section(by: dict[str, Plan], out: Path) -> tuple[str, str]:
+    """Ours (issue 14): the hand-over and the CRS tasks timed with and without the ISO/TS
+    15066 speed limit, and the quasi-static ISO criterion along the safe plans; also iso.json."""
+    plans = [by[k] for k in ISO_PLANS if k in by and by[k].results]
+    timing = [row for p in plans for row in _iso_rows(p)]
+    criterion = [_iso_criterion_row(p) for p in plans if "danger" in p.metrics]
+    atomic.write_json(out / "iso.json", {"timing": timing, "criterion": criterion})
+    body = (
+        "<p>Ours, not the paper's. Each safe plan timed per segment at the paper's k with the "
+        'joint limits only, and with <code>speed_limit="iso_ts_15066"</code>: every robot '
+        "point's approach speed toward every body region at most its permissible speed "
+        "v_max = F_T / sqrt(mu k) (ISO/TS 15066 A.3.3, m_R the effective mass at the nearest "
+        "point; the skull and face held to their quasi-static force). The margin is v_max "
+        "less the approach speed; the binding region is where it is smallest.</p>"
+        + report.table(timing, ISO_COLUMNS, "iso-timing")
+        + "<p>The quasi-static ISO criterion DC_ISO (energy ratio at 0.25 m/s times a "
+        "distance factor, max over regions; safeplan.iso.criterion) along the same plans' "
+        "waypoints, beside the plan's own danger criterion, and their correlation:</p>"
+        + report.table(criterion, ISO_CRITERION_COLUMNS, "iso-criterion")
+    )
+    return "ISO/TS 15066: harm-aware timing and the quasi-static criterion (ours)", body
+
+
 #: What ``demo`` writes into its folder (a rerun may replace a folder holding only these).
-OUTPUTS = ("index.html", "summary.json", "*.png", "*.gif", "paths", "trajectories", "view")
+OUTPUTS = ("index.html", "summary.json", "iso.json", "*.png", "*.gif", "paths", "trajectories",
+           "view")  # fmt: skip
 
 
 @command("demo")
