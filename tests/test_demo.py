@@ -106,3 +106,21 @@ def test_every_plan_embeds_a_3d_viewer_page_that_exists(demo_dir):
         page = (demo_dir / src).read_text()
         assert page.lstrip().lower().startswith("<!doctype html>"), src
         assert 'src="http' not in page and 'href="http' not in page, src
+
+
+def test_the_iso_section_times_each_safe_plan_with_and_without_the_limit(demo_dir):
+    import json
+
+    d = json.loads((demo_dir / "iso.json").read_text())
+    rows = d["timing"]
+    assert {(r["plan"], r["k"], r["speed limit"]) for r in rows} == {
+        (p, k, lim)
+        for p in ("puma_safe", "PP-S", "RR-S")
+        for k in (0.1, 0.5, 1.0)
+        for lim in ("joint limits only", "iso_ts_15066")
+    }
+    for r in rows:
+        if r["speed limit"] == "iso_ts_15066":
+            assert r["min ISO margin [m/s]"] >= -1e-9
+    assert {r["plan"] for r in d["criterion"]} == {"puma_safe", "PP-S", "RR-S"}
+    assert "iso-timing" in (demo_dir / "index.html").read_text()
