@@ -21,7 +21,7 @@ PLAN_ROWS = (
 EXPERIMENT_ROWS = ("PP-PF", "PP-S", "RR-PF", "RR-S")
 #: Segments per task in examples/scenes/crs_pp.toml and crs_rr.toml.
 SEGMENTS = {"PP": 3, "RR": 2}
-MATCH_TABLES = ("fig7", "fig9", "fig10", "experiments", "trajectories")
+MATCH_TABLES = ("fig7", "fig9", "fig10", "experiments", "trajectories", "command")
 
 
 @pytest.fixture(scope="module")

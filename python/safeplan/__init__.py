@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from . import robots
 from ._core import Robot, __version__
-from .errors import InputError, ModelError, SafeplanError, SceneError
+from .command import Task, interpret
+from .errors import CommandError, InputError, ModelError, SafeplanError, SceneError
 from .human import Human
 from .planner import (
     BestFirstPlanner,
@@ -25,6 +26,7 @@ from .planner import (
 from .result import PlanResult, Status
 from .scene import Box, Capsule, Scene, Sphere, load_scene
 from .task import Segment, TaskPlan, plan_task
+from .things import PersonPlaces, Place, Support, Thing
 from .trajectory import Trajectory, TrajectorySettings, compare_speeds
 from .trajectory_export import export_timed
 
@@ -32,10 +34,13 @@ __all__ = [
     "BestFirstPlanner",
     "Box",
     "Capsule",
+    "CommandError",
     "CostSettings",
     "Human",
     "InputError",
     "ModelError",
+    "PersonPlaces",
+    "Place",
     "PlanResult",
     "PlannerSettings",
     "PotentialFieldPlanner",
@@ -49,12 +54,16 @@ __all__ = [
     "Sphere",
     "Stages",
     "Status",
+    "Support",
+    "Task",
     "TaskPlan",
+    "Thing",
     "Trajectory",
     "TrajectorySettings",
     "__version__",
     "compare_speeds",
     "export_timed",
+    "interpret",
     "load_scene",
     "plan_task",
     "robots",

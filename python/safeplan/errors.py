@@ -34,6 +34,21 @@ class SceneError(SafeplanError, ValueError):
     """A scene (file, obstacles, people, task) that is not valid."""
 
 
+class CommandError(InputError):
+    """A command (``safeplan.interpret``) that cannot be read or carried out: an unknown or
+    ambiguous word, or an impossible action. The message is the answer to the person ("no
+    object 'cupp'; did you mean 'cup'?"); ``field`` names the word's role (verb, object,
+    person, place, command) and ``value`` the words."""
+
+
+def refused(field: str, value: str, message: str) -> CommandError:
+    """The CommandError saying ``message`` about the words ``value`` in the role ``field``;
+    the caller raises it."""
+    err = CommandError(message)
+    err.field, err.value = field, repr(value)
+    return err
+
+
 E = TypeVar("E", bound=SafeplanError)
 
 

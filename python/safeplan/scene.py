@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 import tomllib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
@@ -35,6 +35,7 @@ from ._core import (
 )
 from .errors import SafeplanError, SceneError, invalid
 from .shapes import Box, Capsule, Primitive, Sphere, rpy_matrix
+from .things import PersonPlaces, Place, Support, Thing, check_things
 
 if TYPE_CHECKING:
     from .human import Human
@@ -106,6 +107,9 @@ class Scene:
     ``(name, shape)`` pairs. levels: hierarchy levels (ours: 4). link_radius: capsule radius
     [m] for links without collision geometry. link_spheres: optional explicit balls per link,
     ``{link_name: [[x, y, z, r], ...]}`` in the link frame (as spherized URDFs give them).
+    objects: the :class:`~safeplan.things.Thing` s commands talk about ("the red cup");
+    people: per person's name, their :class:`~safeplan.things.PersonPlaces` (default: right
+    hand, left hand, lap). Neither changes what the planner sees (``safeplan.interpret``).
     """
 
     def __init__(
@@ -117,6 +121,8 @@ class Scene:
         levels: int = LEVELS,
         link_radius: float = LINK_RADIUS,
         link_spheres: dict[str, list[list[float]]] | None = None,
+        objects: Sequence[Thing] = (),
+        people: Mapping[str, PersonPlaces] | None = None,
     ):
         self.robot = robot
         self.humans = list(humans)
@@ -143,6 +149,12 @@ class Scene:
             link_radius,
             spheres,
         )
+        self.objects: list[Thing] = list(objects)
+        people = dict(people or {})
+        check_things(self.objects, people, self)
+        self.people: dict[str, PersonPlaces] = {
+            h.name: people.get(h.name, PersonPlaces()) for h in self.humans
+        }
 
     def human(self, name: str) -> tuple[int, Human]:
         """Index and model of the person called ``name``."""
@@ -288,6 +300,15 @@ class RobotModel(_Model):
         return self
 
 
+class PlaceModel(_Model):
+    """A person's place for commands: a point of the person and the regions it leaves out."""
+
+    point: str = Field(description="one of the person's points (right_hand, ...) or 'lap'")
+    regions: list[str] = Field(
+        [], description="body regions left out when going there (default: the point's)"
+    )
+
+
 class HumanModel(_Model):
     """A person: ``pose`` seated or standing from position, facing and height; or keypoints."""
 
@@ -308,6 +329,14 @@ class HumanModel(_Model):
     left_hand: Vec3 | None = Field(None, description="where the left hand centre is held [m]")
     keypoints: list[Vec3] | None = Field(
         None, description="17 COCO-17 points [m] (pose = keypoints)"
+    )
+    places: dict[str, PlaceModel] | None = Field(
+        None,
+        description="everyday names of the person's places for commands, e.g. "
+        "{'right hand' = {point = 'right_hand'}} (default: right hand, left hand, lap)",
+    )
+    handover: str | None = Field(
+        None, description="the place a hand-over goes to (default: right hand)"
     )
 
     @model_validator(mode="after")
@@ -506,6 +535,41 @@ class FloorModel(_Model):
     )
 
 
+class SupportModel(_Model):
+    """A surface things can be put on (see ``safeplan.things``)."""
+
+    top: Coordinate | None = Field(
+        None, description="height of the surface [m] (default: the top of the object's obstacle)"
+    )
+    place: Annotated[list[Coordinate], Field(min_length=2, max_length=2)] | None = Field(
+        None, description="(x, y) where things are put [m] (default: the obstacle's centre)"
+    )
+
+
+class ObjectModel(_Model):
+    """A named object commands can talk about (``safeplan.things.Thing``)."""
+
+    name: str = Field(description="the noun it answers to, e.g. cup")
+    colour: str | None = Field(None, description="a colour word, e.g. red")
+    attributes: list[str] = Field([], description="other words that tell it apart")
+    aliases: list[str] = Field([], description="other nouns it answers to, e.g. mug")
+    position: Vec3 | None = Field(None, description="where the tool grips it [m]")
+    orientation: Vec3 | None = Field(
+        None, description="tool orientation when gripping it, roll, pitch, yaw [rad]"
+    )
+    graspable: bool | None = Field(
+        None, description="default: true when it has a position or a person holds it"
+    )
+    on: str | None = Field(None, description="the support object it rests on")
+    grasp_height: Positive | None = Field(
+        None, description="its grip point's height above a surface [m] (default from 'on')"
+    )
+    held_by: str | None = Field(None, description="the person holding it")
+    held_in: str | None = Field(None, description="the person's place holding it")
+    obstacle: str | None = Field(None, description="the obstacle that is its shape")
+    support: SupportModel | None = Field(None, description="things can be put on it")
+
+
 class SceneModel(_Model):
     """A scene file."""
 
@@ -520,6 +584,7 @@ class SceneModel(_Model):
     cost: CostModel = CostModel()
     potential_field: PotentialFieldModel = PotentialFieldModel()
     task: TaskModel | None = None
+    objects: list[ObjectModel] = []
 
 
 def scene_schema() -> dict:
@@ -842,6 +907,7 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
         "robot", model.robot.builtin, Scene, robot, humans, obstacles,
         levels=model.robot.levels, link_radius=model.robot.link_radius, link_spheres=spheres,
     )  # fmt: skip
+    _things(model, scene)
     start = _configuration(robot, model.start, "start")
     goals = [_goal(scene, k, s) for k, s in enumerate(model.task.segments)] if model.task else []
     first = goals[0]["excluded"] if goals else []
@@ -851,6 +917,39 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
             "start", start.tolist(), f"the start configuration is in collision ({d.closest})"
         )
     return SceneFile(path, model, scene, start, goals, *settings)
+
+
+def _things(model: SceneModel, scene: Scene) -> None:
+    """The file's [[objects]] and people's places, checked against the scene and set on it."""
+    things, people = [], {}
+    try:
+        for i, o in enumerate(model.objects):
+            sup = None if o.support is None else Support(o.support.top, o.support.place)
+            args = o.model_dump(exclude={"support"})
+            try:
+                things.append(Thing(**args, support=sup))
+            except SafeplanError as e:
+                key = f"objects[{i}].{e.field}"
+                raise _Fail(key, e.value, _reason(e), quoted=True) from None
+        for h in model.humans:
+            if h.places is not None or h.handover is not None:
+                places = (
+                    None
+                    if h.places is None
+                    else {k: Place(p.point, tuple(p.regions)) for k, p in h.places.items()}
+                )
+                people[h.name] = (
+                    PersonPlaces(handover=h.handover)
+                    if places is None
+                    else PersonPlaces(places, h.handover)
+                )
+        check_things(things, people, scene)
+    except SafeplanError as e:
+        raise _Fail(e.field or "objects", e.value, _reason(e), quoted=True) from None
+    scene.objects, scene.people = (
+        things,
+        {h.name: people.get(h.name, PersonPlaces()) for h in scene.humans},
+    )
 
 
 def _floor(m: FloorModel) -> Obstacle:

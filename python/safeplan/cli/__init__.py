@@ -67,6 +67,7 @@ COMMANDS: dict[str, Command] = {
     "check": Command("safeplan.cli.check", "check SCENE...", "validate scene files, summarise"),
     "show": Command("safeplan.cli.show", "show SCENE --out PNG", "draw a scene as planned"),
     "plan": Command("safeplan.cli.plan", "plan SCENE --out DIR", "plan the scene's task"),
+    "do": Command("safeplan.cli.do", 'do SCENE "COMMAND" --out DIR', "plan a spoken command"),
     "demo": Command("safeplan.cli.demo", "demo --out DIR", "the paper's simulations"),
     "study": Command("safeplan.cli.study", "study ...", "the user-study analysis (Sec. 6.2)"),
     "bench": Command("safeplan.cli.bench", "bench WHAT", "benchmarks printed beside a peer"),

@@ -11,6 +11,7 @@ Failures are data: a plan that does not reach its goal is a row with its status.
 from __future__ import annotations
 
 import argparse
+import html
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,8 +23,11 @@ import safeplan as sp
 
 from .. import atomic, report
 from ..atomic import write_text
+from ..command import segments_equal
+from ..command.describe import describe_step
 from ..data import SCENES
 from ..scene import SceneFile
+from ..task import segments_for
 from ..trajectory import SPEEDS as SPEED_FACTORS
 from ..trajectory import TrajectoryMetrics
 from ..viewer import ViewPlan, segment_excluded, write_viewer
@@ -214,6 +218,50 @@ def experiment_plans(progress) -> list[Plan]:
             plans.append(run_plan(f"{task}-{key}", setup, planner, criterion))
             progress.update()
     return plans
+
+
+# ----- the command interpreter (Sec. 2, Fig. 1) ------------------------------------------------
+
+#: The Sec. 6 PP task as a person would say it, after the paper's "pick up the red cup"
+#: (Sec. 2); crs_pp.toml names the cup and the table it is put on.
+PP_COMMAND = "Please pick up the red cup, put it on the table and then go home."
+COMMAND_COLUMNS = ("segment", "in words", "goal", "interactive", "action", "scene file's goal")
+
+
+def _goal_text(goal) -> str:
+    if isinstance(goal, dict):
+        return "q = [" + ", ".join(f"{v:.3f}" for v in goal["configuration"]) + "] rad"
+    return "[" + ", ".join(f"{v:.3f}" for v in np.asarray(goal, float)) + "] m"
+
+
+def command_section(by: dict[str, Plan]) -> tuple[dict, list[dict]]:
+    """PP_COMMAND interpreted in crs_pp.toml: its segments beside the file's, and whether
+    they are the same. The same segments are the same plans: the PP-S plan above is this
+    command's (nothing is planned again); different ones are planned as PP-S was."""
+    sf = by["PP-S"].setup.sf
+    task = sp.interpret(sf, PP_COMMAND)
+    theirs = segments_for(sf)
+    same = segments_equal(task.segments, theirs)
+    rows = [
+        {"segment": step.segment.name, "in words": describe_step(step, before),
+         "goal": _goal_text(step.segment.goal), "interactive": step.segment.interactive,
+         "action": step.segment.action,
+         "scene file's goal": _goal_text(theirs[k].goal) if k < len(theirs) else "-"}
+        for k, (step, before) in enumerate(zip(task.steps, (None, *task.steps), strict=False))
+    ]  # fmt: skip
+    if same:
+        run = f"the same {len(theirs)} segments as crs_pp.toml's task: the PP-S plan is its plan"
+        status = by["PP-S"].status
+    else:
+        plan = sp.plan_task(file_planner(sf, _settings()), sf.scene, sf.start, task.segments)
+        status = "solved" if plan.solved else "not solved"
+        run = f"segments differ from crs_pp.toml's; planned afresh: {status}"
+    claim = _claim("the command interpreter turns the command into target locations and "
+                   "grip or release actions at the segment end points (Sec. 2, Fig. 1)",
+                   run, same)  # fmt: skip
+    doc = {"command": PP_COMMAND, "task": task.describe(), "same_as_file": same,
+           "status": status, "segments": rows}  # fmt: skip
+    return doc, [claim]
 
 
 # ----- trajectories (Sec. 6.1.1) -----------------------------------------------------------------
@@ -632,6 +680,7 @@ def write_page(out: Path, plans, speed_rows, figs, seconds: float) -> Path:
         "exp": experiment_claims(by),
         "traj": trajectory_claims(paper_rows, equal_rows, [by[k] for k in exp_keys]),
     }  # fmt: skip
+    spoken, claims["command"] = command_section(by)
     sections = [
         _result("Sec. 5, Figs. 5-7: planar arm, sum vs product danger criterion",
                 pick("planar_sum", "planar_product"),
@@ -659,13 +708,19 @@ def write_page(out: Path, plans, speed_rows, figs, seconds: float) -> Path:
                    for f in figs[k])
          + "<h3>Matches the paper?</h3>"
          + report.table(claims["traj"], CLAIM_COLUMNS, "trajectories-matches")),
+        ("Sec. 2, Fig. 1: the PP task as a command",
+         f"<p>Command: <q>{html.escape(PP_COMMAND)}</q> in crs_pp.toml (safeplan do), "
+         "interpreted without planning:</p>"
+         + report.table(spoken["segments"], COMMAND_COLUMNS, "command")
+         + "<h3>Matches the paper?</h3>"
+         + report.table(claims["command"], CLAIM_COLUMNS, "command-matches")),
         ("Parameters", report.table(parameters(), ("parameter", "value", "source"), "parameters")),
         ("Run", f"<p>computed in {seconds:.1f} s by safeplan {sp.__version__}; nothing is "
          "precomputed. Robots are drawn as the planner sees them: the balls of its finest "
          "level; each plan's 3-D viewer (view/) plays it timed at k = 0.5.</p>"),
     ]  # fmt: skip
     summary = {"plans": list(rows.values()), "speeds": paper_rows,
-               "speeds_equal_peaks": equal_rows, "matches": claims}  # fmt: skip
+               "speeds_equal_peaks": equal_rows, "command": spoken, "matches": claims}  # fmt: skip
     atomic.write_json(out / "summary.json", summary)
     return write_text(out / "index.html", report.page("safeplan demo", sections))
 

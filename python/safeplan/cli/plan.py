@@ -84,7 +84,7 @@ def _row(k: int, res, s: dict) -> str:
     )
 
 
-def _write(out: Path, scene_path: str, sf: SceneFile, plan) -> list[dict]:
+def _write(out: Path, scene_path: str, sf: SceneFile, plan, extra: dict) -> list[dict]:
     """Writes every segment, the joined path and task.json into ``out``; prints a table."""
     summaries = []
     print("{:<10} {:<17} {:>9} {:>10} {:>8} {:>8} {:>8}".format(*HEAD))
@@ -100,6 +100,7 @@ def _write(out: Path, scene_path: str, sf: SceneFile, plan) -> list[dict]:
     atomic.write_text(out / "task.csv", _task_csv(joined, sf.scene.robot.joint_names))
     doc = {
         "scene": scene_path,
+        **extra,
         "solved": plan.solved,
         "segments": summaries,
         "path": np.asarray(joined).tolist(),
@@ -148,13 +149,12 @@ def _quantities(text: str) -> tuple[str, ...]:
     return items
 
 
-@command("plan")
-def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog="safeplan plan", description=plain(__doc__))
-    parser.add_argument("scene", help="scene file (TOML)")
+def add_output_options(parser: argparse.ArgumentParser, out_required: bool = True) -> None:
+    """The options of ``plan`` that ``do`` shares: --out, --planner, --speed, --format,
+    --quantities."""
     parser.add_argument(
         "--out",
-        required=True,
+        required=out_required,
         type=out_folder,
         metavar="DIR",
         help="output folder, written whole (a name ending in .json, .csv, ... is refused)",
@@ -184,19 +184,32 @@ def main(argv: list[str]) -> int:
         default=QUANTITIES,
         help="sampled columns: q, then optionally qd, qdd (default q,qd,qdd)",
     )
-    args = parser.parse_args(argv)
-    sf = load_scene(args.scene)
-    if sf.task is None:
-        err = SceneError(f"{args.scene}: the scene has no [task]; nothing to plan")
-        err.field, err.file = "task", str(args.scene)
-        raise err
+
+
+def plan_and_write(sf: SceneFile, segments: list, args, extra: dict | None = None) -> int:
+    """Plans ``segments`` from the file's start, pipelined (``plan_task``), and writes what
+    ``plan`` writes into ``args.out`` (``extra`` goes into task.json); the exit status."""
     planner = planner_for(sf, args.planner)
     with atomic.folder(args.out, owns=OUTPUTS) as out:
-        plan = plan_task(planner, sf.scene, sf.start, segments_for(sf))
-        summaries = _write(out, str(args.scene), sf, plan)
+        plan = plan_task(planner, sf.scene, sf.start, segments)
+        summaries = _write(out, str(args.scene), sf, plan, extra or {})
         timed = _write_timed(out, sf, plan, args)
     print(
         f"wrote {len(summaries)} segments, the joined task path and {len(timed)} timed "
         f"trajectories to {args.out}"
     )
     return 0 if plan.solved else EXIT_NOT_SOLVED
+
+
+@command("plan")
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="safeplan plan", description=plain(__doc__))
+    parser.add_argument("scene", help="scene file (TOML)")
+    add_output_options(parser)
+    args = parser.parse_args(argv)
+    sf = load_scene(args.scene)
+    if sf.task is None:
+        err = SceneError(f"{args.scene}: the scene has no [task]; nothing to plan")
+        err.field, err.file = "task", str(args.scene)
+        raise err
+    return plan_and_write(sf, segments_for(sf), args)
