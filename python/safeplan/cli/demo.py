@@ -250,8 +250,11 @@ def command_section(by: dict[str, Plan]) -> tuple[dict, list[dict]]:
         for k, (step, before) in enumerate(zip(task.steps, (None, *task.steps), strict=False))
     ]  # fmt: skip
     if same:
-        run = f"the same {len(theirs)} segments as crs_pp.toml's task: the PP-S plan is its plan"
         status = by["PP-S"].status
+        run = (
+            f"the same {len(theirs)} segments as crs_pp.toml's task: the PP-S plan is its "
+            f"plan ({status})"
+        )
     else:
         plan = sp.plan_task(file_planner(sf, _settings()), sf.scene, sf.start, task.segments)
         status = "solved" if plan.solved else "not solved"

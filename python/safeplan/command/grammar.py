@@ -22,10 +22,12 @@ __all__ = ["Clause", "ObjectRef", "PersonRef", "Words", "parse", "tokens"]
 
 @dataclass(frozen=True)
 class Words:
-    """What the grammar must know of a scene: people's names and place names, as words."""
+    """What the grammar must know of a scene, as words: people's names, place names and
+    object nouns."""
 
     people: tuple[tuple[str, ...], ...] = ()
     places: tuple[tuple[str, ...], ...] = ()
+    nouns: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -139,7 +141,7 @@ def _clause(ws: list[str], words: Words) -> Clause:
 
 
 def _unknown_verb(verb: str, text: str):
-    near = difflib.get_close_matches(verb, sorted(L.VERBS), n=3, cutoff=0.6)
+    near = difflib.get_close_matches(verb, sorted(L.VERBS), n=3, cutoff=0.7)
     hint = (
         f"; did you mean {_either(near)}?"
         if near
@@ -214,8 +216,10 @@ def _put(rest: list[str], text: str, words: Words) -> Clause:
 def _give(rest: list[str], text: str, words: Words) -> Clause:
     rest = _drop_particles(rest, "over", "back")
     if any(w in L.TO for w in rest):
-        thing, person = _around(rest, L.TO, text, "to whom")
-        return Clause("give", text, _object(thing, text), _person(person, words, text))
+        thing, dest = _around(rest, L.TO, text, "to whom")
+        to = _destination(dest, words, text, to_person=True)
+        kind = "give" if isinstance(to, PersonRef) else "put"  # "bring the cup to the table"
+        return Clause(kind, text, _object(thing, text), to)
     n = _person_prefix(rest, words) or int(_misspelt_person(rest, words))
     if n:  # "give Anna the cup"
         return Clause("give", text, _object(rest[n:], text), _person(rest[:n], words, text))
@@ -268,9 +272,12 @@ def _misspelt_person(ws: list[str], words: Words) -> bool:
     return len(ws) > 1 and bool(difflib.get_close_matches(ws[0], names, n=1, cutoff=0.6))
 
 
-def _destination(ws: list[str], words: Words, text: str) -> ObjectRef | PersonRef:
+def _destination(
+    ws: list[str], words: Words, text: str, to_person: bool = False
+) -> ObjectRef | PersonRef:
     """A person's place ("Anna's lap", "the lap of Anna", "her right hand", "Anna") or an
-    object ("the table")."""
+    object ("the table"). ``to_person`` (give, hand ... to): a person unless the last word
+    is an object's noun ("give the cup to Ana" asks about a person 'ana')."""
     if not ws:
         raise refused("object", text, f"'{text}': on what?")
     t = tuple(ws)
@@ -280,6 +287,7 @@ def _destination(ws: list[str], words: Words, text: str) -> ObjectRef | PersonRe
         or t[0] in L.POSSESSIVE
         or _person_prefix(ws, words) == len(ws)
         or _is_place(t, words)
+        or (to_person and t[-1] not in words.nouns)
     )
     return _person(ws, words, text) if person_like else _object(ws, text)
 

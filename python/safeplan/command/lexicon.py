@@ -50,7 +50,7 @@ SOMEONE = frozenset({"person", "human", "user", "operator", "me", "them", "him",
 #: Possessive words for the last person named ("her hand"); "my" is the speaker's.
 POSSESSIVE = frozenset({"her", "his", "their", "my"})
 #: Pronouns for the object held or last named.
-IT = frozenset({"it", "that", "this"})
+IT = frozenset({"it", "that", "this", "itself"})
 
 #: Where the robot starts and rests: words of "go home", "return to the home position".
 HOME_WORDS = frozenset({"home", "position", "pose", "configuration", "start", "rest"})

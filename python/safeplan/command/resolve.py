@@ -51,7 +51,8 @@ def scene_words(scene) -> Words:
     people = tuple(tuple(h.name.lower().split()) for h in scene.humans)
     places = {tuple(p.split()) for pp in scene.people.values() for p in pp.places}
     places |= {tuple(p.split()) for p in DEFAULT_PLACES}
-    return Words(people, tuple(sorted(places)))
+    nouns = {w for t in scene.objects for n in (t.name, *t.aliases) for w in n.split()[-1:]}
+    return Words(people, tuple(sorted(places)), frozenset(nouns))
 
 
 def display(name: str) -> str:
@@ -253,6 +254,8 @@ class _State:
                 t.label,
                 f"holding the {self.holding.label}, not the {t.label}: put it down first",
             )
+        if not t.graspable:
+            raise refused("object", t.label, f"the {t.label} is not graspable")
         if clause.back:
             goal, where, support = self._back(t)
         else:
