@@ -5,6 +5,7 @@ segment by segment: goal, interactive flag, target regions, action, tool orienta
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -342,8 +343,8 @@ def test_the_lap_is_above_the_thighs_between_hips_and_knees(sf):
     lap = sp.interpret(sf, "reach to Anna's lap")[0].goal
     p = anna.points
     assert lap[2] > max(p["right_hip"][2], p["right_knee"][2])
-    assert min(p["right_hip"][0], p["right_knee"][0]) < lap[0] < max(p["right_hip"][0],
-                                                                     p["right_knee"][0])  # fmt: skip
+    xs = sorted([p["right_hip"][0], p["right_knee"][0]])
+    assert xs[0] < lap[0] < xs[1]
 
 
 def test_the_pp_command_is_the_scene_files_task():
@@ -498,3 +499,39 @@ def test_do_dry_run_prints_the_task_and_plans_nothing(capsys):
     with pytest.raises(SystemExit) as info:  # neither --out nor --dry-run: a usage error
         main(["do", str(DATA / "command_planar.toml"), "go home"])
     assert info.value.code == 2
+
+
+# ----- any words at all ------------------------------------------------------------------------
+
+#: Random commands per run (ours: a second or so); SAFEPLAN_COMMAND_CASES raises it.
+CASES = int(os.environ.get("SAFEPLAN_COMMAND_CASES", "2000"))
+
+
+def test_any_word_sequence_gives_a_task_or_a_command_error(sf):
+    """Seeded random commands from the lexicon, the scene's names and junk: each is a task
+    whose segments are numbered in order, or a CommandError with its field and value."""
+    from safeplan.command import lexicon as L
+
+    vocabulary = sorted(
+        L.VERBS | L.SKIP | L.SOMEONE | L.POSSESSIVE | L.IT | L.HOME_WORDS
+        | set(L.PARTICLES + L.ON + L.TO + L.FROM)
+        | {"cup", "red", "blue", "small", "mug", "box", "bottle", "table", "shelf", "anna",
+           "ben", "anna's", "ben's", "hand", "right", "left", "lap", "of", "and", "then", ",",
+           ".", ";", "?", "up", "top", "could", "you", "xyzzy", "'s", "7", ""}
+    )  # fmt: skip
+    rng = np.random.default_rng(18)
+    outcomes = {"task": 0, "refused": 0}
+    for _ in range(CASES):
+        words = rng.choice(vocabulary, size=int(rng.integers(1, 12)))
+        text = " ".join(words)
+        try:
+            task = sp.interpret(sf, text)
+        except sp.CommandError as e:
+            assert e.field in ("verb", "object", "person", "place", "command"), (text, e.field)
+            assert e.value is not None and str(e), text
+            outcomes["refused"] += 1
+            continue
+        assert [s.name for s in task] == [f"segment{k}" for k in range(len(task))], text
+        assert len(task.describe().splitlines()) == len(task)
+        outcomes["task"] += 1
+    assert outcomes["task"] > 0 and outcomes["refused"] > 0, outcomes

@@ -76,6 +76,29 @@ def _segments(sf) -> list[str]:
     return lines
 
 
+def _objects(sf) -> list[str]:
+    """One line per named object (commands, ``safeplan do``): where it is gripped, what holds
+    it, where things are put on it."""
+    from ..things import support_spot, support_top
+
+    shapes = {o.name: o.shapes for o in sf.scene.obstacles}
+    lines = []
+    for t in sf.scene.objects:
+        parts = []
+        if t.position is not None:
+            parts.append(f"grip at {_fmt(t.position)} m" + (f" on {t.on}" if t.on else ""))
+        if t.held_by is not None:
+            parts.append(f"held by {t.held_by}")
+        if t.support is not None:
+            sh = shapes.get(t.obstacle, ())
+            top, spot = support_top(t, sh), support_spot(t, sh)
+            parts.append(f"support, things put at {_fmt(spot)} m, top z = {top:.3f} m")
+        if not t.graspable:
+            parts.append("not graspable")
+        lines.append(f"  object     {t.label}: {', '.join(parts)}")
+    return lines
+
+
 def summary(sf) -> str:
     """A readable summary of a loaded scene file."""
     scene, robot = sf.scene, sf.scene.robot
@@ -94,6 +117,7 @@ def summary(sf) -> str:
     for o in scene.obstacles:
         kinds = ", ".join(type(s).__name__.lower() for s in o.shapes)
         lines.append(f"  obstacle   {o.name}: {kinds}")
+    lines += _objects(sf)
     lines.append(f"  balls      {n_env} finest balls in the environment")
     d = sf.distance()
     lines.append(
