@@ -429,6 +429,30 @@ def test_objects_that_do_not_fit_the_scene_are_refused(objects, field, reason):
     assert info.value.field == field
 
 
+def test_a_name_of_several_words_answers_to_its_last_word_and_a_first_name():
+    anna = sp.Human.seated([1.05, 0.1, -0.66], [-1.0, 0.0, 0.0], name="Anna Lee")
+    bottle = sp.Thing("water bottle", colour="green", position=[0.5, 0.0, 0.0])
+    scene = sp.Scene(sp.robots.puma560(), [anna], objects=[bottle])
+    for text in ("hand the bottle to Anna", "give Anna Lee the green water bottle",
+                 "pass the water bottle to anna lee's right hand"):  # fmt: skip
+        task = sp.interpret(scene, text)
+        assert np.allclose(task[0].goal, bottle.position) and task[0].action == "grip", text
+        assert task[1].target == [("Anna Lee", "right_hand")], text
+    with pytest.raises(sp.CommandError, match="no red bottle in this scene; the water bottles"):
+        sp.interpret(scene, "pick up the red bottle")
+
+
+def test_a_scene_without_people_or_objects_still_goes_home_and_says_what_is_missing():
+    scene = sp.Scene(sp.robots.puma560())
+    assert sp.interpret(scene, "go home")[0].goal == {
+        "configuration": list(sp.robots.puma560().q_home)
+    }
+    with pytest.raises(sp.CommandError, match="there are no people in this scene"):
+        sp.interpret(scene, "reach to the person's hand")
+    with pytest.raises(sp.CommandError, match="no object 'cup' in this scene; objects: none"):
+        sp.interpret(scene, "pick up the cup")
+
+
 # ----- from scene files -----------------------------------------------------------------------
 
 

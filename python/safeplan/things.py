@@ -104,7 +104,7 @@ class Support:
     place: tuple[float, float] | None = None
 
 
-@dataclass(frozen=True, init=False)
+@dataclass(frozen=True, init=False, eq=False)
 class Thing:
     """A named object of a scene.
 
@@ -117,7 +117,8 @@ class Thing:
     rests on; grasp_height: its grip point's height above a surface it is put on [m]
     (default: ``position.z - top(on)``). held_by / held_in: the person holding it and the
     place (default: their hand-over place). obstacle: the scene obstacle that is its shape.
-    support: a :class:`Support` when things can be put on it.
+    support: a :class:`Support` when things can be put on it. Two things are equal only
+    when they are the same object.
     """
 
     name: str

@@ -39,12 +39,12 @@ EXIT_STATUSES = (
     (EXIT_OK, "done"),
     (
         EXIT_BAD_INPUT,
-        "bad input: a scene file, a setting or a ratings CSV that is not valid "
-        "(check: a scene that is not valid)",
+        "bad input: a scene file, a setting, a ratings CSV or a command (do) that is not "
+        "valid (check: a scene that is not valid)",
     ),
     (EXIT_USAGE, "bad usage: an unknown command or option"),
     (EXIT_OUTPUT, "an output (or another file) could not be written or read"),
-    (EXIT_NOT_SOLVED, "plan: a segment was not solved (its paths are written all the same)"),
+    (EXIT_NOT_SOLVED, "plan, do: a segment was not solved (its paths are written all the same)"),
     (EXIT_INTERRUPTED, "interrupted (Ctrl-C)"),
     (EXIT_BROKEN_PIPE, "the reader of standard output stopped (... | head); nothing printed"),
 )

@@ -34,4 +34,4 @@ def main(argv: list[str]) -> int:
     print(task.describe())
     if args.dry_run:
         return 0
-    return plan_and_write(sf, task.segments, args, {"command": args.text})
+    return plan_and_write(sf, task.segments, args, {"command": args.text}, "command.segments")

@@ -26,10 +26,13 @@ from ..trajectory_files import QUANTITIES
 from . import EXIT_NOT_SOLVED, command, out_folder, plain
 
 
-def _segment_error(sf: SceneFile, k: int, e: SafeplanError) -> SceneError:
-    """An engine error about segment ``k``, as a scene-file error naming the file and segment."""
-    key = f"task.segments[{k}]" + (f".{e.field}" if e.field else "")
-    err = SceneError(f"{sf.path}: task.segments[{k}]: {e}")
+def _segment_error(
+    sf: SceneFile, k: int, e: SafeplanError, base: str = "task.segments"
+) -> SceneError:
+    """An engine error about segment ``k`` of ``base`` (the file's ``task.segments``, or
+    ``do``'s ``command.segments``), as a scene-file error naming the file and segment."""
+    key = f"{base}[{k}]" + (f".{e.field}" if e.field else "")
+    err = SceneError(f"{sf.path}: {base}[{k}]: {e}")
     err.field, err.value, err.file = key, e.value, str(sf.path)
     return err
 
@@ -84,7 +87,7 @@ def _row(k: int, res, s: dict) -> str:
     )
 
 
-def _write(out: Path, scene_path: str, sf: SceneFile, plan, extra: dict) -> list[dict]:
+def _write(out: Path, scene_path: str, sf: SceneFile, plan, extra: dict, base: str) -> list[dict]:
     """Writes every segment, the joined path and task.json into ``out``; prints a table."""
     summaries = []
     print("{:<10} {:<17} {:>9} {:>10} {:>8} {:>8} {:>8}".format(*HEAD))
@@ -92,7 +95,7 @@ def _write(out: Path, scene_path: str, sf: SceneFile, plan, extra: dict) -> list
         try:
             res = plan.segment(k)
         except SafeplanError as e:
-            raise _segment_error(sf, k, e) from None
+            raise _segment_error(sf, k, e, base) from None
         res.write(out, f"segment{k}", sf.scene.robot.joint_names)
         summaries.append(res.summary())
         print(_row(k, res, summaries[-1]))
@@ -186,13 +189,16 @@ def add_output_options(parser: argparse.ArgumentParser, out_required: bool = Tru
     )
 
 
-def plan_and_write(sf: SceneFile, segments: list, args, extra: dict | None = None) -> int:
+def plan_and_write(
+    sf: SceneFile, segments: list, args, extra: dict | None = None, base: str = "task.segments"
+) -> int:
     """Plans ``segments`` from the file's start, pipelined (``plan_task``), and writes what
-    ``plan`` writes into ``args.out`` (``extra`` goes into task.json); the exit status."""
+    ``plan`` writes into ``args.out`` (``extra`` goes into task.json; an engine error names
+    segment k as ``base[k]``); the exit status."""
     planner = planner_for(sf, args.planner)
     with atomic.folder(args.out, owns=OUTPUTS) as out:
         plan = plan_task(planner, sf.scene, sf.start, segments)
-        summaries = _write(out, str(args.scene), sf, plan, extra or {})
+        summaries = _write(out, str(args.scene), sf, plan, extra or {}, base)
         timed = _write_timed(out, sf, plan, args)
     print(
         f"wrote {len(summaries)} segments, the joined task path and {len(timed)} timed "

@@ -48,7 +48,8 @@ class _With:
 
 def scene_words(scene) -> Words:
     """The people's names and the place words of ``scene``, for the grammar."""
-    people = tuple(tuple(h.name.lower().split()) for h in scene.humans)
+    names = [h.name.lower().split() for h in scene.humans]
+    people = tuple({tuple(n) for n in names} | {tuple(n[:1]) for n in names})
     places = {tuple(p.split()) for pp in scene.people.values() for p in pp.places}
     places |= {tuple(p.split()) for p in DEFAULT_PLACES}
     nouns = {w for t in scene.objects for n in (t.name, *t.aliases) for w in n.split()[-1:]}
@@ -107,10 +108,11 @@ class _State:
         named, hits = [], []
         for t in things:
             for noun in (t.name, *t.aliases):
-                n = tuple(noun.split())
-                if len(w) >= len(n) and w[-len(n) :] == n:
+                # "water bottle": "the bottle" and "the green water bottle" name it too
+                n = noun.split()
+                if w[-1] == n[-1]:
                     named.append(t)
-                    if set(w[: -len(n)]) <= set(t.attributes):
+                    if set(w[:-1]) <= {*t.attributes, *n[:-1]}:
                         hits.append(t)
                     break
         if len(hits) == 1:
@@ -180,6 +182,11 @@ class _State:
         for h in humans:
             if tuple(h.lower().split()) == who:
                 return h
+        first = [h for h in humans if tuple(h.lower().split()[: len(who)]) == who]
+        if len(first) == 1:  # "Anna" for "Anna Lee"
+            return first[0]
+        if first:
+            raise refused("person", text, f"which {text}? {', '.join(first)}")
         if any(t.name == text or text in t.aliases for t in self.scene.objects):
             raise refused("person", text, f"the {text} is not a person")
         near = difflib.get_close_matches(text, [h.lower() for h in humans], n=3, cutoff=0.6)
