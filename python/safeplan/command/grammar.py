@@ -76,7 +76,7 @@ def tokens(text: str) -> list[str]:
 
 def parse(text: str, words: Words = Words()) -> list[Clause]:
     """The clauses of ``text``, in order; a CommandError names what cannot be read."""
-    clauses = [_clause(c, words) for c in _split(tokens(text), words)]
+    clauses = [_clause(c, words) for c in _split(tokens(text))]
     if not clauses:
         raise refused("command", text, "nothing to do: the command has no action")
     return clauses
@@ -99,7 +99,7 @@ def _strip(ws: list[str]) -> list[str]:
     return ws
 
 
-def _split(ws: list[str], words: Words) -> list[list[str]]:
+def _split(ws: list[str]) -> list[list[str]]:
     out, current = [], []
     for i, w in enumerate(ws):
         if w in L.SEPARATORS or (w == "and" and _starts_command(ws[i + 1 :])):
@@ -145,7 +145,7 @@ def _unknown_verb(verb: str, text: str):
     hint = (
         f"; did you mean {_either(near)}?"
         if near
-        else ("; commands start with pick up, put, hand, take, reach, go home, retract ...")
+        else "; commands start with pick up, put, hand, take, reach, go home, retract ..."
     )
     return refused("verb", verb, f"unknown verb '{verb}'{hint}")
 
@@ -156,7 +156,8 @@ def _either(names) -> str:
 
 
 def _is_home(verb: str, rest: list[str]) -> bool:
-    """ "go home", "return", "go back to the home position", "come back", "park"."""
+    """Whether it says go home: "go home", "return", "go back to the home position", "come
+    back", "park"."""
     if verb in L.HOME:
         return not rest or set(rest) <= L.HOME_WORDS | {"to", "back"}
     if verb in ("go", "come", "head", "move"):
@@ -168,7 +169,7 @@ def _is_home(verb: str, rest: list[str]) -> bool:
 
 
 def _is_retract(verb: str, rest: list[str]) -> bool:
-    """ "retract", "back off", "back away", "pull back", "move away", "move back"."""
+    """Whether it says retract: "retract", "back off", "pull back", "move away", ..."""
     if verb in L.RETRACT:
         return not rest or rest in (["arm"], ["hand"])
     pairs = {

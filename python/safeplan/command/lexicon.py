@@ -16,7 +16,9 @@ HOME = ("return", "home", "park")
 PARTICLES = ("up", "down", "out", "over", "off", "away", "back")
 
 #: Every word that can start a command (for splitting "X and Y" and for "did you mean").
-VERBS = frozenset(PICK + PUT + GIVE + RECEIVE + REACH + RETRACT + HOME + ("back", "come", "pull"))
+VERBS = frozenset(
+    PICK + PUT + GIVE + RECEIVE + REACH + RETRACT + HOME + ("back", "come", "pull", "step")
+)
 
 #: Words dropped wherever they stand: articles, politeness, fillers.
 SKIP = frozenset(
