@@ -39,12 +39,12 @@ EXIT_STATUSES = (
     (EXIT_OK, "done"),
     (
         EXIT_BAD_INPUT,
-        "bad input: a scene file, a setting or a ratings CSV that is not valid "
-        "(check: a scene that is not valid)",
+        "bad input: a scene file, a setting, a ratings CSV or a command (do) that is not "
+        "valid (check: a scene that is not valid)",
     ),
     (EXIT_USAGE, "bad usage: an unknown command or option"),
     (EXIT_OUTPUT, "an output (or another file) could not be written or read"),
-    (EXIT_NOT_SOLVED, "plan: a segment was not solved (its paths are written all the same)"),
+    (EXIT_NOT_SOLVED, "plan, do: a segment was not solved (its paths are written all the same)"),
     (EXIT_INTERRUPTED, "interrupted (Ctrl-C)"),
     (EXIT_BROKEN_PIPE, "the reader of standard output stopped (... | head); nothing printed"),
 )
@@ -67,6 +67,7 @@ COMMANDS: dict[str, Command] = {
     "check": Command("safeplan.cli.check", "check SCENE...", "validate scene files, summarise"),
     "show": Command("safeplan.cli.show", "show SCENE --out PNG", "draw a scene as planned"),
     "plan": Command("safeplan.cli.plan", "plan SCENE --out DIR", "plan the scene's task"),
+    "do": Command("safeplan.cli.do", 'do SCENE "COMMAND" --out DIR', "plan a spoken command"),
     "demo": Command("safeplan.cli.demo", "demo --out DIR", "the paper's simulations"),
     "study": Command("safeplan.cli.study", "study ...", "the user-study analysis (Sec. 6.2)"),
     "bench": Command("safeplan.cli.bench", "bench WHAT", "benchmarks printed beside a peer"),
