@@ -9,7 +9,8 @@ use crate::error::Result;
 use crate::ik::{solve_all, IkGoal, IkSettings};
 use crate::planning::best_first::best_first;
 use crate::planning::landscape::Landscape;
-use crate::planning::plan::plan_best_first;
+use crate::planning::path_metrics::measure_along;
+use crate::planning::plan::{plan_best_first, unreachable};
 use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Posture, Problem, SceneLandscape};
 use crate::planning::settings::PlannerSettings;
@@ -29,7 +30,7 @@ pub struct Candidate {
 }
 
 /// What the combined search did (Fig. 4).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct BackwardsReport {
     /// Whether the backwards search was used.
     pub used: bool,
@@ -97,6 +98,11 @@ pub fn plan_with_backwards(
     let clock = std::time::Instant::now();
     problem.validate()?;
     problem.robot.check_configuration(start, "start")?;
+    if let Some(r) = unreachable(problem, start, cost)? {
+        let report =
+            BackwardsReport { reason: "the goal is beyond the arm's reach".into(), ..Default::default() };
+        return Ok((r, report));
+    }
     let cands = candidates(problem, start, cost, ik)?;
     let chosen = (0..cands.len())
         .filter(|&i| !cands[i].collision)
@@ -177,6 +183,7 @@ pub fn plan_with_backwards(
     report.intermediate = Some(il);
     report.intermediate_index = Some(il_index);
     let status = if fwd.status == Status::Solved { Status::Solved } else { fwd.status };
+    let along_path = measure_along(problem, cost, &path);
     let result = PlanResult {
         status,
         path,
@@ -185,6 +192,7 @@ pub fn plan_with_backwards(
         expansions: back.expansions + fwd.expansions,
         evaluations: back.evaluations + fwd.evaluations,
         nanoseconds: clock.elapsed().as_nanos() as u64,
+        along_path,
     };
     Ok((result, report))
 }

@@ -10,7 +10,7 @@ use std::time::Instant;
 use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
-use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
 use crate::planning::settings::{Neighbourhood, PlannerSettings};
 
 /// Most joints one grid may span: cells pack into a u128 key, 16 bits a joint.
@@ -97,6 +97,8 @@ struct Search<'a, L: Landscape> {
     clock: Instant,
     q: Vec<f64>,
     q_parent: Vec<f64>,
+    /// Configurations after the goal node that end the path exactly on the goal.
+    tail: Vec<(Vec<f64>, Sample)>,
 }
 
 enum StageEnd {
@@ -154,11 +156,12 @@ impl<'a, L: Landscape> Search<'a, L> {
             let sample = self.nodes[node as usize].sample;
             let q_node = self.config(node);
             // Stage 1 ends only at the switch: the goal alone is not a safe arrival (Sec. 3).
+            // Generated nodes were tested for the goal already; this catches the root.
             if switching {
                 if self.switch_reached(&sample) {
                     return StageEnd::Switch(node);
                 }
-            } else if self.landscape.at_goal(&q_node, &sample) {
+            } else if self.ends_at(&q_node, &sample) {
                 return StageEnd::Goal(node);
             }
             if self.over_budget() {
@@ -186,6 +189,14 @@ impl<'a, L: Landscape> Search<'a, L> {
                 let id = self.nodes.len() as u32;
                 self.nodes.push(Node { cell: next, parent: Some(node), sample: s, stage });
                 visited.insert(nk, id);
+                // The goal is tested when a node is generated (Latombe's BFP), so a path that
+                // already ends at the goal is not lost to the budget before it is popped.
+                if !switching {
+                    let q_next = self.config(id);
+                    if self.ends_at(&q_next, &s) {
+                        return StageEnd::Goal(id);
+                    }
+                }
                 seq += 1;
                 let c = Waypoint::new(self.cost, &weights, s).cost;
                 if c.is_finite() {
@@ -194,6 +205,21 @@ impl<'a, L: Landscape> Search<'a, L> {
             }
         }
         StageEnd::Exhausted
+    }
+
+    /// Whether the path may end at `q`: at the goal, and joined exactly onto it when the goal
+    /// asks for that (`Landscape::goal_tail`, kept in `tail`).
+    fn ends_at(&mut self, q: &[f64], sample: &Sample) -> bool {
+        if !self.landscape.at_goal(q, sample) {
+            return false;
+        }
+        match self.landscape.goal_tail(q, sample) {
+            Some(tail) => {
+                self.tail = tail;
+                true
+            }
+            None => false,
+        }
     }
 
     /// The sample of a neighbour cell when it is within limits, collision-free and reachable
@@ -220,9 +246,14 @@ impl<'a, L: Landscape> Search<'a, L> {
             ids.push(p);
         }
         ids.reverse();
-        let path = ids.iter().map(|&i| self.config(i)).collect();
-        let samples =
+        let mut path: Vec<Vec<f64>> = ids.iter().map(|&i| self.config(i)).collect();
+        let mut samples: Vec<(Sample, u8)> =
             ids.iter().map(|&i| (self.nodes[i as usize].sample, self.nodes[i as usize].stage)).collect();
+        let stage = self.nodes[node as usize].stage;
+        for (q, s) in &self.tail {
+            path.push(q.clone());
+            samples.push((*s, stage));
+        }
         (path, samples)
     }
 
@@ -279,6 +310,7 @@ pub fn best_first<L: Landscape>(
         clock,
         q: start.to_vec(),
         q_parent: start.to_vec(),
+        tail: Vec::new(),
     };
     let stages = settings.stages;
     let (status, end) = if settings.two_stage {
@@ -320,6 +352,7 @@ pub fn best_first<L: Landscape>(
         expansions: search.expansions,
         evaluations: search.evaluations,
         nanoseconds: search.clock.elapsed().as_nanos() as u64,
+        along_path: PathMetrics::UNMEASURED,
     })
 }
 

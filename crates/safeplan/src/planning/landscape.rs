@@ -30,4 +30,10 @@ pub trait Landscape {
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool;
     /// True when the goal is reached at this sample (e.g. tool within tolerance of the goal).
     fn at_goal(&self, q: &[f64], sample: &Sample) -> bool;
+    /// The configurations that take a path from `q` (at the goal by `at_goal`) exactly onto
+    /// the goal, each with its sample, through checked edges; `None` when that motion is not
+    /// free. Empty when `q` itself ends the path (the default: goals reached within a tolerance).
+    fn goal_tail(&mut self, _q: &[f64], _sample: &Sample) -> Option<Vec<(Vec<f64>, Sample)>> {
+        Some(Vec::new())
+    }
 }

@@ -8,8 +8,10 @@ pub mod backwards;
 pub mod best_first;
 pub mod landscape;
 pub mod orientation;
+pub mod path_metrics;
 pub mod plan;
 pub mod potential_field;
+pub mod reach;
 pub mod result;
 pub mod scene;
 pub mod settings;
@@ -19,9 +21,11 @@ pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};
 pub use best_first::best_first;
 pub use landscape::{Landscape, Sample};
 pub use orientation::hold_orientation;
+pub use path_metrics::{measure_along, measure_path, DENSE_STEP};
 pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use potential_field::{potential_field, PotentialFieldSettings};
-pub use result::{PlanResult, Status, Waypoint};
+pub use reach::Reach;
+pub use result::{PathMetrics, PlanResult, Status, Waypoint};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
     Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_MAX_EXPANSIONS, DEFAULT_THRESHOLD,

@@ -156,6 +156,12 @@ pub fn hold_orientation(
         };
         result.waypoints[i] = Waypoint::new(cost, &weights, s);
     }
+    result.along_path = crate::planning::path_metrics::measure_path(
+        &mut land,
+        cost,
+        &result.path,
+        crate::planning::path_metrics::DENSE_STEP,
+    );
     Ok(held)
 }
 

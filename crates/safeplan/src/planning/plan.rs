@@ -5,9 +5,11 @@ use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
 use crate::planning::best_first::best_first;
 use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::path_metrics::{measure_along, measure_path, DENSE_STEP};
 use crate::planning::potential_field::{potential_field, PotentialFieldSettings};
-use crate::planning::result::{PlanResult, Waypoint};
-use crate::planning::scene::{Problem, SceneLandscape};
+use crate::planning::reach::Reach;
+use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::scene::{Goal, Problem, SceneLandscape};
 use crate::planning::settings::PlannerSettings;
 use crate::planning::smoothing::{smooth, SmoothingSettings};
 
@@ -21,6 +23,30 @@ fn check_start(problem: &Problem, land: &mut SceneLandscape, start: &[f64]) -> R
     Ok(())
 }
 
+/// The result `unreachable` when the goal is a position beyond the arm's reach (`Reach`):
+/// the path is the start alone. `None` when the goal may be reachable.
+pub fn unreachable(problem: &Problem, start: &[f64], cost: &Cost) -> Result<Option<PlanResult>> {
+    let Goal::Position(goal) = problem.goal else { return Ok(None) };
+    if Reach::of(&problem.robot).may_reach(goal, problem.goal_tolerance) {
+        return Ok(None);
+    }
+    let clock = std::time::Instant::now();
+    let mut land = SceneLandscape::new(problem);
+    check_start(problem, &mut land, start)?;
+    let sample = land.sample(start);
+    let path = vec![start.to_vec()];
+    Ok(Some(PlanResult {
+        status: Status::Unreachable,
+        along_path: measure_along(problem, cost, &path),
+        path,
+        waypoints: vec![Waypoint::new(cost, &Weights::new(1.0, 1.0, 1.0), sample)],
+        stage2_index: None,
+        expansions: 0,
+        evaluations: land.samples,
+        nanoseconds: clock.elapsed().as_nanos() as u64,
+    }))
+}
+
 /// Best-first (two-stage unless `settings.two_stage` is false) from `start`, then, when
 /// `smoothing` is given, each stage's stretch shortcut on its own so the switch stays put.
 pub fn plan_best_first(
@@ -30,6 +56,9 @@ pub fn plan_best_first(
     settings: &PlannerSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
+    if let Some(r) = unreachable(problem, start, cost)? {
+        return Ok(r);
+    }
     let mut land = SceneLandscape::new(problem);
     check_start(problem, &mut land, start)?;
     let mut result = best_first(&mut land, start, cost, settings, problem.active_joints)?;
@@ -37,6 +66,7 @@ pub fn plan_best_first(
         smooth_result(&mut land, cost, settings, sm, &mut result)?;
     }
     result.evaluations = land.samples;
+    result.along_path = measure_path(&mut land, cost, &result.path, DENSE_STEP);
     Ok(result)
 }
 
@@ -88,6 +118,9 @@ pub fn plan_potential_field(
     settings: &PotentialFieldSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
+    if let Some(r) = unreachable(problem, start, cost)? {
+        return Ok(r);
+    }
     let mut land = SceneLandscape::new(problem);
     check_start(problem, &mut land, start)?;
     let mut r = potential_field(&mut land, start, cost, settings, problem.active_joints)?;
@@ -101,6 +134,7 @@ pub fn plan_potential_field(
         r.nanoseconds += clock.elapsed().as_nanos() as u64;
     }
     r.evaluations = land.samples;
+    r.along_path = measure_path(&mut land, cost, &r.path, DENSE_STEP);
     Ok(r)
 }
 

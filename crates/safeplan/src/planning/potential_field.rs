@@ -10,7 +10,7 @@ use std::time::Instant;
 use crate::cost::{goal_potential, obstacle_potential, Cost, Weights};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
-use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
 
 /// Settings of the potential-field descent. All values are ours.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -180,6 +180,7 @@ pub fn potential_field<L: Landscape>(
         expansions: iterations,
         evaluations,
         nanoseconds: clock.elapsed().as_nanos() as u64,
+        along_path: PathMetrics::UNMEASURED,
     })
 }
 

@@ -17,6 +17,9 @@ pub enum Status {
     BudgetExhausted,
     /// The potential-field planner stopped in a local minimum away from the goal.
     LocalMinimum,
+    /// The goal position is beyond the arm's reach (`planning::reach`): found from a bound on
+    /// the tool's distance from the first joint, before any IK or search.
+    Unreachable,
 }
 
 impl Status {
@@ -28,6 +31,7 @@ impl Status {
             Status::NoSafePath => "no_safe_path",
             Status::BudgetExhausted => "budget_exhausted",
             Status::LocalMinimum => "local_minimum",
+            Status::Unreachable => "unreachable",
         }
     }
 }
@@ -68,4 +72,34 @@ pub struct PlanResult {
     pub evaluations: usize,
     /// Wall time [ns].
     pub nanoseconds: u64,
+    /// Danger and clearance along the whole path, every edge resampled
+    /// (`planning::path_metrics`), not only at the waypoints.
+    pub along_path: PathMetrics,
+}
+
+/// Metrics of a path measured densely: every edge resampled at most `step` apart (max-norm),
+/// waypoints included.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathMetrics {
+    /// The largest danger criterion at any sample (the `danger` term of the waypoints).
+    pub max_danger: f64,
+    /// The smallest obstacle distance D_O at any sample [m].
+    pub min_clearance: f64,
+    /// Whether any sample is in collision.
+    pub collision: bool,
+    /// Configurations measured.
+    pub samples: usize,
+    /// The largest joint step between two samples [rad] (0: not measured yet).
+    pub step: f64,
+}
+
+impl PathMetrics {
+    /// Before measurement: NaN metrics, no samples.
+    pub const UNMEASURED: PathMetrics = PathMetrics {
+        max_danger: f64::NAN,
+        min_clearance: f64::NAN,
+        collision: false,
+        samples: 0,
+        step: 0.0,
+    };
 }

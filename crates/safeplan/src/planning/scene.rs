@@ -6,7 +6,8 @@ use std::sync::Arc;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    robot_distance_among, self_distance, DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry,
+    plane_distance, robot_distance_among, self_distance, DistanceScratch, Environment, Excluded, ObjectRoots,
+    RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
@@ -42,6 +43,9 @@ pub const DEFAULT_POSTURE_HALF_WIDTH: f64 = std::f64::consts::FRAC_PI_4;
 /// Ours: the end effector is at a position goal within 5 cm (half a grid step of the PUMA's
 /// forearm at the paper's 0.1 rad resolution).
 pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.05;
+/// Ours: the final motion onto a configuration goal is split into steps of at most one grid
+/// step of the paper (0.1 rad, max-norm), each one sampled and edge-checked.
+const FINAL_STEP: f64 = 0.1;
 /// Deepest bisection of an edge whose clearance does not certify it (2^-8 of the edge).
 const EDGE_DEPTH: u32 = 8;
 
@@ -64,11 +68,15 @@ pub struct Problem {
     pub active_joints: usize,
     /// The posture potential's target, when imposed (Sec. 4).
     pub posture: Option<Posture>,
-    /// Whether self-collision between non-adjacent links counts as collision.
+    /// Whether self-collision between the link pairs of `RobotGeometry::self_pairs` counts as
+    /// collision.
     pub self_collision: bool,
     /// A configuration closer than this to an obstacle [m] counts as a collision (0: only
     /// overlapping balls collide); see `PlannerSettings::clearance_margin`.
     pub clearance_margin: f64,
+    /// The support plane the base stands on, an obstacle like the others (D_O counts it);
+    /// `None`: no floor.
+    pub floor: Option<SupportPlane>,
 }
 
 impl Problem {
@@ -203,6 +211,13 @@ impl Landscape for SceneLandscape<'_> {
         // As `robot_distance`, with the obstacles gathered in `new`.
         let mut d =
             robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        if let Some(floor) = &p.floor {
+            let (h, _) = plane_distance(&p.geometry, poses, floor);
+            if h < d.distance {
+                d.distance = h.max(0.0);
+                d.collision |= h < 0.0;
+            }
+        }
         if d.distance < p.clearance_margin {
             d.collision = true;
         }
@@ -241,6 +256,31 @@ impl Landscape for SceneLandscape<'_> {
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
         self.edge_free_at(a, b, clearance_a, clearance_b, EDGE_DEPTH)
+    }
+
+    fn goal_tail(&mut self, q: &[f64], sample: &Sample) -> Option<Vec<(Vec<f64>, Sample)>> {
+        let Goal::Configuration(goal) = &self.problem.goal else { return Some(Vec::new()) };
+        let goal = goal.clone();
+        let n = crate::planning::path_metrics::pieces(q, &goal, FINAL_STEP);
+        let mut tail = Vec::with_capacity(n);
+        let (mut prev, mut prev_clear) = (q.to_vec(), sample.measures.obstacle_distance);
+        for k in 1..=n {
+            let mut next = goal.clone();
+            if k < n {
+                crate::planning::path_metrics::lerp_into(q, &goal, k as f64 / n as f64, &mut next);
+            }
+            if next == prev {
+                continue;
+            }
+            let s = self.sample(&next);
+            if s.collision || !self.edge_is_free(&prev, &next, prev_clear, s.measures.obstacle_distance) {
+                return None;
+            }
+            prev_clear = s.measures.obstacle_distance;
+            prev = next.clone();
+            tail.push((next, s));
+        }
+        Some(tail)
     }
 
     fn at_goal(&self, _q: &[f64], sample: &Sample) -> bool {

@@ -128,13 +128,16 @@ pub struct PlannerSettings {
     /// Stop after this much time [s] (ours: 10 s).
     pub max_time: f64,
     /// How close the tool must come to a position goal [m] (ours: 0.05 m); a configuration
-    /// goal is reached within half a grid step.
+    /// goal is reached within half a grid step, and the path then ends exactly on it through
+    /// a checked final edge.
     pub goal_tolerance: f64,
     /// Shortcut the grid path (Sec. 3) without raising its danger or lowering its clearance.
     pub smoothing: bool,
     /// The finer joint step at which shortcuts are checked [rad] (ours: 0.025 rad).
     pub check_step: f64,
-    /// Count collisions between non-adjacent links of the robot (ours: off).
+    /// Count collisions between the robot's link pairs that are not allowed to touch
+    /// (`RobotGeometry::self_pairs`: not adjacent, not in contact by design, not disabled by
+    /// an SRDF). Ours: on; the paper's preset (`PlannerSettings::paper`) has it off.
     pub self_collision: bool,
     /// Clearance margin [m]: a configuration closer than this to an obstacle counts as a
     /// collision, and edges are certified against obstacles grown by it (ours: 0, only
@@ -159,7 +162,7 @@ impl Default for PlannerSettings {
             goal_tolerance: DEFAULT_GOAL_TOLERANCE,
             smoothing: true,
             check_step: DEFAULT_CHECK_STEP,
-            self_collision: false,
+            self_collision: true,
             clearance_margin: 0.0,
             posture_half_width: DEFAULT_POSTURE_HALF_WIDTH,
         }
@@ -167,6 +170,12 @@ impl Default for PlannerSettings {
 }
 
 impl PlannerSettings {
+    /// The planner as the paper published it (Secs. 2-4): the defaults with self-collision
+    /// off, as the paper's simulations and experiments do not model it.
+    pub fn paper() -> PlannerSettings {
+        PlannerSettings { self_collision: false, ..Default::default() }
+    }
+
     /// Checks every range; `dof` is the robot's joint count.
     pub fn validate(&self, dof: usize) -> Result<()> {
         if !(self.resolution.is_finite() && self.resolution > 1e-4 && self.resolution <= 1.0) {

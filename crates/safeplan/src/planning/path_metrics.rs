@@ -1,0 +1,61 @@
+//! Metrics along the whole path: every edge resampled finely, so the reported peak danger and
+//! least clearance hold between waypoints too, not only at them.
+
+use crate::cost::Cost;
+use crate::planning::landscape::Landscape;
+use crate::planning::result::PathMetrics;
+use crate::planning::scene::{Problem, SceneLandscape};
+
+/// Ours: the largest joint step between two measured configurations of a path [rad]
+/// (max-norm), a tenth of the paper's 0.1 rad grid.
+pub const DENSE_STEP: f64 = 0.01;
+
+/// The number of equal pieces that split a -> b into steps of at most `step` (max-norm).
+pub fn pieces(a: &[f64], b: &[f64], step: f64) -> usize {
+    let span = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
+    (span / step).ceil().max(1.0) as usize
+}
+
+/// The configuration a fraction `t` of the way from a to b: `a + t (b - a)`, joint by joint
+/// (the expression a reference resampling must use to reproduce the samples bit for bit).
+pub fn lerp_into(a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+    for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+        *o = x + t * (y - x);
+    }
+}
+
+/// Danger and clearance along `path`: its first configuration, then each edge i -> i+1 at
+/// `k / n` for k = 1..=n, n = `pieces(q_i, q_i+1, step)`.
+pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], step: f64) -> PathMetrics {
+    let mut m = PathMetrics {
+        max_danger: f64::NEG_INFINITY,
+        min_clearance: f64::INFINITY,
+        collision: false,
+        samples: 0,
+        step,
+    };
+    let Some(first) = path.first() else { return PathMetrics::UNMEASURED };
+    let mut q = first.clone();
+    let mut add = |land: &mut L, q: &[f64]| {
+        let s = land.sample(q);
+        m.max_danger = m.max_danger.max(cost.terms(&s.measures).danger);
+        m.min_clearance = m.min_clearance.min(s.measures.obstacle_distance);
+        m.collision |= s.collision;
+        m.samples += 1;
+    };
+    add(land, first);
+    for edge in path.windows(2) {
+        let n = pieces(&edge[0], &edge[1], step);
+        for k in 1..=n {
+            lerp_into(&edge[0], &edge[1], k as f64 / n as f64, &mut q);
+            add(land, &q);
+        }
+    }
+    m
+}
+
+/// `measure_path` over `problem` at `DENSE_STEP`.
+pub fn measure_along(problem: &Problem, cost: &Cost, path: &[Vec<f64>]) -> PathMetrics {
+    let mut land = SceneLandscape::new(problem);
+    measure_path(&mut land, cost, path, DENSE_STEP)
+}
