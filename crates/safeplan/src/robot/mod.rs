@@ -3,7 +3,7 @@
 //!
 //! In order (a file uses only those before it): `joint.rs`, `joint_shape.rs` (what FK may
 //! skip), `link.rs`, `options.rs`, `validate.rs`, `model.rs` (the `Robot`), `dh.rs`,
-//! `urdf_tree.rs`, `urdf.rs`, `builtin.rs`. This file only declares and re-exports.
+//! `urdf_tree.rs`, `srdf.rs`, `urdf.rs`, `builtin.rs`. This file only declares and re-exports.
 
 pub mod builtin;
 pub mod dh;
@@ -12,6 +12,7 @@ pub(crate) mod joint_shape;
 pub(crate) mod link;
 pub(crate) mod model;
 pub(crate) mod options;
+pub mod srdf;
 pub mod urdf;
 mod urdf_tree;
 mod validate;

@@ -33,6 +33,9 @@ pub struct Robot {
     pub allow_lumped_inertia: bool,
     /// Per joint, which parts of its transform FK may skip (derived from `joints`).
     pub joint_shapes: Vec<JointShape>,
+    /// Link pairs (i < j) allowed to touch whatever the configuration, beyond adjacent ones:
+    /// an SRDF's `<disable_collisions>` (`urdf::from_urdf_with_srdf`); empty otherwise.
+    pub allowed_self_pairs: Vec<(usize, usize)>,
 }
 
 impl Robot {
@@ -62,6 +65,7 @@ impl Robot {
             total_mass,
             allow_massless,
             allow_lumped_inertia,
+            allowed_self_pairs: Vec::new(),
         };
         robot.check_configuration(&robot.home, "home")?;
         Ok(robot)
@@ -134,7 +138,9 @@ impl Robot {
             allow_massless: self.allow_massless,
             allow_lumped_inertia: self.allow_lumped_inertia,
         };
-        Robot::new(self.name.clone(), joints, self.links.clone(), options)
+        let mut robot = Robot::new(self.name.clone(), joints, self.links.clone(), options)?;
+        robot.allowed_self_pairs = self.allowed_self_pairs.clone();
+        Ok(robot)
     }
 
     /// A copy with another inertia measure (validated).

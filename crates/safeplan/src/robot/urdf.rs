@@ -69,6 +69,22 @@ pub fn from_urdf(
     defaults: UrdfDefaults,
     options: RobotOptions,
 ) -> Result<Robot> {
+    from_urdf_with_srdf(xml, None, base, tip, defaults, options)
+}
+
+/// As [`from_urdf`], with the link pairs an SRDF's `<disable_collisions>` names allowed to
+/// touch (`Robot::allowed_self_pairs`). A name of a link merged into a moving link stands for
+/// that link; a pair with a link that does not move (the base and what is fixed to it) or is
+/// off the chain is dropped, as the robot's self-distance never checks it; a name that is no
+/// `<link>` of the URDF is refused.
+pub fn from_urdf_with_srdf(
+    xml: &str,
+    srdf: Option<&str>,
+    base: &str,
+    tip: &str,
+    defaults: UrdfDefaults,
+    options: RobotOptions,
+) -> Result<Robot> {
     let doc = parse_document(xml)?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
@@ -83,7 +99,26 @@ pub fn from_urdf(
         Tree::new(joints.iter().map(|j| Edge { name: j.name, parent: j.parent, child: j.child }).collect())?;
     let chain = tree.chain_between(base, tip)?;
     let urdf = Urdf { links: &links, joints: &joints, tree: &tree };
-    build(&name, &urdf, &chain, defaults, options)
+    let (mut robot, members) = build(&name, &urdf, &chain, defaults, options)?;
+    if let Some(srdf) = srdf {
+        let owner: HashMap<&str, usize> =
+            members.iter().enumerate().flat_map(|(i, m)| m.iter().map(move |n| (n.as_str(), i))).collect();
+        for (a, b) in super::srdf::disabled_pairs(srdf)? {
+            for n in [&a, &b] {
+                if !links.contains_key(n.as_str()) {
+                    return Err(Error::model("srdf.disable_collisions", n, "no such <link> in the URDF"));
+                }
+            }
+            if let (Some(&i), Some(&j)) = (owner.get(a.as_str()), owner.get(b.as_str())) {
+                if i != j {
+                    robot.allowed_self_pairs.push((i.min(j), i.max(j)));
+                }
+            }
+        }
+        robot.allowed_self_pairs.sort_unstable();
+        robot.allowed_self_pairs.dedup();
+    }
+    Ok(robot)
 }
 
 /// Refuses a joint whose parent or child, or a requested link (`named`), is not a `<link>`.
@@ -337,6 +372,8 @@ fn parse_joint<'a>(node: &roxmltree::Node<'a, '_>) -> Result<UrdfJoint<'a>> {
 /// Mass properties and shapes accumulated into one moving link.
 struct Body {
     name: String,
+    /// The URDF links merged into it, its own first.
+    members: Vec<String>,
     inertial: Option<Inertial>,
     collision: Vec<Shape>,
 }
@@ -358,6 +395,7 @@ impl Body {
             if let Some(link) = urdf.links.get(name) {
                 self.merge(link, &pose);
             }
+            self.members.push(name.to_string());
             let fixed = urdf.tree.child_joints(name).iter().map(|&j| &urdf.joints[j]);
             let fixed: Vec<_> = fixed.filter(|j| j.kind == "fixed" && !on_chain.contains(j.child)).collect();
             stack.extend(fixed.into_iter().rev().map(|j| (j.child, pose.compose(&j.origin))));
@@ -406,7 +444,7 @@ fn build(
     chain: &[usize],
     defaults: UrdfDefaults,
     mut options: RobotOptions,
-) -> Result<Robot> {
+) -> Result<(Robot, Vec<Vec<String>>)> {
     let on_chain: HashSet<&str> = chain.iter().map(|&j| urdf.joints[j].child).collect();
     let mut out_joints = Vec::new();
     let mut bodies: Vec<Body> = Vec::new();
@@ -423,7 +461,8 @@ fn build(
         }
         out_joints.push(moving_joint(j, &pending, defaults)?);
         pending = Pose::IDENTITY;
-        let mut body = Body { name: j.child.to_string(), inertial: None, collision: Vec::new() };
+        let mut body =
+            Body { name: j.child.to_string(), members: Vec::new(), inertial: None, collision: Vec::new() };
         body.absorb(urdf, j.child, &Pose::IDENTITY, &on_chain);
         bodies.push(body);
     }
@@ -435,8 +474,9 @@ fn build(
         ));
     }
     options.tool = pending.compose(&options.tool);
+    let members = bodies.iter().map(|b| b.members.clone()).collect();
     let out_links = bodies.into_iter().map(|b| moving_link(b, &options)).collect::<Result<Vec<_>>>()?;
-    Robot::new(name, out_joints, out_links, options)
+    Ok((Robot::new(name, out_joints, out_links, options)?, members))
 }
 
 /// The engine's joint for a movable URDF joint of the chain, `pending` after the last body.

@@ -2,7 +2,7 @@
 
 use super::leaf_lattice::LeafLine;
 use super::link_capsule::LinkCapsule;
-use super::self_pairs::pairs_apart_at;
+use super::self_pairs::checked_pairs;
 use super::tree_layout::TreeLayout;
 use crate::error::{Error, Result};
 use crate::geometry::build::shape::Shape;
@@ -26,9 +26,11 @@ pub struct RobotGeometry {
     /// Link names, as in `Robot::links`.
     pub link_names: Vec<String>,
     /// Link pairs (i < j) checked by `self_distance`: not adjacent (j > i + 1), both with
-    /// geometry, and apart at the home configuration (pairs in contact there, such as the
-    /// links of a spherical wrist, are taken as touching by design; ours, as MoveIt's setup
-    /// assistant disables "default" collisions).
+    /// geometry, apart at the home configuration (pairs in contact there, such as the links
+    /// of a spherical wrist, are taken as touching by design, as MoveIt's setup assistant
+    /// disables "default" collisions), not in contact in nearly every seeded sample
+    /// ("always"), and not allowed by the model (`Robot::allowed_self_pairs`, from an SRDF);
+    /// see `self_pairs.rs`.
     pub self_pairs: Vec<(usize, usize)>,
     pub(crate) offsets: Vec<usize>,
     /// Index of each link's first leaf in a flat array of all leaves (one past the last at the end).
@@ -108,7 +110,7 @@ impl RobotGeometry {
                 _ => Vec::new(),
             })
             .collect();
-        let self_pairs = pairs_apart_at(&links, robot, &robot.home);
+        let self_pairs = checked_pairs(&links, robot);
         Ok(RobotGeometry { links, link_names, self_pairs, offsets, leaf_offsets, layouts, capsules, lines })
     }
 

@@ -1,5 +1,9 @@
-//! Which link pairs the self-distance query checks: non-adjacent pairs with geometry that are
-//! apart at the robot's home configuration (`RobotGeometry::self_pairs`).
+//! Which link pairs the self-distance query checks (`RobotGeometry::self_pairs`): as MoveIt's
+//! setup assistant writes an SRDF, every pair with geometry except the adjacent ones, those
+//! in contact at the home configuration ("default"), those in contact in nearly every seeded
+//! sample of the joint ranges ("always"), and those the model allows (an SRDF's
+//! `<disable_collisions>`). Pairs never seen in contact are kept: skipping them would trade
+//! safety for speed on the strength of a sample.
 
 use crate::geometry::build::ball::Ball;
 use crate::geometry::build::distance_ball_ball::ball_distance;
@@ -8,11 +12,47 @@ use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::math::Pose;
 use crate::robot::model::Robot;
 
+/// Ours: seeded samples of the joint ranges that decide which pairs are always in contact.
+pub const CONTACT_SAMPLES: usize = 200;
+/// Ours, as MoveIt's setup assistant: a pair in contact in at least this fraction of the
+/// samples is in contact by design ("always").
+pub const ALWAYS_IN_CONTACT: f64 = 0.95;
+
+/// The pairs `RobotGeometry::self_pairs` holds for `robot` (see the module doc).
+pub(crate) fn checked_pairs(links: &[Option<SphereTree>], robot: &Robot) -> Vec<(usize, usize)> {
+    let candidates: Vec<(usize, usize)> = pairs_apart_at(links, robot, &robot.home)
+        .into_iter()
+        .filter(|p| !robot.allowed_self_pairs.contains(p))
+        .collect();
+    let mut contacts = vec![0usize; candidates.len()];
+    let mut frames = Frames::new(robot);
+    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut q = robot.home.clone();
+    for _ in 0..CONTACT_SAMPLES {
+        for (v, j) in q.iter_mut().zip(&robot.joints) {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let (lo, hi) =
+                (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
+            *v = lo + u * (hi - lo);
+        }
+        forward_kinematics_into(robot, &q, &mut frames);
+        let poses = &frames.links[1..];
+        for (k, &(i, j)) in candidates.iter().enumerate() {
+            if let (Some(ti), Some(tj)) = (&links[i], &links[j]) {
+                contacts[k] += usize::from(!pair_apart(ti, &poses[i], tj, &poses[j]));
+            }
+        }
+    }
+    let always = (ALWAYS_IN_CONTACT * CONTACT_SAMPLES as f64).ceil() as usize;
+    candidates.into_iter().zip(contacts).filter(|&(_, c)| c < always).map(|(p, _)| p).collect()
+}
+
 /// Non-adjacent pairs of `links` (one hierarchy per link of `robot`, `None` without geometry)
 /// that are apart (distance > 0) at configuration `q`.
 /// Quadratic in the link count: a pair whose root balls are apart is apart (every leaf is
 /// inside its root), and only the others are compared leaf to leaf.
-pub(crate) fn pairs_apart_at(links: &[Option<SphereTree>], robot: &Robot, q: &[f64]) -> Vec<(usize, usize)> {
+fn pairs_apart_at(links: &[Option<SphereTree>], robot: &Robot, q: &[f64]) -> Vec<(usize, usize)> {
     let mut frames = Frames::new(robot);
     forward_kinematics_into(robot, q, &mut frames);
     let poses = &frames.links[1..];
