@@ -44,6 +44,7 @@ pub fn planner_entry(data: &[u8]) {
         posture: None,
         self_collision: input.one_in(2),
         clearance_margin: 0.0,
+        floor: None,
     };
     let start = scene::configuration(&mut input, robot);
     let cost = Cost::default();

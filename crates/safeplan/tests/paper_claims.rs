@@ -65,6 +65,7 @@ fn problem() -> Problem {
         posture: None,
         self_collision: false,
         clearance_margin: 0.0,
+        floor: None,
     }
 }
 

@@ -193,6 +193,7 @@ proptest! {
             posture: None,
             self_collision: true,
             clearance_margin: 0.0,
+            floor: None,
         };
         let start = within_limits(&robot, &start);
         let planner = PlannerSettings { max_expansions: 3000, ..PlannerSettings::default() };

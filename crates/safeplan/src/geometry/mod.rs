@@ -12,7 +12,7 @@
 //!   (blocks), grids and lines of leaves, link capsules, the robot's and the environment's
 //!   hierarchies;
 //! - [`query`]: the distance queries: the root stage, the descent, blocks and grids compared,
-//!   robot–environment, self distance, batches, and the brute-force references.
+//!   robot–environment, self distance, the support plane, batches, and the brute-force references.
 //!
 //! This file only declares and re-exports; the public names live here.
 
@@ -34,6 +34,7 @@ pub use layout::robot_geometry::RobotGeometry;
 pub use query::brute_force::{robot_distance_brute_force, self_distance_brute_force};
 pub use query::distance::Distance;
 pub use query::distance_batch::{distance_batch, distance_batch_each, DistanceQuery};
+pub use query::distance_plane::{plane_distance, SupportPlane};
 pub use query::distance_robot_environment::robot_distance;
 pub(crate) use query::distance_robot_environment::robot_distance_among;
 pub use query::distance_self::self_distance;

@@ -5,7 +5,8 @@
 //! a branch and bound), `descend.rs` (the descent over two hierarchies), `descend_blocks.rs`
 //! (small pairs compared leaf to leaf), `compare_lattice.rs` (leaves against a grid in O(1)),
 //! `root_stage.rs` (the first level), `distance.rs` (the result), `scratch.rs` (reused
-//! buffers), `distance_robot_environment.rs`, `distance_self.rs`, `brute_force.rs` (the
+//! buffers), `distance_robot_environment.rs`, `distance_self.rs`, `distance_plane.rs` (the exact
+//! support plane), `brute_force.rs` (the
 //! references), `distance_batch.rs`.
 
 pub mod brute_force;
@@ -14,6 +15,7 @@ pub(crate) mod descend;
 pub(crate) mod descend_blocks;
 pub mod distance;
 pub mod distance_batch;
+pub mod distance_plane;
 pub mod distance_robot_environment;
 pub mod distance_self;
 pub(crate) mod root_stage;
