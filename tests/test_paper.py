@@ -43,9 +43,11 @@ def test_product_criterion_arrives_at_the_person_with_lower_inertia_than_the_sum
 
 @pytest.mark.parametrize("name", ["crs_pp", "crs_rr"])
 def test_safe_paths_have_lower_danger_than_potential_field_paths(name):
+    # The paper's planners as published (PlannerSettings.paper: no self-collision).
     sf = sp.load_scene(f"examples/scenes/{name}.toml")
-    safe, safe_status = _plan_task(sp.SafePlanner(), sf)
-    pf, pf_status = _plan_task(sp.PotentialFieldPlanner(), sf)
+    paper = sp.PlannerSettings.paper()
+    safe, safe_status = _plan_task(sp.SafePlanner(settings=paper), sf)
+    pf, pf_status = _plan_task(sp.PotentialFieldPlanner(settings=paper), sf)
     assert all(s == "solved" for s in safe_status), safe_status
     assert safe.mean() < 0.9 * pf.mean(), (safe.mean(), pf.mean())
     if all(s == "solved" for s in pf_status):

@@ -59,11 +59,39 @@ def test_bad_input_raises_naming_the_field(scene):
         sp.SafePlanner(settings=sp.PlannerSettings(max_time=0.0)).plan(scene, START, goal)
 
 
-def test_an_unreachable_goal_is_a_status_not_a_hang(scene):
-    settings = sp.PlannerSettings(max_expansions=2000)
-    res = sp.SafePlanner(settings=settings).plan(scene, START, [5.0, 0.0, 0.0], backwards=False)
-    assert res.status in ("budget_exhausted", "no_path")
-    assert res.expansions <= 2000
+def test_a_goal_beyond_the_reach_is_unreachable_before_any_search(scene):
+    for backwards in (False, True):
+        res = sp.SafePlanner().plan(scene, START, [5.0, 0.0, 0.0], backwards=backwards)
+        assert res.status == "unreachable" and res.expansions == 0 and len(res.path) == 1
+        assert res.backwards is None or res.backwards["candidates"] == []
+    res = sp.PotentialFieldPlanner().plan(scene, START, [5.0, 0.0, 0.0])
+    assert res.status == sp.Status.UNREACHABLE
+
+
+def test_a_goal_within_reach_but_not_found_in_the_budget_is_budget_exhausted(scene):
+    settings = sp.PlannerSettings(max_expansions=20)
+    res = sp.SafePlanner(settings=settings).plan(scene, START, [0.2, -0.6, 0.3], backwards=False)
+    assert res.status == "budget_exhausted" and res.expansions <= 20
+
+
+def test_the_dense_path_metrics_equal_a_resampling_of_the_path_in_python(scene):
+    planner = sp.SafePlanner()
+    goal = scene.humans[0].hand_position("right")
+    res = planner.plan(scene, START, goal, interactive=True, target="right_hand")
+    assert res.solved and len(res.path) > 2
+    step = res.along_path["step"]
+    assert step == 0.01
+    qs = [res.path[0]]
+    for a, b in zip(res.path[:-1], res.path[1:], strict=True):
+        n = max(int(np.ceil(np.abs(b - a).max() / step)), 1)
+        qs += [a + (k / n) * (b - a) for k in range(1, n + 1)]
+    dense = planner.evaluate(scene, np.array(qs), goal, interactive=True, target="right_hand")
+    assert res.along_path["samples"] == len(qs)
+    assert abs(res.max_danger - dense["danger"].max()) <= 1e-12
+    assert abs(res.min_clearance - dense["obstacle_distance"].min()) <= 1e-12
+    assert res.max_danger >= res.metrics["danger"].max()
+    assert res.min_clearance <= res.metrics["obstacle_distance"].min()
+    assert res.summary()["max_danger"] == res.max_danger
 
 
 def test_terms_can_be_evaluated_alone_for_any_q(scene):
@@ -174,7 +202,7 @@ def test_statuses_are_an_enum_that_still_compares_and_writes_as_text(scene, tmp_
     settings = sp.PlannerSettings(max_expansions=50)
     res = sp.SafePlanner(settings=settings).plan(scene, START, [5.0, 0.0, 0.0], backwards=False)
     assert isinstance(res.status, sp.Status)
-    assert res.status in (sp.Status.BUDGET_EXHAUSTED, sp.Status.NO_PATH)
+    assert res.status is sp.Status.UNREACHABLE
     assert res.status == res.status.value and f"{res.status}" == res.status.value
     import json
 

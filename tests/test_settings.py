@@ -250,28 +250,58 @@ def test_a_plan_with_a_clearance_margin_keeps_that_far_from_obstacles():
     assert res.metrics["obstacle_distance"].min() >= margin
 
 
-def test_the_floor_is_an_obstacle_under_the_robot(tmp_path):
+def test_the_floor_is_an_exact_plane_under_the_robot_by_default(tmp_path):
     path = tmp_path / "f.toml"
-    path.write_text(PUMA + "[floor]\nz = -0.66\n")
+    path.write_text(PUMA)
     sf = load_scene(path)
-    assert [o.name for o in sf.scene.obstacles] == ["floor"]
-    d = sf.scene.distance(sf.start)
-    assert "floor" in d.closest and 0.3 < float(d.distance) < 0.66
-    low = sf.scene.distance([0.0, 0.2, 1.8, 0.0, 0.0, 0.0])
-    assert float(low.distance) < float(d.distance)
+    # Not given: the PUMA560's mounting plane, its pedestal's foot; not a ball obstacle.
+    assert sf.scene.floor == -0.66 and sf.scene.obstacles == []
+    # The first link turns about the vertical: it stands on the plane by construction.
+    assert sf.scene.core.floor_links == [1, 2, 3, 4, 5]
+    start, _ = sf.scene.core.floor_distance(sf.start.tolist())
+    low, _ = sf.scene.core.floor_distance([0.0, -0.5, 0.7, 0.0, 0.0, 0.0])
+    assert 0.3 < start < 0.66 and low < start
+    # The planner's clearance counts the plane: the lowest balls' height, no other obstacle.
+    terms = planner_for(sf).evaluate(sf.scene, [sf.start], [0.5, 0.0, 0.0])
+    assert terms["obstacle_distance"][0] == start
+    path.write_text(PUMA + "[floor]\nz = -0.5\n")
+    raised, _ = load_scene(path).scene.core.floor_distance(sf.start.tolist())
+    assert abs(raised - (start - 0.16)) < 1e-12
 
 
-def test_a_floor_above_the_robot_base_puts_the_start_in_collision(tmp_path):
+def test_a_floor_can_be_disabled_and_is_none_on_a_scene_built_in_python(tmp_path):
+    path = tmp_path / "f.toml"
+    path.write_text(PUMA + "[floor]\nenabled = false\n")
+    sf = load_scene(path)
+    assert sf.scene.floor is None and sf.scene.core.floor_distance(sf.start.tolist()) is None
+    assert sp.Scene(sp.robots.puma560()).floor is None
+
+
+def test_a_floor_above_the_robot_base_puts_the_start_below_it(tmp_path):
     path = tmp_path / "f.toml"
     path.write_text(PUMA + "[floor]\nz = 0.3\n")
-    with pytest.raises(sp.SceneError, match="collision"):
+    with pytest.raises(sp.SceneError, match="below the floor"):
         load_scene(path)
+
+
+def test_a_plan_stays_above_the_floor_along_the_whole_path(tmp_path):
+    # A goal low in front of the robot, 5 cm above a floor raised to just under it.
+    path = tmp_path / "f.toml"
+    path.write_text(PUMA + "[floor]\nz = -0.45\n")
+    sf = load_scene(path)
+    res = planner_for(sf).plan(sf.scene, sf.start, [0.55, 0.1, -0.3])
+    assert res.solved
+    assert res.along_path["min_clearance"] > 0.0 and not res.along_path["collision"]
+    heights = [sf.scene.core.floor_distance(q.tolist())[0] for q in res.path]
+    assert min(heights) > 0.0
 
 
 def test_self_collision_from_a_scene_file_reaches_the_planner(tmp_path):
     path = tmp_path / "s.toml"
-    path.write_text(EMPTY + "[planner]\nself_collision = true\n")
-    assert planner_for(load_scene(path)).settings.self_collision is True
+    path.write_text(EMPTY)
+    assert planner_for(load_scene(path)).settings.self_collision is True  # the default
+    path.write_text(EMPTY + "[planner]\nself_collision = false\n")
+    assert planner_for(load_scene(path)).settings.self_collision is False
 
 
 def test_check_says_what_a_retract_after_a_hand_over_leaves_out(capsys):

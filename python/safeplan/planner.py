@@ -162,6 +162,7 @@ class _BestFirstBase:
             settings=self.settings_dict(),
             backwards=raw.get("backwards"),
             orientation_held=raw.get("orientation_held"),
+            along_path=raw["along_path"],
         )
 
     def evaluate(

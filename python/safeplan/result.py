@@ -30,6 +30,9 @@ class Status(StrEnum):
     BUDGET_EXHAUSTED = "budget_exhausted"
     #: The potential-field planner stopped in a local minimum away from the goal.
     LOCAL_MINIMUM = "local_minimum"
+    #: The goal position is beyond the arm's reach: a bound on the tool's distance from the
+    #: first joint (``planning/reach.rs``), checked before any IK or search.
+    UNREACHABLE = "unreachable"
     #: A task segment after one that was not solved: never searched (``plan_task``).
     NOT_PLANNED = "not_planned"
 
@@ -70,6 +73,10 @@ class PlanResult:
     backwards: dict | None = None
     #: Per waypoint, whether the tool orientation asked for was held; None when none was.
     orientation_held: list[bool] | None = None
+    #: The whole path measured densely, every edge resampled at most ``step`` [rad] apart
+    #: (max-norm; ``planning/path_metrics.rs``): ``max_danger``, ``min_clearance`` [m],
+    #: ``collision`` (any sample in contact), ``samples``, ``step``. Empty when not measured.
+    along_path: dict = field(default_factory=dict)
 
     def __post_init__(self):
         self.status = Status(self.status)
@@ -80,13 +87,29 @@ class PlanResult:
         return self.status is Status.SOLVED
 
     @property
+    def max_danger(self) -> float:
+        """The largest danger along the whole densely resampled path (``along_path``); the
+        waypoints' largest where the path was not measured."""
+        return float(self.along_path.get("max_danger", np.max(self.metrics["danger"])))
+
+    @property
+    def min_clearance(self) -> float:
+        """The smallest obstacle distance along the whole densely resampled path [m]
+        (``along_path``); the waypoints' smallest where the path was not measured."""
+        return float(
+            self.along_path.get("min_clearance", np.min(self.metrics["obstacle_distance"]))
+        )
+
+    @property
     def seconds(self) -> float:
         """The search's wall time [s]."""
         return self.nanoseconds * 1e-9
 
     def summary(self) -> dict:
-        """The numbers a table shows: status, waypoints, path length [rad], danger (max,
-        mean), the closest CoM and obstacle distances [m], expansions, planning time [ms]."""
+        """The numbers a table shows: status, waypoints, path length [rad], ``max_danger``
+        and ``min_clearance`` [m] along the whole path (densely resampled), the waypoints'
+        mean danger and closest CoM and obstacle distances [m], expansions, planning time
+        [ms]."""
         m = self.metrics
         return {
             "planner": self.planner,
@@ -95,7 +118,8 @@ class PlanResult:
             "path_length_rad": float(np.abs(np.diff(self.path, axis=0)).sum())
             if len(self.path) > 1
             else 0.0,
-            "max_danger": float(np.max(m["danger"])),
+            "max_danger": self.max_danger,
+            "min_clearance": self.min_clearance,
             "mean_danger": float(np.mean(m["danger"])),
             "min_com_distance": float(np.min(m["com_distance"])),
             "min_obstacle_distance": float(np.min(m["obstacle_distance"])),
@@ -128,6 +152,7 @@ class PlanResult:
             "evaluations": self.evaluations,
             "nanoseconds": self.nanoseconds,
             "settings": self.settings,
+            "along_path": self.along_path,
             "path": self.path.tolist(),
             "metrics": {k: v.tolist() for k, v in self.metrics.items()},
         }

@@ -194,18 +194,18 @@ def from_dh(
     return Robot._from_dh(name, convention, parsed, _options(options, **option_overrides))
 
 
-def _read_utf8(path: Path) -> str:
-    """A URDF file's text; a byte that is not UTF-8 is a ModelError naming its line."""
+def _read_utf8(path: Path, field: str = "urdf") -> str:
+    """A URDF (or SRDF) file's text; a byte that is not UTF-8 is a ModelError naming its line."""
     try:
         data = path.read_bytes()
     except OSError as err:
-        raise invalid(ModelError, "urdf", str(path), f"cannot be read ({err.strerror})") from None
+        raise invalid(ModelError, field, str(path), f"cannot be read ({err.strerror})") from None
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as err:
         line = data[: err.start].count(b"\n") + 1
         reason = f"line {line}: not UTF-8 ({err.reason})"
-        raise invalid(ModelError, "urdf", str(path), reason) from None
+        raise invalid(ModelError, field, str(path), reason) from None
 
 
 def from_urdf(
@@ -217,6 +217,7 @@ def from_urdf(
     max_acceleration: float = 5.0,
     max_jerk: float = 50.0,
     max_velocity: float = 1.0,
+    srdf: str | Path | None = None,
     **option_overrides,
 ) -> Robot:
     """A robot from a URDF file (or URDF text): the chain from link ``base`` to link ``tip``.
@@ -226,19 +227,15 @@ def from_urdf(
     error unless ``allow_massless=True``. URDF has no acceleration or jerk limits: those given
     here (ours: 5 rad/s^2, 50 rad/s^3) apply to every joint; ``max_velocity`` only where the
     URDF gives none.
+
+    srdf: an SRDF file (or SRDF text) whose ``<disable_collisions link1 link2>`` pairs may
+    touch (self-collision is not checked between them); a name of a link merged into a
+    moving link stands for it, pairs with the static base are dropped, a name that is no
+    link of the URDF is refused. Without it the pairs come from the model alone (adjacent,
+    in contact at home or in nearly every sample: ``RobotGeometry::self_pairs``).
     """
-    text = str(source)
-    if not text.lstrip().startswith("<"):
-        path = Path(text)
-        try:
-            is_file = path.is_file()
-        except (OSError, ValueError):  # a name too long, or with a NUL: no file of ours
-            is_file = False
-        if not is_file:
-            raise invalid(
-                ModelError, "urdf", text[:200], "no such file, and not URDF text (no '<')"
-            )
-        text = _read_utf8(path)
+    text = _xml_text(source, "urdf")
+    srdf_text = None if srdf is None else _xml_text(srdf, "srdf")
     return Robot._from_urdf(
         text,
         base,
@@ -247,7 +244,23 @@ def from_urdf(
         max_acceleration,
         max_jerk,
         max_velocity,
+        srdf_text,
     )
+
+
+def _xml_text(source: str | Path, field: str) -> str:
+    """``source`` itself when it is XML text (starts with '<'), else the file it names."""
+    text = str(source)
+    if text.lstrip().startswith("<"):
+        return text
+    path = Path(text)
+    try:
+        is_file = path.is_file()
+    except (OSError, ValueError):  # a name too long, or with a NUL: no file of ours
+        is_file = False
+    if not is_file:
+        raise invalid(ModelError, field, text[:200], "no such file, and not XML text (no '<')")
+    return _read_utf8(path, field)
 
 
 def panda_urdf_path() -> Path:

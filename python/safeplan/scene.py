@@ -106,6 +106,10 @@ class Scene:
     ``(name, shape)`` pairs. levels: hierarchy levels (ours: 4). link_radius: capsule radius
     [m] for links without collision geometry. link_spheres: optional explicit balls per link,
     ``{link_name: [[x, y, z, r], ...]}`` in the link frame (as spherized URDFs give them).
+    floor: height [m] of the support plane the base stands on (base frame z): the half-space
+    below it is an obstacle to the planners (exact, not balls; ``planning/scene.rs``), except
+    for links whose height no joint changes; None (the default here): no floor. Scene files
+    have one by default (``[floor]``).
     """
 
     def __init__(
@@ -117,8 +121,10 @@ class Scene:
         levels: int = LEVELS,
         link_radius: float = LINK_RADIUS,
         link_spheres: dict[str, list[list[float]]] | None = None,
+        floor: float | None = None,
     ):
         self.robot = robot
+        self.floor = None if floor is None else float(floor)
         self.humans = list(humans)
         self.obstacles = _named(obstacles, "obstacle")
         names = [o.name for o in self.obstacles]
@@ -142,6 +148,7 @@ class Scene:
             levels,
             link_radius,
             spheres,
+            self.floor,
         )
 
     def human(self, name: str) -> tuple[int, Human]:
@@ -489,21 +496,26 @@ class PotentialFieldModel(_Model):
     output_step: PositiveReal = _engine(PotentialFieldSettings, _PF, "output_step")
 
 
-#: Ours: the floor is a slab this thick [m]. Its finest balls (1024 for the default 4 m slab,
-#: radius 0.10 m) reach up to 5 cm above its top: a conservative floor, as every obstacle is.
-FLOOR_THICKNESS = 0.1
-#: Ours: the side of the floor's square slab, centred under the robot's base [m].
-FLOOR_EXTENT = 4.0
+#: Ours: where each built-in robot's base stands, as a height in its base frame [m] (the
+#: default [floor]); any other robot stands on z = 0. The PUMA560's frame 0 (Corke's) is at
+#: its shoulder, on a 0.66 m pedestal.
+MOUNTING_PLANE = {"puma560": -0.66}
 
 
 class FloorModel(_Model):
-    """The floor, a support plane at height ``z``: an obstacle named "floor", a square slab
-    ``extent`` wide and FLOOR_THICKNESS thick whose top is at ``z``, under the robot's base."""
+    """The support plane the robot's base stands on (a floor or a table top), on by default:
+    the half-space below height ``z`` of the base frame is an obstacle to the planners, exact
+    (a ball's distance to it is its centre's height less its radius). Links whose height no
+    joint changes (a first link turning about the vertical, standing on the plane by
+    construction) are not checked against it."""
 
-    z: Coordinate = Field(description="height of the floor's top surface [m]")
-    extent: Positive = Field(
-        FLOOR_EXTENT, description="side of the square slab, centred under the base [m] (ours)"
+    z: Coordinate | None = Field(
+        None,
+        description="height of the support plane [m], base frame (default: the base's "
+        "mounting plane, z = 0 but for the built-in PUMA560, whose base frame is at its "
+        "shoulder: MOUNTING_PLANE)",
     )
+    enabled: bool = Field(True, description="whether the support plane is an obstacle")
 
 
 class SceneModel(_Model):
@@ -515,7 +527,7 @@ class SceneModel(_Model):
     start: list[Finite] | Literal["home"] = "home"
     humans: list[HumanModel] = []
     obstacles: list[ObstacleModel] = []
-    floor: FloorModel | None = None
+    floor: FloorModel = FloorModel()
     planner: PlannerModel = PlannerModel()
     cost: CostModel = CostModel()
     potential_field: PotentialFieldModel = PotentialFieldModel()
@@ -832,15 +844,13 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     if dup:
         raise _Fail("obstacles/humans.name", dup, "names must be unique")
     obstacles = [_obstacle(o) for o in model.obstacles]
-    if model.floor is not None:
-        if "floor" in names:
-            raise _Fail("obstacles/humans.name", "floor", "the name 'floor' is the [floor]'s")
-        obstacles.append(_floor(model.floor))
     settings = _settings(model)
     spheres = model.robot.link_spheres
+    floor = _floor_height(model) if model.floor.enabled else None
     scene = _guard(
         "robot", model.robot.builtin, Scene, robot, humans, obstacles,
         levels=model.robot.levels, link_radius=model.robot.link_radius, link_spheres=spheres,
+        floor=floor,
     )  # fmt: skip
     start = _configuration(robot, model.start, "start")
     goals = [_goal(scene, k, s) for k, s in enumerate(model.task.segments)] if model.task else []
@@ -850,13 +860,19 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
         raise _Fail(
             "start", start.tolist(), f"the start configuration is in collision ({d.closest})"
         )
+    below = scene.core.floor_distance(start.tolist())
+    if below is not None and below[0] < 0.0:
+        link = robot.link_names[below[1]]
+        reason = f"the start configuration reaches below the floor at z = {floor} ({link})"
+        raise _Fail("start", start.tolist(), reason)
     return SceneFile(path, model, scene, start, goals, *settings)
 
 
-def _floor(m: FloorModel) -> Obstacle:
-    """The floor as a slab whose top is at ``m.z`` (see FloorModel)."""
-    center = [0.0, 0.0, m.z - 0.5 * FLOOR_THICKNESS]
-    return Obstacle("floor", (Box(center, [m.extent, m.extent, FLOOR_THICKNESS]),))
+def _floor_height(model: SceneModel) -> float:
+    """The support plane's height: the file's ``[floor] z``, else the robot's mounting plane."""
+    if model.floor.z is not None:
+        return model.floor.z
+    return MOUNTING_PLANE.get(model.robot.builtin or "", 0.0)
 
 
 #: Which scene-file table holds each engine settings field.

@@ -6,9 +6,9 @@ use numpy::{PyArray1, PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 use safeplan::batch::check_batch;
 use safeplan::geometry::{
-    distance_batch_each, robot_distance, robot_distance_brute_force, self_distance, DistanceQuery,
-    DistanceScratch, Environment, Excluded, Human, HumanRegion, Obstacle, RobotGeometry, Shape, SphereTree,
-    TreeBudget, TreeSettings,
+    distance_batch_each, plane_distance, robot_distance, robot_distance_brute_force, self_distance,
+    DistanceQuery, DistanceScratch, Environment, Excluded, Human, HumanRegion, Obstacle, RobotGeometry,
+    Shape, SphereTree, SupportPlane, TreeBudget, TreeSettings,
 };
 use safeplan::kinematics::{forward_kinematics_into, Frames};
 use safeplan::math::{Pose, Vec3};
@@ -114,6 +114,8 @@ pub struct CoreScene {
     pub robot: Arc<Robot>,
     pub geometry: Arc<RobotGeometry>,
     pub environment: Arc<Environment>,
+    /// The support plane under the base, when the scene has one.
+    pub floor: Option<SupportPlane>,
     /// Where each person's regions start in `object_id` order.
     offsets: Vec<usize>,
     /// Buffers of one-configuration queries, kept between calls (one per thread at a time).
@@ -232,9 +234,12 @@ impl CoreScene {
     /// A scene from a robot, obstacles [(name, [(kind, values)])] and people
     /// [(name, regions, com, points)], with `levels` levels per hierarchy and capsules of
     /// `link_radius` [m] along links without collision geometry; `link_spheres` (one list of
-    /// [x, y, z, r] per link, link frame [m]) replaces the generated robot hierarchies.
+    /// [x, y, z, r] per link, link frame [m]) replaces the generated robot hierarchies;
+    /// `floor` is the height [m] of the support plane under the base (the half-space below it
+    /// is an obstacle to the planners), None for none.
     #[new]
-    #[pyo3(signature = (robot, obstacles = Vec::new(), humans = Vec::new(), levels = safeplan::geometry::tree_settings::DEFAULT_LEVELS, link_radius = safeplan::geometry::tree_settings::DEFAULT_LINK_RADIUS, link_spheres = None))]
+    #[pyo3(signature = (robot, obstacles = Vec::new(), humans = Vec::new(), levels = safeplan::geometry::tree_settings::DEFAULT_LEVELS, link_radius = safeplan::geometry::tree_settings::DEFAULT_LINK_RADIUS, link_spheres = None, floor = None))]
+    #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
     fn new(
         robot: &PyRobot,
         obstacles: Vec<ObjectArgs>,
@@ -242,6 +247,7 @@ impl CoreScene {
         levels: usize,
         link_radius: f64,
         link_spheres: Option<Vec<Vec<[f64; 4]>>>,
+        floor: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
             let settings = TreeSettings { levels, link_radius };
@@ -254,8 +260,10 @@ impl CoreScene {
             let humans = humans.iter().map(|h| human(h, &settings)).collect::<Result<Vec<_>, Error>>()?;
             let environment = Environment::new(obstacles, humans)?;
             let geometry = geometry(&robot.inner, &settings, link_spheres)?;
+            let floor = floor.map(|z| SupportPlane::new(z, &robot.inner, &geometry)).transpose()?;
             Ok(CoreScene {
                 robot: robot.inner.clone(),
+                floor,
                 geometry: Arc::new(geometry),
                 offsets: region_offsets(&environment),
                 environment: Arc::new(environment),
@@ -362,6 +370,30 @@ impl CoreScene {
             .iter()
             .map(|h| (h.name.clone(), h.regions.iter().map(|r| r.name.clone()).collect()))
             .collect()
+    }
+
+    /// Signed distance from the robot at q (dof,) to the support plane [m] (negative: below
+    /// it) and the closest link; None without a floor.
+    fn floor_distance(&self, q: Vec<f64>) -> PyResult<Option<(f64, usize)>> {
+        let Some(floor) = &self.floor else { return Ok(None) };
+        guard(|| {
+            self.robot.check_configuration(&q, "q")?;
+            let mut frames = Frames::new(&self.robot);
+            forward_kinematics_into(&self.robot, &q, &mut frames);
+            Ok(Some(plane_distance(&self.geometry, &frames.links[1..], floor)))
+        })
+    }
+
+    /// Height of the support plane [m], None without one.
+    #[getter]
+    fn floor(&self) -> Option<f64> {
+        self.floor.as_ref().map(|f| f.height)
+    }
+
+    /// Links checked against the support plane (empty without one).
+    #[getter]
+    fn floor_links(&self) -> Vec<usize> {
+        self.floor.as_ref().map_or_else(Vec::new, |f| f.checked_links.clone())
     }
 
     /// Link pairs checked by `self_distance`.

@@ -78,6 +78,7 @@ fn request(
         posture,
         self_collision: s.self_collision,
         clearance_margin: s.clearance_margin,
+        floor: scene.floor.clone(),
     };
     let cost = cost.inner.resolve(robot.total_mass, || {
         robot_max_inertia.unwrap_or_else(|| max_inertia(robot, MAX_INERTIA_SAMPLES))
@@ -122,12 +123,20 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, dof: usize) -> PyResult<Boun
     d.set_item("expansions", r.expansions)?;
     d.set_item("evaluations", r.evaluations)?;
     d.set_item("nanoseconds", r.nanoseconds)?;
+    let a = PyDict::new(py);
+    a.set_item("max_danger", r.along_path.max_danger)?;
+    a.set_item("min_clearance", r.along_path.min_clearance)?;
+    a.set_item("collision", r.along_path.collision)?;
+    a.set_item("samples", r.along_path.samples)?;
+    a.set_item("step", r.along_path.step)?;
+    d.set_item("along_path", a)?;
     Ok(d)
 }
 
 /// Plans one segment with `method` "best_first", "backwards" or "potential_field". Returns a
 /// dict with status, path (N, dof), metrics (named arrays per waypoint), stage2_index,
-/// expansions, evaluations and nanoseconds (and "backwards", "orientation_held").
+/// expansions, evaluations, nanoseconds, along_path (max_danger, min_clearance, collision,
+/// samples, step: the path resampled densely) (and "backwards", "orientation_held").
 #[pyfunction]
 #[pyo3(signature = (scene, method, start, goal, excluded, settings, stages, cost,
                     potential_field = None, posture = None, orientation = None, robot_max_inertia = None))]

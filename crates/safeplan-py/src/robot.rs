@@ -11,7 +11,7 @@ use safeplan::inertia::{max_eigenvalue, sagittal_inertia, sagittal_normal};
 use safeplan::kinematics::{forward_kinematics_into, jacobian, Frames};
 use safeplan::math::{Mat3, Pose};
 use safeplan::robot::dh::{from_dh, DhConvention, DhRow};
-use safeplan::robot::urdf::{from_urdf, UrdfDefaults};
+use safeplan::robot::urdf::{from_urdf_with_srdf, UrdfDefaults};
 use safeplan::robot::{builtin, InertiaMeasure, JointKind, JointLimits, Robot, RobotOptions};
 use safeplan::Error;
 
@@ -155,9 +155,11 @@ impl PyRobot {
         .map(|r| PyRobot { inner: Arc::new(r) })
     }
 
-    /// A robot from URDF text: the chain from link `base` to link `tip`.
+    /// A robot from URDF text: the chain from link `base` to link `tip`; `srdf` (SRDF text)
+    /// allows the link pairs its `<disable_collisions>` names to touch.
     #[staticmethod]
-    #[pyo3(name = "_from_urdf", signature = (xml, base, tip, options, max_acceleration, max_jerk, max_velocity))]
+    #[pyo3(name = "_from_urdf", signature = (xml, base, tip, options, max_acceleration, max_jerk, max_velocity, srdf = None))]
+    #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
     fn from_urdf(
         xml: &str,
         base: &str,
@@ -166,10 +168,11 @@ impl PyRobot {
         max_acceleration: f64,
         max_jerk: f64,
         max_velocity: f64,
+        srdf: Option<&str>,
     ) -> PyResult<Self> {
         guard(|| {
             let defaults = UrdfDefaults { max_acceleration, max_jerk, max_velocity };
-            from_urdf(xml, base, tip, defaults, options.build()?)
+            from_urdf_with_srdf(xml, srdf, base, tip, defaults, options.build()?)
         })
         .map(|r| PyRobot { inner: Arc::new(r) })
     }

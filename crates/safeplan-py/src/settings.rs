@@ -157,6 +157,13 @@ impl PyPlannerSettings {
         PLANNER_FIELDS.to_vec()
     }
 
+    /// The planner as the paper published it (the engine's `PlannerSettings::paper`): the
+    /// defaults with self-collision off.
+    #[staticmethod]
+    fn paper() -> Self {
+        PyPlannerSettings { inner: PlannerSettings::paper() }
+    }
+
     /// A copy with the given fields changed (types checked as by the setters).
     #[pyo3(signature = (**kwargs))]
     fn replace(slf: &Bound<'_, Self>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -254,7 +261,8 @@ impl PyPlannerSettings {
     }
 
     /// How close the tool must come to a position goal [m] (ours: 0.05 m); a configuration
-    /// goal is reached within half a grid step.
+    /// goal is reached within half a grid step, then joined exactly through a checked final
+    /// edge.
     #[getter]
     fn goal_tolerance(&self) -> f64 {
         self.inner.goal_tolerance
@@ -287,7 +295,8 @@ impl PyPlannerSettings {
         Ok(())
     }
 
-    /// Count collisions between non-adjacent links of the robot (ours: off).
+    /// Count collisions between link pairs not allowed to touch: not adjacent, not in contact
+    /// by design, not disabled by an SRDF (ours: on; off in PlannerSettings.paper()).
     #[getter]
     fn self_collision(&self) -> bool {
         self.inner.self_collision

@@ -44,7 +44,11 @@ EXIT_STATUSES = (
     ),
     (EXIT_USAGE, "bad usage: an unknown command or option"),
     (EXIT_OUTPUT, "an output (or another file) could not be written or read"),
-    (EXIT_NOT_SOLVED, "plan: a segment was not solved (its paths are written all the same)"),
+    (
+        EXIT_NOT_SOLVED,
+        "plan: a segment was not solved: no_path, no_safe_path, budget_exhausted, "
+        "local_minimum or unreachable (its paths are written all the same)",
+    ),
     (EXIT_INTERRUPTED, "interrupted (Ctrl-C)"),
     (EXIT_BROKEN_PIPE, "the reader of standard output stopped (... | head); nothing printed"),
 )

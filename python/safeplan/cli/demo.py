@@ -136,7 +136,8 @@ def file_planner(sf: SceneFile, settings: sp.PlannerSettings, threshold: float |
 
 
 def _settings() -> sp.PlannerSettings:
-    return sp.PlannerSettings(max_time=MAX_TIME)
+    # The paper's planner as published (no self-collision, ``PlannerSettings.paper``).
+    return sp.PlannerSettings.paper().replace(max_time=MAX_TIME)
 
 
 def _goal(g: dict):

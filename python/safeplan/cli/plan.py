@@ -74,13 +74,14 @@ OUTPUTS = (
     "task_k*.json",
     "task_k*.yaml",
 )
+#: "max DC" and "min D_O" hold along the whole path (every edge resampled, PlanResult.along_path).
 HEAD = ("segment", "status", "waypoints", "expansions", "ms", "max DC", "min D_O")
 
 
 def _row(k: int, res, s: dict) -> str:
     return (
         f"segment{k:<3} {res.status:<17} {len(res.path):>9} {res.expansions:>10} "
-        f"{s['planning_ms']:>8.1f} {s['max_danger']:>8.4f} {s['min_obstacle_distance']:>8.3f}"
+        f"{s['planning_ms']:>8.1f} {s['max_danger']:>8.4f} {s['min_clearance']:>8.3f}"
     )
 
 
