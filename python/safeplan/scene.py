@@ -265,6 +265,11 @@ class RobotModel(_Model):
     urdf: str | None = Field(None, description="URDF path, relative to the scene file")
     base: str | None = Field(None, description="URDF base link")
     tip: str | None = Field(None, description="URDF tip link")
+    srdf: str | None = Field(
+        None,
+        description="SRDF path, relative to the scene file: its <disable_collisions> pairs "
+        "may touch (URDF robots only)",
+    )
     dh: list[DhRowModel] | None = Field(
         None, description="DH rows as safeplan.robots.from_dh takes them"
     )
@@ -288,6 +293,8 @@ class RobotModel(_Model):
             raise ValueError(f"give exactly one of builtin, urdf, dh (got {given or 'none'})")
         if self.urdf is not None and (self.base is None or self.tip is None):
             raise ValueError("a URDF robot needs base and tip links")
+        if self.srdf is not None and self.urdf is None:
+            raise ValueError("an srdf needs a URDF robot")
         for link, balls in (self.link_spheres or {}).items():
             for k, b in enumerate(balls):
                 if b[3] <= 0:
@@ -742,7 +749,13 @@ def _robot(path: Path, m: RobotModel) -> Robot:
         if not urdf.is_file():
             raise _Fail("robot.urdf", m.urdf, f"no such file ({urdf})")
         text = _read_text(urdf, "robot.urdf")
-        return _guard("robot.urdf", m.urdf, robots.from_urdf, text, m.base, m.tip)
+        srdf = None
+        if m.srdf is not None:
+            srdf_path = (path.parent / m.srdf).resolve()
+            if not srdf_path.is_file():
+                raise _Fail("robot.srdf", m.srdf, f"no such file ({srdf_path})")
+            srdf = _read_text(srdf_path, "robot.srdf")
+        return _guard("robot.urdf", m.urdf, robots.from_urdf, text, m.base, m.tip, srdf=srdf)
     rows = [row.model_dump(exclude_unset=True) for row in m.dh or []]
     return _guard("robot.dh", rows, robots.from_dh, rows, convention=m.convention)
 

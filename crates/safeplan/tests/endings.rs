@@ -129,3 +129,12 @@ fn the_dense_metrics_bound_every_waypoint_and_every_resampled_configuration() {
     }
     assert_eq!(measure_along(&p, &c, &r.path), a, "measured the same way twice");
 }
+
+#[test]
+fn the_potential_field_also_ends_exactly_on_a_configuration_goal() {
+    let goal = vec![0.437, 0.561, -0.833, 0.0, 0.29, 0.0];
+    let p = problem(Goal::Configuration(goal.clone()), Vec::new());
+    let r = plan_potential_field(&p, &START, &cost(&p), &PotentialFieldSettings::default(), None).unwrap();
+    assert_eq!(r.status, Status::Solved);
+    assert_eq!(r.path.last(), Some(&goal));
+}

@@ -166,6 +166,25 @@ pub fn potential_field<L: Landscape>(
             samples.push(sample);
         }
     }
+    if status == Status::Solved {
+        // A configuration goal is joined exactly, as by best-first; when that motion is not
+        // free the descent is not at the goal after all.
+        match land.goal_tail(&q, &sample) {
+            Some(tail) => {
+                if path.last() != Some(&q) {
+                    path.push(q.clone());
+                    samples.push(sample);
+                }
+                for (tq, ts) in tail {
+                    q = tq.clone();
+                    sample = ts;
+                    path.push(tq);
+                    samples.push(ts);
+                }
+            }
+            None => status = Status::LocalMinimum,
+        }
+    }
     if path.last() != Some(&q) {
         path.push(q);
         samples.push(sample);
