@@ -51,12 +51,14 @@ def test_result_json_has_no_bare_nan_or_infinity_a_strict_parser_reads_every_jso
     tmp_path,
 ):
     scene = tmp_path / "empty.toml"
-    scene.write_text(EMPTY_SCENE)  # nothing to measure: obstacle distances are inf
+    # Nothing to measure (no floor either): obstacle distances are inf.
+    scene.write_text(EMPTY_SCENE + "[floor]\nenabled = false\n")
     out = tmp_path / "plan"
     assert main(["plan", str(scene), "--out", str(out)]) == 0
     docs = {p.name: strict_json(p) for p in out.glob("*.json")}
     assert set(docs) == {"segment0.json", "task.json"}
     assert docs["segment0.json"]["min_obstacle_distance"] is None  # inf, written as null
+    assert docs["segment0.json"]["min_clearance"] is None
     assert None in docs["segment0.json"]["metrics"]["obstacle_distance"]
 
 

@@ -94,6 +94,16 @@ def summary(sf) -> str:
     for o in scene.obstacles:
         kinds = ", ".join(type(s).__name__.lower() for s in o.shapes)
         lines.append(f"  obstacle   {o.name}: {kinds}")
+    if scene.floor is None:
+        lines.append("  floor      none")
+    else:
+        height, link = scene.core.floor_distance(sf.start.tolist())
+        lines.append(
+            f"  floor      z = {scene.floor:g} m, a plane (start {height:.3f} m above it, "
+            f"{robot.link_names[link]})"
+            if scene.core.floor_links
+            else f"  floor      z = {scene.floor:g} m, a plane; no link changes height"
+        )
     lines.append(f"  balls      {n_env} finest balls in the environment")
     d = sf.distance()
     lines.append(

@@ -79,3 +79,28 @@ fn pair_apart(a: &SphereTree, pa: &Pose, b: &SphereTree, pb: &Pose) -> bool {
         posed_b.iter().all(|m| ball_distance(c, l.radius, m.center, m.radius) > 0.0)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ball(center: [f64; 3], radius: f64) -> Option<SphereTree> {
+        Some(SphereTree::from_spheres(vec![(center, radius)]).expect("a ball"))
+    }
+
+    #[test]
+    fn a_pair_apart_at_home_but_in_contact_in_nearly_every_sample_is_allowed() {
+        let robot = crate::robot::builtin::planar3().expect("built-in");
+        let reach: f64 = crate::robot::builtin::PLANAR3_LENGTHS.iter().sum();
+        // Link 3's tip ball is apart from a ball around the base only with the arm (nearly)
+        // straight, as at home: in contact in almost every sample.
+        let tip = ball([0.0, 0.0, 0.0], 0.01);
+        let base = |r: f64| ball([-crate::robot::builtin::PLANAR3_LENGTHS[0], 0.0, 0.0], r);
+        let always = vec![base(reach - 0.02), None, tip.clone()];
+        assert_eq!(pairs_apart_at(&always, &robot, &robot.home), vec![(0, 2)]);
+        assert!(checked_pairs(&always, &robot).is_empty());
+        // A small base ball is touched in some samples only: the pair stays checked.
+        let sometimes = vec![base(0.3), None, tip];
+        assert_eq!(checked_pairs(&sometimes, &robot), vec![(0, 2)]);
+    }
+}
