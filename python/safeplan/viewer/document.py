@@ -190,7 +190,8 @@ def _poses(robot, q: np.ndarray) -> list:
 
 def plan_entry(scene: Scene, plan: ViewPlan, planner, speed: float) -> dict:
     """One plan's samples: times, link poses, danger (the planner's criterion) and clearance
-    [m] (the robot-environment distance without the plan's excluded regions)."""
+    [m] (the robot-environment distance without the plan's excluded regions, the support
+    plane included when the scene has one)."""
     robot = scene.robot
     path = np.asarray(plan.path, dtype=float)
     if path.ndim != 2 or path.shape[1] != robot.dof or len(path) == 0:
@@ -198,6 +199,9 @@ def plan_entry(scene: Scene, plan: ViewPlan, planner, speed: float) -> dict:
     t, q = timed(path, robot, speed)
     excluded = [(int(i), str(r)) for i, r in plan.excluded]
     clearance = np.asarray(scene.core.distance(q, excluded).distance, dtype=float)
+    if scene.floor is not None:
+        floor = [max(scene.core.floor_distance(row.tolist())[0], 0.0) for row in q]
+        clearance = np.minimum(clearance, floor)
     danger = planner.evaluate(scene, q, {"configuration": path[-1].tolist()})["danger"]
     names = [h.name for h in scene.humans]
     return {
