@@ -10,7 +10,7 @@ use std::time::Instant;
 use crate::cost::{goal_potential, obstacle_potential, Cost, Weights};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
-use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
 
 /// Settings of the potential-field descent. All values are ours.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,6 +166,25 @@ pub fn potential_field<L: Landscape>(
             samples.push(sample);
         }
     }
+    if status == Status::Solved {
+        // A configuration goal is joined exactly, as by best-first; when that motion is not
+        // free the descent is not at the goal after all.
+        match land.goal_tail(&q, &sample) {
+            Some(tail) => {
+                if path.last() != Some(&q) {
+                    path.push(q.clone());
+                    samples.push(sample);
+                }
+                for (tq, ts) in tail {
+                    q = tq.clone();
+                    sample = ts;
+                    path.push(tq);
+                    samples.push(ts);
+                }
+            }
+            None => status = Status::LocalMinimum,
+        }
+    }
     if path.last() != Some(&q) {
         path.push(q);
         samples.push(sample);
@@ -180,6 +199,7 @@ pub fn potential_field<L: Landscape>(
         expansions: iterations,
         evaluations,
         nanoseconds: clock.elapsed().as_nanos() as u64,
+        along_path: PathMetrics::UNMEASURED,
     })
 }
 
