@@ -269,3 +269,54 @@ def test_an_interrupted_run_leaves_no_output(tmp_path, monkeypatch, capsys):
     out = tmp_path / "bench"
     assert main(["bench", "safety", "--only", "0", "--out", str(out)]) == EXIT_INTERRUPTED
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+# ----- the statistics ------------------------------------------------------------------------
+
+
+def _synthetic(index: int, robot: str, safe: tuple, ref: tuple, ref_status="solved") -> dict:
+    def run(values, status="solved"):
+        mx, mean, length = values
+        dense = {"max_danger": mx, "mean_danger": mean, "length": length}
+        dense.update(collision=False, self_collision=False, outside_limits=False)
+        dense.update(min_clearance=0.1, danger_waypoint_error=0.0)
+        return {"status": status, "seconds": 0.1, "dense": dense}
+
+    return {
+        "index": index,
+        "robot": robot,
+        "scene": {"index": index, "robot": robot},
+        "runs": {"safe": run(safe), "no_danger": run(ref, ref_status)},
+    }
+
+
+def test_ratios_and_shares_are_taken_on_the_scenes_both_solved():
+    results = [
+        _synthetic(0, "puma560", (0.5, 0.2, 2.0), (1.0, 0.4, 1.0)),
+        _synthetic(1, "puma560", (0.0, 0.0, 1.0), (0.0, 0.0, 1.0)),  # both 0: ratio 1, a tie
+        _synthetic(2, "panda", (0.9, 0.3, 1.0), (0.6, 0.3, 1.0)),
+        _synthetic(3, "panda", (0.1, 0.1, 1.0), (9.0, 9.0, 1.0), ref_status="no_path"),
+        {"index": 4, "robot": "panda", "skipped": "panda not available: test"},
+    ]
+    s = table.summary(results, ("safe", "no_danger"))
+    (pair,) = s["pairs"]
+    assert pair["scenes"] == 3
+    assert pair["max_median"] == pytest.approx(1.0)  # ratios 0.5, 1, 1.5
+    assert pair["max_lower"] == pytest.approx(1 / 3)
+    assert pair["mean_lower_equal"] == pytest.approx(1.0)
+    assert pair["length_median"] == pytest.approx(1.0)
+    assert s["skipped"] == {"panda not available: test": 1}
+    by = {t["target"]: t for t in s["targets"]}
+    assert by["max danger / no_danger, worst scene"]["value"] == pytest.approx(1.5)
+    assert by["max danger / no_danger, worst scene"]["met"] is False
+    assert by["solved, share of scenes any planner solved"]["value"] == 1.0
+    assert "issue 12's targets" in table.format_tables(s)
+
+
+def test_a_robot_that_cannot_be_built_skips_its_scenes(monkeypatch):
+    def missing(name):
+        raise sp.ModelError("example-robot-data is not installed")
+
+    monkeypatch.setattr(scenes, "robot", missing)
+    got = runner.run_scene(SEED, 2, PLANNERS)
+    assert got["skipped"].startswith("panda not available") and "runs" not in got

@@ -11,7 +11,8 @@ sample is measured in a few batched engine calls (no Python loop over samples):
 - the danger recomputed from eqs. 5-8 (product criterion) with the planner's D_min, D_max
   and I_max;
 - clearance to everything (the target region left out in a hand-over), by the engine's
-  branch-and-bound query, and self-clearance between non-adjacent links;
+  branch-and-bound query (checked by brute force at the sample of least clearance), and
+  self-clearance between non-adjacent links;
 - collision flags, joint-limit violations, the joint-space length.
 
 The measure at the waypoints is also compared with the planner's own reported danger
@@ -106,6 +107,8 @@ class Dense:
     length: float
     #: Largest |recomputed - reported| danger at the waypoints (None: nothing reported).
     danger_waypoint_error: float | None
+    #: |branch-and-bound - brute-force| clearance at the sample of least clearance [m].
+    clearance_check_error: float
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -125,6 +128,8 @@ def dense_measure(
     d_cm = np.linalg.norm(com - scene.humans[0].com, axis=1)
     danger = danger_product(i_s, d_cm, max_inertia(robot), cost)
     env = scene.distance(qs, bench.target)
+    nearest = int(np.argmin(env.distance))
+    brute = float(scene.distance_brute_force(qs[nearest], bench.target).distance)
     own = scene.self_distance(qs)
     lo, hi = np.asarray(robot.limits["lower"]), np.asarray(robot.limits["upper"])
     outside = np.any((qs < lo - LIMIT_SLACK) | (qs > hi + LIMIT_SLACK))
@@ -147,4 +152,5 @@ def dense_measure(
         outside_limits=bool(outside),
         length=float(np.sum(np.linalg.norm(np.diff(np.asarray(path, float), axis=0), axis=1))),
         danger_waypoint_error=error,
+        clearance_check_error=abs(brute - float(env.distance[nearest])),
     )

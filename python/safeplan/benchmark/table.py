@@ -33,6 +33,7 @@ DENSE_COLUMNS = (
     "length",
     "samples",
     "danger_waypoint_error",
+    "clearance_check_error",
 )
 SCENE_COLUMNS = ("index", "robot", "pose", "interactive", "obstacles", "person_distance")
 
@@ -112,12 +113,80 @@ def pair_rows(results: Sequence[dict], names: Sequence[str]) -> list[dict]:
     ]
 
 
+def _both(results: Sequence[dict], name: str, ref: str) -> list[tuple[dict, dict]]:
+    return [
+        (r["runs"][name]["dense"], r["runs"][ref]["dense"])
+        for r in _ran(results)
+        if _solved(r["runs"][name]) and _solved(r["runs"][ref])
+    ]
+
+
+def targets(results: Sequence[dict], names: Sequence[str], name: str = "safe") -> list[dict]:
+    """Issue 12's targets for planner ``name``, each with the value measured (None where a
+    planner it needs did not run): what the better safe planner is to reach."""
+    out = []
+
+    def add(what: str, value, bound: float, at_most: bool) -> None:
+        ok = None if value is None else (value <= bound if at_most else value >= bound)
+        out.append({"target": what, "value": value, "bound": bound, "at_most": at_most, "met": ok})
+
+    if name not in names:
+        return out
+    if "no_danger" in names:
+        pairs = _both(results, name, "no_danger")
+        ratio = {k: [_ratio(a[k], b[k]) for a, b in pairs] for k in ("max_danger", "mean_danger")}
+        lengths = [_ratio(a["length"], b["length"]) for a, b in pairs]
+        n = max(len(pairs), 1)
+        lower = sum(a["mean_danger"] < b["mean_danger"] - TIE for a, b in pairs) / n
+        add("mean danger / no_danger, median", _q(ratio["mean_danger"], 50), 0.6, True)
+        add("mean danger lower than no_danger, share", lower if pairs else None, 0.95, False)
+        add(
+            "max danger / no_danger, worst scene",
+            max(ratio["max_danger"], default=None),
+            1.01,
+            True,
+        )
+        add("max danger / no_danger, median", _q(ratio["max_danger"], 50), 0.85, True)
+        add("path length / no_danger, median", _q(lengths, 50), 1.5, True)
+    ran = _ran(results)
+    any_solved = [r for r in ran if any(_solved(v) for v in r["runs"].values())]
+    share = sum(_solved(r["runs"][name]) for r in any_solved) / max(len(any_solved), 1)
+    add("solved, share of scenes any planner solved", share if any_solved else None, 0.99, False)
+    if "rrtstar" in names:
+        pairs = _both(results, name, "rrtstar")
+        both = sum(
+            a["mean_danger"] <= b["mean_danger"] + TIE and a["max_danger"] <= b["max_danger"] + TIE
+            for a, b in pairs
+        )
+        add(
+            "mean and max danger <= rrtstar's, share",
+            both / len(pairs) if pairs else None,
+            0.9,
+            False,
+        )
+    return out
+
+
+def robot_rows(results: Sequence[dict], names: Sequence[str]) -> list[dict]:
+    """The first planner (the safe one) against each reference, per robot."""
+    robots = sorted({r["robot"] for r in _ran(results)})
+    first = names[0]
+    return [
+        {"robot": robot, **_pair([r for r in _ran(results) if r["robot"] == robot], first, ref)}
+        for ref in REFERENCES
+        if ref in names and ref != first
+        for robot in robots
+    ]
+
+
 def summary(results: Sequence[dict], names: Sequence[str]) -> dict:
-    """The two tables and the skipped scenes, as data."""
+    """The tables and the skipped scenes, as data."""
     skipped = Counter(r["skipped"] for r in results if "skipped" in r)
     return {
         "planners": planner_rows(results, names),
         "pairs": pair_rows(results, names),
+        "by_robot": robot_rows(results, names),
+        "targets": targets(results, names),
         "skipped": dict(skipped),
     }
 
@@ -144,21 +213,41 @@ def format_tables(s: dict) -> str:
         "",
         "per-scene ratios planner / reference, on the scenes both solved (median, p90; lower: "
         "share of scenes with the planner's value below the reference's)",
-        f"{'planner':<16} {'reference':<16} {'scenes':>6} {'max med':>8} {'max p90':>8} "
-        f"{'lower':>6} {'mean med':>8} {'mean p90':>8} {'lower':>6} {'len med':>8} {'len p90':>8}",
+        *_pair_lines(s["pairs"], "planner"),
     ]
-    for r in s["pairs"]:
+    if s["by_robot"]:
+        lines += [
+            "",
+            f"{s['by_robot'][0]['planner']}, per robot",
+            *_pair_lines(s["by_robot"], "robot"),
+        ]
+    if s["targets"]:
+        lines += ["", "issue 12's targets for safe"]
+    for t in s["targets"]:
+        verdict = {True: "met", False: "not met", None: "-"}[t["met"]]
+        bound = f"{'<=' if t['at_most'] else '>='} {t['bound']:g}"
+        lines.append(f"  {t['target']:<46} {_f(t['value'], '.3f'):>7}  ({bound}: {verdict})")
+    for why, count in s["skipped"].items():
+        lines.append(f"skipped {count} scenes: {why}")
+    return "\n".join(lines)
+
+
+def _pair_lines(rows: list[dict], first: str) -> list[str]:
+    """A ratio table whose first column is ``first`` ("planner" or "robot")."""
+    lines = [
+        f"{first:<16} {'reference':<16} {'scenes':>6} {'max med':>8} {'max p90':>8} "
+        f"{'lower':>6} {'mean med':>8} {'mean p90':>8} {'lower':>6} {'len med':>8} {'len p90':>8}"
+    ]
+    for r in rows:
         lines.append(
-            f"{r['planner']:<16} {r['reference']:<16} {r['scenes']:>6} "
+            f"{r[first]:<16} {r['reference']:<16} {r['scenes']:>6} "
             f"{_f(r['max_median'], '.3f'):>8} {_f(r['max_p90'], '.3f'):>8} "
             f"{_f(r['max_lower'], '.0%'):>6} "
             f"{_f(r['mean_median'], '.3f'):>8} {_f(r['mean_p90'], '.3f'):>8} "
             f"{_f(r['mean_lower'], '.0%'):>6} "
             f"{_f(r['length_median'], '.2f'):>8} {_f(r['length_p90'], '.2f'):>8}"
         )
-    for why, count in s["skipped"].items():
-        lines.append(f"skipped {count} scenes: {why}")
-    return "\n".join(lines)
+    return lines
 
 
 def csv_rows(results: Sequence[dict], names: Sequence[str]) -> list[list]:
