@@ -119,7 +119,7 @@ def _pinocchio_models():
     ]
 
 
-@pytest.mark.parametrize("name,model", _pinocchio_models(), ids=lambda x: str(x)[:8])
+@pytest.mark.parametrize("name,model", _pinocchio_models(), ids=["puma560", "crs_a465", "panda"])
 def test_the_measured_inertia_and_com_agree_with_pinocchio(name, model):
     robot = scenes.robot(name)
     data = model.createData()

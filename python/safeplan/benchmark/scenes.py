@@ -332,7 +332,17 @@ def generate(seed: int, index: int) -> BenchScene:
         if goal_q is None:
             continue
         return BenchScene(
-            seed, index, name, scene, start, goal, interactive, target, seated, distance,
-            len(boxes), goal_q,
-        )  # fmt: skip
+            seed=seed,
+            index=index,
+            robot_name=name,
+            scene=scene,
+            start=start,
+            goal=goal,
+            interactive=interactive,
+            target=target,
+            seated=seated,
+            person_distance=distance,
+            obstacles=len(boxes),
+            goal_configuration=goal_q,
+        )
     raise invalid(SceneError, "index", index, f"no valid scene in {ATTEMPTS} draws (seed {seed})")
