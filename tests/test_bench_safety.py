@@ -320,3 +320,20 @@ def test_a_robot_that_cannot_be_built_skips_its_scenes(monkeypatch):
     monkeypatch.setattr(scenes, "robot", missing)
     got = runner.run_scene(SEED, 2, PLANNERS)
     assert got["skipped"].startswith("panda not available") and "runs" not in got
+
+
+@pytest.mark.parametrize("option,value,package", [("--ray", "local", "ray"),
+                                                  ("--planners", "rrtstar", "ompl")])  # fmt: skip
+def test_a_missing_peer_package_is_a_usage_error_naming_the_option(
+    monkeypatch, capsys, option, value, package
+):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda n, *a: None if n == package else real(n, *a)
+    )
+    with pytest.raises(SystemExit) as info:
+        main(["bench", "safety", "--only", "0", option, value])
+    assert info.value.code == EXIT_USAGE
+    assert f"argument {option}: " in capsys.readouterr().err

@@ -12,7 +12,7 @@ import signal
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 
-from ..errors import SafeplanError
+from ..errors import InputError, SafeplanError, invalid
 from . import measure, planners, scenes
 
 
@@ -118,8 +118,10 @@ def run_ray(
     """Every scene as a Ray task. ``address``: a cluster's (``ray://HOST:PORT``, ``auto``) or
     ``local`` (a Ray started here); a Ray already initialised in this process is used as it
     is. Each node needs safeplan installed (a local Ray's workers inherit ``PYTHONPATH``)."""
-    import ray
-
+    try:
+        import ray
+    except ImportError:
+        raise invalid(InputError, "ray", address, "needs the ray package: safeplan[ray]") from None
     started = not ray.is_initialized()
     if started:
         env = {"PYTHONPATH": os.environ["PYTHONPATH"]} if "PYTHONPATH" in os.environ else {}

@@ -144,8 +144,20 @@ def _run(args, indices) -> list[dict]:
         )
 
 
+def _check_peers(parser: argparse.ArgumentParser, args) -> None:
+    """Refuses, before anything runs, a planner or runner whose package is not installed."""
+    import importlib.util
+
+    if "rrtstar" in args.planners and importlib.util.find_spec("ompl") is None:
+        parser.error("argument --planners: rrtstar needs the ompl package (safeplan[bench])")
+    if args.ray and importlib.util.find_spec("ray") is None:
+        parser.error("argument --ray: needs the ray package (safeplan[ray])")
+
+
 def main(argv: list[str]) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
+    _check_peers(parser, args)
     indices = list(args.only) if args.only else list(range(args.n))
     head = _header(args, argv, indices)
     print("\n".join(head), flush=True)
