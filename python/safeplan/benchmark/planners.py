@@ -1,9 +1,13 @@
 """The planners ``safeplan bench safety`` runs on each scene, by name.
 
-Each is a function ``(bench, budget) -> Run``; ``budget`` is the time [s] OMPL's RRT* is
-given: the safe planner's wall time on that scene times ``--rrt-factor`` (None when the safe
-planner did not run). Adding a planner is
-one function and one line in ``PLANNERS``.
+Each is a function ``(bench, budget, max_time) -> Run``; ``budget`` is the time [s] OMPL's
+RRT* is given: the safe planner's wall time on that scene times ``--rrt-factor`` (None when
+the safe planner did not run); ``max_time`` replaces our planners' time budget
+(``PlannerSettings.max_time``, 10 s by default). The benchmark sets it to ``UNBOUNDED_TIME``
+unless told otherwise, so that our searches end on their expansion budget
+(``max_expansions``) alone and give the same answer on any machine, under any load: a search
+cut by a wall-clock budget returns whatever it had reached by then. Adding a planner is one
+function and one line in ``PLANNERS``.
 
 - ``safe``: ``SafePlanner()``, the product criterion with Table 2's stages, every other
   setting its default;
@@ -43,6 +47,10 @@ RRT_CHECK_STEP = 0.025
 RRT_LENGTH_COST = 1e-3
 
 
+#: A time budget no search reaches [s] (ours): the searches end on ``max_expansions``.
+UNBOUNDED_TIME = 1e9
+
+
 @dataclass
 class Run:
     """What one planner returned on one scene."""
@@ -73,9 +81,12 @@ def _from_result(res) -> Run:
     )
 
 
-def _ours(planner) -> Callable:
-    def run(bench, budget) -> Run:
-        res = planner().plan(
+def _ours(make) -> Callable:
+    def run(bench, budget, max_time) -> Run:
+        planner = make()
+        if max_time is not None:
+            planner.settings = planner.settings.replace(max_time=max_time)
+        res = planner.plan(
             bench.scene, bench.start, bench.goal, interactive=bench.interactive, target=bench.target
         )
         return _from_result(res)
@@ -92,7 +103,7 @@ def _paper() -> SafePlanner:
     return SafePlanner.paper() if has_paper_preset() else SafePlanner()
 
 
-def rrtstar(bench, budget: float | None) -> Run:
+def rrtstar(bench, budget: float | None, max_time=None) -> Run:
     """OMPL's RRT* with the danger-integral objective (see the module's documentation)."""
     from ompl import base as ob
     from ompl import geometric as og

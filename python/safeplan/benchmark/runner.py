@@ -31,11 +31,16 @@ def _measured(bench, run: planners.Run) -> dict:
 
 
 def run_scene(
-    seed: int, index: int, names: Sequence[str], rrt_factor: float = planners.RRT_FACTOR
+    seed: int,
+    index: int,
+    names: Sequence[str],
+    rrt_factor: float = planners.RRT_FACTOR,
+    max_time: float | None = planners.UNBOUNDED_TIME,
 ) -> dict:
     """Scene ``index`` of ``seed``: its description and, per planner, status, time and the
-    dense measures of its path; RRT* is given ``rrt_factor`` times the safe planner's time. A
-    robot that cannot be built skips the scene (``skipped``)."""
+    dense measures of its path; RRT* is given ``rrt_factor`` times the safe planner's time,
+    our planners ``max_time`` [s] (None: their own budget). A robot that cannot be built
+    skips the scene (``skipped``)."""
     robot = scenes.robot_of(index)
     try:
         scenes.robot(robot)
@@ -45,7 +50,7 @@ def run_scene(
     runs, budget = {}, None
     for name in _order(names):
         try:
-            run = planners.PLANNERS[name](bench, budget)
+            run = planners.PLANNERS[name](bench, budget, max_time)
         except SafeplanError as e:
             run = planners.Run(f"error: {e}", 0.0, None)
         if name == "safe":
@@ -74,13 +79,16 @@ def run_local(
     workers: int,
     done: Callable = lambda: None,
     rrt_factor: float = planners.RRT_FACTOR,
+    max_time: float | None = planners.UNBOUNDED_TIME,
 ) -> list[dict]:
     """Every scene on a pool of ``workers`` fresh processes (spawned: nothing inherited but
     the arguments); results in the order of ``indices``. ``done()`` is called per scene."""
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_ignore_interrupts)
     try:
-        futures = [pool.submit(run_scene, seed, k, tuple(names), rrt_factor) for k in indices]
+        futures = [
+            pool.submit(run_scene, seed, k, tuple(names), rrt_factor, max_time) for k in indices
+        ]
         results = []
         for f in futures:
             results.append(f.result())
@@ -114,6 +122,7 @@ def run_ray(
     address: str,
     done: Callable = lambda: None,
     rrt_factor: float = planners.RRT_FACTOR,
+    max_time: float | None = planners.UNBOUNDED_TIME,
 ) -> list[dict]:
     """Every scene as a Ray task. ``address``: a cluster's (``ray://HOST:PORT``, ``auto``) or
     ``local`` (a Ray started here); a Ray already initialised in this process is used as it
@@ -134,7 +143,7 @@ def run_ray(
     refs: list = []
     try:
         task = ray.remote(run_scene)
-        refs = [task.remote(seed, k, tuple(names), rrt_factor) for k in indices]
+        refs = [task.remote(seed, k, tuple(names), rrt_factor, max_time) for k in indices]
         results = []
         for ref in refs:
             results.append(ray.get(ref))

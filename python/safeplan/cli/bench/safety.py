@@ -55,6 +55,14 @@ def _positive_float(text: str) -> float:
     return value
 
 
+def _max_time(text: str) -> float | None:
+    if text == "none":
+        return planners.UNBOUNDED_TIME
+    if text == "default":
+        return None
+    return _positive_float(text)
+
+
 def _planner_list(text: str) -> tuple[str, ...]:
     names = tuple(n.strip() for n in text.split(",") if n.strip())
     unknown = [n for n in names if n not in planners.PLANNERS]
@@ -102,6 +110,10 @@ def _parser() -> argparse.ArgumentParser:
         default=planners.RRT_FACTOR,
         help="RRT*'s time as a multiple of the safe planner's (default 1)",
     )
+    p.add_argument("--max-time", type=_max_time, default=planners.UNBOUNDED_TIME, metavar="S",
+                   help="our planners' time budget [s]; 'default' = their own (10 s), 'none' "
+                   "(the default here) = none: searches end on their expansion budget, so "
+                   "that every machine gets the same answers")  # fmt: skip
     p.add_argument("--out", type=out_folder, metavar="DIR",
                    help=f"write {', '.join(OUTPUTS)} here, whole or not at all")  # fmt: skip
     return p
@@ -111,10 +123,17 @@ def _header(args, argv: list[str], indices) -> list[str]:
     params = scenes.parameters()
     gen = ", ".join(f"{k}={v}" for k, v in params.items())
     where = f"Ray at {args.ray}" if args.ray else f"{args.workers} local processes"
+    if args.max_time is None:
+        budget = "our planners' own time budget (not deterministic where it ends a search)"
+    elif args.max_time >= planners.UNBOUNDED_TIME:
+        budget = "no time budget (searches end on max_expansions)"
+    else:
+        budget = f"time budget {args.max_time:g} s (not deterministic where it ends a search)"
     lines = [
         f"command: safeplan bench safety {shlex.join(argv)}".rstrip(),
         f"seed {args.seed}, {len(indices)} scenes, planners {','.join(args.planners)}, "
-        f"on {where}; dense step {measure.STEP} rad. Machine: {machine()}",
+        f"on {where}; {budget}; RRT* gets {args.rrt_factor:g}x the safe planner's time; "
+        f"dense step {measure.STEP} rad. Machine: {machine()}",
         f"generator (safeplan.benchmark.scenes): {gen}",
     ]
     missing, _ = scenes.available_robots()
@@ -134,14 +153,11 @@ def _csv(rows) -> str:
 def _run(args, indices) -> list[dict]:
     from tqdm import tqdm
 
+    extra = (args.rrt_factor, args.max_time)
     with tqdm(total=len(indices), unit="scene", file=sys.stderr, leave=False) as bar:
         if args.ray:
-            return runner.run_ray(
-                args.seed, indices, args.planners, args.ray, bar.update, args.rrt_factor
-            )
-        return runner.run_local(
-            args.seed, indices, args.planners, args.workers, bar.update, args.rrt_factor
-        )
+            return runner.run_ray(args.seed, indices, args.planners, args.ray, bar.update, *extra)
+        return runner.run_local(args.seed, indices, args.planners, args.workers, bar.update, *extra)
 
 
 def _check_peers(parser: argparse.ArgumentParser, args) -> None:
