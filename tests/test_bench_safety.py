@@ -238,6 +238,7 @@ def test_a_local_ray_runs_the_same_scenes_with_the_same_answers(pool_results):
         ("--only", "3,x", "'x' is not a whole number"),
         ("--workers", "0", "0 is out of range"),
         ("--rrt-factor", "nan", "nan must be finite"),
+        ("--max-time", "0", "0.0 must be finite and > 0"),
     ],
 )
 def test_bad_input_is_a_usage_error_naming_the_option(capsys, option, value, shown):
