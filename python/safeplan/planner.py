@@ -183,7 +183,11 @@ class _BestFirstBase:
 
 class SafePlanner(_BestFirstBase):
     """The safe planner: two-stage best-first search with the danger criterion (Secs. 2-3),
-    with the backwards search of Sec. 4 for goals among obstacles.
+    with the backwards search of Sec. 4 for goals among obstacles, then (ours) the anytime
+    improvement of the found path (``settings.improve_iterations``): danger-aware shortcuts
+    and coordinate descent of the waypoints that lower the danger integral without raising
+    the peak danger, uncertifying an edge or moving the start. ``SafePlanner.paper()`` is
+    the paper's algorithm exactly as published (no improvement).
 
     criterion: "product" (eqs. 5-8) or "sum" (eqs. 2-4); None = ``cost.criterion`` (the
     engine's default, product). stages: the stage weights and threshold (default Table 2)."""
@@ -203,6 +207,19 @@ class SafePlanner(_BestFirstBase):
             cost = CostSettings(**{**cost.to_dict(), "criterion": criterion})
         super().__init__(cost, stages or Stages(), settings or PlannerSettings())
 
+    @classmethod
+    def paper(
+        cls,
+        criterion: str | None = None,
+        stages: Stages | None = None,
+        settings: PlannerSettings | None = None,
+        cost: CostSettings | None = None,
+    ) -> SafePlanner:
+        """The paper's algorithm exactly as published (Secs. 2-4): ``settings`` (default
+        ``PlannerSettings.paper()``) with the improvement off."""
+        base = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
+        return cls(criterion, stages, base.replace(improve_iterations=0), cost)
+
 
 class BestFirstPlanner(_BestFirstBase):
     """Baseline: best-first search without the danger term (W_D = 0), one stage with the
@@ -217,7 +234,10 @@ class BestFirstPlanner(_BestFirstBase):
         cost: CostSettings | None = None,
     ):
         settings = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
-        settings = settings.replace(two_stage=False, single_stage=tuple(weights))
+        # The baseline is the search alone: no danger, so no danger improvement either.
+        settings = settings.replace(
+            two_stage=False, single_stage=tuple(weights), improve_iterations=0
+        )
         super().__init__(cost or CostSettings(), Stages(), settings)
 
 

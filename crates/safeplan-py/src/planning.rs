@@ -8,8 +8,9 @@ use safeplan::cost::Cost;
 use safeplan::geometry::Excluded;
 use safeplan::ik::{solve_all, IkGoal, IkSettings};
 use safeplan::planning::{
-    evaluate, hold_orientation, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards,
-    BackwardsReport, Goal, PlanResult, PlannerSettings, Posture, PotentialFieldSettings, Problem, Waypoint,
+    evaluate, hold_orientation, improve_plan, max_inertia, plan_best_first, plan_potential_field,
+    plan_with_backwards, BackwardsReport, Goal, PlanResult, PlannerSettings, Posture, PotentialFieldSettings,
+    Problem, Waypoint,
 };
 use safeplan::Error;
 use std::borrow::Cow;
@@ -153,15 +154,28 @@ fn plan<'py>(
         request(scene_ref, goal, excluded, &settings, Some(&stages), &cost, posture, robot_max_inertia)
     })?;
     let pf = potential_field.map(|p| p.inner).unwrap_or_default();
-    let (result, report, held) = detached(py, || {
+    let (result, report, held, improved) = detached(py, || {
         let (mut result, report) = plan_with(&method, &start, &req, &pf)?;
+        // The safe planner's anytime improvement (off for the baselines and the paper preset).
+        let improved = match method.as_str() {
+            "best_first" | "backwards" => improve_plan(&req.problem, &req.cost, &req.settings, &mut result)?,
+            _ => None,
+        };
         let held = match &orientation {
             Some(r) => Some(hold_orientation(&req.problem, &mut result, r, &req.cost, &req.settings)?),
             None => None,
         };
-        Ok((result, report, held))
+        Ok((result, report, held, improved))
     })?;
     let d = result_dict(py, result, dof)?;
+    if let Some(im) = improved {
+        let r = PyDict::new(py);
+        r.set_item("iterations", im.iterations)?;
+        r.set_item("accepted", im.accepted)?;
+        r.set_item("objective_before", im.objective.0)?;
+        r.set_item("objective_after", im.objective.1)?;
+        d.set_item("improvement", r)?;
+    }
     if let Some(b) = report {
         d.set_item("backwards", report_dict(py, &b)?)?;
     }

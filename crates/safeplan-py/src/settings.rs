@@ -129,6 +129,7 @@ const PLANNER_FIELDS: &[&str] = &[
     "self_collision",
     "clearance_margin",
     "posture_half_width",
+    "improve_iterations",
 ];
 
 impl PyPlannerSettings {
@@ -155,6 +156,18 @@ impl PyPlannerSettings {
     #[classattr]
     fn fields() -> Vec<&'static str> {
         PLANNER_FIELDS.to_vec()
+    }
+
+    /// The paper's algorithm exactly as published (Secs. 2-4): the defaults with the
+    /// improvement off (`improve_iterations = 0`); keyword arguments set fields.
+    #[staticmethod]
+    #[pyo3(signature = (**kwargs))]
+    fn paper(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let obj = Bound::new(py, PyPlannerSettings { inner: PlannerSettings::paper() })?;
+        apply(obj.as_any(), PLANNER_FIELDS, kwargs)?;
+        let out = obj.borrow().clone();
+        out.check()?;
+        Ok(out)
     }
 
     /// A copy with the given fields changed (types checked as by the setters).
@@ -318,6 +331,19 @@ impl PyPlannerSettings {
     #[setter]
     fn set_posture_half_width(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
         self.inner.posture_half_width = real("posture_half_width", v)?;
+        Ok(())
+    }
+
+    /// Budget of the anytime improvement of a solved path: trial moves evaluated, counted so
+    /// plans are deterministic; `max_time` also bounds it (ours: 4000, about 1 s on the
+    /// PUMA560). 0 = off, the paper's algorithm (`PlannerSettings.paper()`).
+    #[getter]
+    fn improve_iterations(&self) -> usize {
+        self.inner.improve_iterations
+    }
+    #[setter]
+    fn set_improve_iterations(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.improve_iterations = count("improve_iterations", v)?;
         Ok(())
     }
 }

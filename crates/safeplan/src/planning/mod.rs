@@ -6,6 +6,7 @@
 
 pub mod backwards;
 pub mod best_first;
+pub mod improve;
 pub mod landscape;
 pub mod orientation;
 pub mod plan;
@@ -17,6 +18,7 @@ pub mod smoothing;
 
 pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};
 pub use best_first::best_first;
+pub use improve::{improve, improve_plan, ImproveReport, ImproveSettings, Improved};
 pub use landscape::{Landscape, Sample};
 pub use orientation::hold_orientation;
 pub use plan::{evaluate, plan_best_first, plan_potential_field};
@@ -24,6 +26,7 @@ pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use result::{PlanResult, Status, Waypoint};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
-    Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_MAX_EXPANSIONS, DEFAULT_THRESHOLD,
+    Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_IMPROVE_ITERATIONS,
+    DEFAULT_MAX_EXPANSIONS, DEFAULT_THRESHOLD,
 };
 pub use smoothing::{smooth, SmoothingSettings};

@@ -104,6 +104,9 @@ pub const DEFAULT_THRESHOLD: f64 = 0.05;
 
 /// Ours: the node budget of a search, about 10 s of the PUMA560's search on this machine.
 pub const DEFAULT_MAX_EXPANSIONS: usize = 200_000;
+/// Ours: the improvement's budget of trial moves, about 1 s of the PUMA560's improvement on
+/// this machine, within the paper's "several seconds at most" for the global planner (Sec. 2).
+pub const DEFAULT_IMPROVE_ITERATIONS: usize = 4_000;
 /// Ours: shortcuts are checked at a quarter of the paper's 0.1 rad grid [rad].
 pub const DEFAULT_CHECK_STEP: f64 = 0.025;
 
@@ -143,6 +146,10 @@ pub struct PlannerSettings {
     /// Half the width of the posture quadrant of eq. 12 [rad] (ours: pi/4, a 90 degree
     /// quadrant around the intermediate location's joint angles).
     pub posture_half_width: f64,
+    /// Budget of the anytime improvement of a solved path (`planning::improve`, ours): trial
+    /// moves evaluated (shortcuts and waypoint steps), counted, not timed, so a plan is
+    /// deterministic; `max_time` also bounds it. 0 = off: the paper's algorithm (`paper()`).
+    pub improve_iterations: usize,
 }
 
 impl Default for PlannerSettings {
@@ -162,11 +169,18 @@ impl Default for PlannerSettings {
             self_collision: false,
             clearance_margin: 0.0,
             posture_half_width: DEFAULT_POSTURE_HALF_WIDTH,
+            improve_iterations: DEFAULT_IMPROVE_ITERATIONS,
         }
     }
 }
 
 impl PlannerSettings {
+    /// The paper's algorithm exactly as published (Secs. 2-4): the search and its smoother,
+    /// with no improvement after them. Every other field is the default.
+    pub fn paper() -> PlannerSettings {
+        PlannerSettings { improve_iterations: 0, ..Default::default() }
+    }
+
     /// Checks every range; `dof` is the robot's joint count.
     pub fn validate(&self, dof: usize) -> Result<()> {
         if !(self.resolution.is_finite() && self.resolution > 1e-4 && self.resolution <= 1.0) {

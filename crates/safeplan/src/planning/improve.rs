@@ -1,0 +1,506 @@
+//! Anytime improvement of a found path (ours; the paper stops at the search and a shortcut
+//! smoother, Sec. 3): lowers the integral of the danger criterion along the path, and with it
+//! the path's mean and peak danger, by danger-aware shortcuts and by coordinate descent of
+//! the waypoints, within a counted budget of trial moves.
+//!
+//! The objective is the path integral of `D + LENGTH_WEIGHT * D_ref` over the joint-space
+//! arc length (the largest joint change, as a dense re-measure steps it), `D_ref` being the
+//! input path's peak danger. A change is accepted only when it lowers the objective and keeps
+//! every invariant:
+//! - the path's peak danger (sampled every `check_step`) never rises;
+//! - every new edge is collision-free at every `check_step` sample and certified between
+//!   them by the landscape's edge check;
+//! - a changed stretch keeps a clearance of at least min(its old clearance, D_Omin), as the
+//!   smoother does;
+//! - the start never moves; the end moves only when `free_end` (a position goal) and then
+//!   stays in the goal set, and only to a lower danger;
+//! - no clock decides anything but the `max_time` guard: the same input and budget give the
+//!   same path.
+
+use std::time::Instant;
+
+use crate::cost::{danger, Cost};
+use crate::error::{Error, Result};
+use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::scene::{Goal, Problem, SceneLandscape};
+use crate::planning::settings::PlannerSettings;
+
+/// Ours: a radian of path costs as much as a radian spent at 5 % of the input's peak danger,
+/// so the descent does not lengthen the path where the danger is flat (e.g. beyond D_max).
+pub const LENGTH_WEIGHT: f64 = 0.05;
+/// Tolerance of the comparisons (danger and objective are O(1e-3..1)).
+const EPS: f64 = 1e-12;
+
+/// Settings of one improvement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImproveSettings {
+    /// Budget: trial moves (shortcuts and waypoint steps) evaluated.
+    pub iterations: usize,
+    /// Largest joint step between two checked configurations of an edge [rad].
+    pub check_step: f64,
+    /// Largest joint step between two output waypoints [rad] (the grid).
+    pub output_step: f64,
+    /// Joints moved by the descent: the first `active`.
+    pub active: usize,
+    /// Whether the end may move within the goal set (a position goal with a tolerance).
+    pub free_end: bool,
+    /// Wall-time guard [s]; the budget of `iterations` normally ends the improvement first.
+    pub max_time: f64,
+}
+
+/// The improved path and what the improvement did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Improved {
+    /// Configurations from start to end.
+    pub path: Vec<Vec<f64>>,
+    /// Their samples.
+    pub samples: Vec<Sample>,
+    /// Index of the waypoint kept as the stage switch (the input's `anchor`, moved along).
+    pub anchor: Option<usize>,
+    /// Trial moves evaluated.
+    pub iterations: usize,
+    /// Trial moves accepted.
+    pub accepted: usize,
+    /// The objective before and after.
+    pub objective: (f64, f64),
+}
+
+#[derive(Debug, Clone)]
+struct Point {
+    q: Vec<f64>,
+    s: Sample,
+    danger: f64,
+}
+
+/// What one edge contributes: its objective, peak danger, least clearance, and whether each
+/// of its samples was free and each step between them certified.
+#[derive(Debug, Clone, Copy)]
+struct EdgeStats {
+    objective: f64,
+    max_danger: f64,
+    min_clearance: f64,
+    free: bool,
+}
+
+impl EdgeStats {
+    fn join(self, o: EdgeStats) -> EdgeStats {
+        EdgeStats {
+            objective: self.objective + o.objective,
+            max_danger: self.max_danger.max(o.max_danger),
+            min_clearance: self.min_clearance.min(o.min_clearance),
+            free: self.free && o.free,
+        }
+    }
+}
+
+fn span(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max)
+}
+
+fn lerp(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
+}
+
+struct Improver<'a, L: Landscape> {
+    land: &'a mut L,
+    cost: &'a Cost,
+    settings: ImproveSettings,
+    points: Vec<Point>,
+    edges: Vec<EdgeStats>,
+    anchor: Option<usize>,
+    peak: f64,
+    length_cost: f64,
+    influence: f64,
+    used: usize,
+    accepted: usize,
+    clock: Instant,
+}
+
+impl<L: Landscape> Improver<'_, L> {
+    fn point(&mut self, q: Vec<f64>) -> Point {
+        let s = self.land.sample(&q);
+        let danger = danger(&self.cost.danger, s.measures.inertia, s.measures.com_distance);
+        Point { q, s, danger }
+    }
+
+    fn out_of_budget(&self) -> bool {
+        self.used >= self.settings.iterations || self.clock.elapsed().as_secs_f64() > self.settings.max_time
+    }
+
+    /// The straight edge a -> b sampled every `check_step`; stops early (marked not free) as
+    /// soon as a sample collides, a step is not certified, or `limit` is passed.
+    fn edge(&mut self, a: &Point, b: &Point, limit: &Limit) -> EdgeStats {
+        let len = span(&a.q, &b.q);
+        let n = (len / self.settings.check_step).ceil().max(1.0) as usize;
+        let sub = len / n as f64;
+        let mut st = EdgeStats {
+            objective: 0.0,
+            max_danger: a.danger.max(b.danger),
+            min_clearance: a.s.measures.obstacle_distance.min(b.s.measures.obstacle_distance),
+            free: !(a.s.collision || b.s.collision),
+        };
+        let mut prev = (a.q.clone(), a.danger, a.s.measures.obstacle_distance);
+        for k in 1..=n {
+            let p = if k == n { b.clone() } else { self.point(lerp(&a.q, &b.q, k as f64 / n as f64)) };
+            let clear = p.s.measures.obstacle_distance;
+            st.objective += sub * (0.5 * (prev.1 + p.danger) + self.length_cost);
+            st.max_danger = st.max_danger.max(p.danger);
+            st.min_clearance = st.min_clearance.min(clear);
+            if p.s.collision || !self.land.edge_is_free(&prev.0, &p.q, prev.2, clear) {
+                st.free = false;
+            }
+            if limit.refuses(&st) {
+                st.free = false;
+                return st;
+            }
+            prev = (p.q, p.danger, clear);
+        }
+        st
+    }
+
+    fn stretch(&self, i: usize, j: usize) -> EdgeStats {
+        self.edges[i..j].iter().copied().reduce(EdgeStats::join).unwrap_or(EdgeStats {
+            objective: 0.0,
+            max_danger: 0.0,
+            min_clearance: f64::INFINITY,
+            free: true,
+        })
+    }
+
+    /// What a replacement of a stretch with stats `old` must keep.
+    fn limit_for(&self, old: &EdgeStats, need_lower: bool) -> Limit {
+        Limit {
+            objective: if need_lower { old.objective - EPS } else { f64::INFINITY },
+            max_danger: self.peak + EPS,
+            min_clearance: old.min_clearance.min(self.influence) - EPS,
+        }
+    }
+
+    fn accepts(limit: &Limit, new: &EdgeStats) -> bool {
+        new.free && !limit.refuses(new) && new.objective <= limit.objective
+    }
+
+    fn refresh_peak(&mut self) {
+        self.peak = self.edges.iter().map(|e| e.max_danger).fold(0.0, f64::max);
+    }
+
+    /// Straight shortcuts i -> j for jumps of n-1-i, then halved, down to 2 waypoints, the
+    /// first one that lowers the objective taken; never across the anchor.
+    fn shortcut_pass(&mut self) -> bool {
+        let mut changed = false;
+        let mut i = 0;
+        while i + 2 < self.points.len() {
+            let mut jump = self.points.len() - 1 - i;
+            while jump >= 2 {
+                if self.out_of_budget() {
+                    return changed;
+                }
+                let j = i + jump;
+                jump /= 2;
+                if self.anchor.is_some_and(|a| i < a && a < j) {
+                    continue;
+                }
+                self.used += 1;
+                if self.try_shortcut(i, j) {
+                    changed = true;
+                    break;
+                }
+            }
+            i += 1;
+        }
+        changed
+    }
+
+    fn try_shortcut(&mut self, i: usize, j: usize) -> bool {
+        let old = self.stretch(i, j);
+        let limit = self.limit_for(&old, true);
+        let (a, b) = (self.points[i].clone(), self.points[j].clone());
+        let pieces = (span(&a.q, &b.q) / self.settings.output_step).ceil().max(1.0) as usize;
+        let mut inner = Vec::new();
+        let mut stats = Vec::new();
+        let mut total: Option<EdgeStats> = None;
+        let mut prev = a.clone();
+        for k in 1..=pieces {
+            let p =
+                if k == pieces { b.clone() } else { self.point(lerp(&a.q, &b.q, k as f64 / pieces as f64)) };
+            let budget = Limit { objective: limit.objective - total.map_or(0.0, |t| t.objective), ..limit };
+            let e = self.edge(&prev, &p, &budget);
+            total = Some(total.map_or(e, |t| t.join(e)));
+            if !Self::accepts(&limit, total.as_ref().unwrap_or(&e)) {
+                return false;
+            }
+            stats.push(e);
+            if k < pieces {
+                inner.push(p.clone());
+            }
+            prev = p;
+        }
+        let added = inner.len() as isize - (j - i - 1) as isize;
+        self.points.splice(i + 1..j, inner);
+        self.edges.splice(i..j, stats);
+        if let Some(a) = self.anchor.as_mut() {
+            if *a >= j {
+                *a = (*a as isize + added) as usize;
+            }
+        }
+        self.accepted += 1;
+        self.refresh_peak();
+        true
+    }
+
+    /// One sweep of coordinate descent with step `h`: each movable waypoint, each active
+    /// joint, both directions; a move is kept when it lowers the objective of its two edges.
+    fn descent_pass(&mut self, h: f64) -> bool {
+        let mut changed = false;
+        let last = self.points.len() - 1;
+        let end = if self.settings.free_end { last } else { last.saturating_sub(1) };
+        for i in 1..=end {
+            for j in 0..self.settings.active {
+                for dir in [1.0, -1.0] {
+                    if self.out_of_budget() {
+                        return changed;
+                    }
+                    self.used += 1;
+                    if self.try_move(i, j, dir * h) {
+                        changed = true;
+                        break;
+                    }
+                }
+            }
+        }
+        changed
+    }
+
+    fn try_move(&mut self, i: usize, joint: usize, delta: f64) -> bool {
+        let mut q = self.points[i].q.clone();
+        q[joint] += delta;
+        let (lo, hi) = self.land.limits(joint);
+        if q[joint] < lo || q[joint] > hi {
+            return false;
+        }
+        let p = self.point(q);
+        if p.s.collision {
+            return false;
+        }
+        let is_end = i + 1 == self.points.len();
+        if is_end && !(self.land.at_goal(&p.q, &p.s) && p.danger < self.points[i].danger - EPS) {
+            return false;
+        }
+        let old = if is_end { self.edges[i - 1] } else { self.edges[i - 1].join(self.edges[i]) };
+        let limit = self.limit_for(&old, !is_end);
+        let before = self.points[i - 1].clone();
+        let e1 = self.edge(&before, &p, &limit);
+        if !Self::accepts(&limit, &e1) {
+            return false;
+        }
+        let e2 = if is_end {
+            None
+        } else {
+            let after = self.points[i + 1].clone();
+            let rest = Limit { objective: limit.objective - e1.objective, ..limit };
+            let e2 = self.edge(&p, &after, &rest);
+            if !Self::accepts(&limit, &e1.join(e2)) {
+                return false;
+            }
+            Some(e2)
+        };
+        self.points[i] = p;
+        self.edges[i - 1] = e1;
+        if let Some(e2) = e2 {
+            self.edges[i] = e2;
+        }
+        self.accepted += 1;
+        self.refresh_peak();
+        true
+    }
+
+    /// Splits every edge longer than `output_step` into equal straight pieces (the same
+    /// motion, so its checks still hold), moving the anchor along.
+    fn resample(&mut self) {
+        let mut out = vec![self.points[0].clone()];
+        let mut anchor = self.anchor;
+        for i in 1..self.points.len() {
+            let (a, b) = (self.points[i - 1].q.clone(), self.points[i].clone());
+            let pieces = (span(&a, &b.q) / self.settings.output_step - 1e-9).ceil().max(1.0) as usize;
+            for k in 1..pieces {
+                let p = self.point(lerp(&a, &b.q, k as f64 / pieces as f64));
+                out.push(p);
+            }
+            if self.anchor == Some(i) {
+                anchor = Some(out.len());
+            }
+            out.push(b);
+        }
+        self.points = out;
+        self.anchor = anchor;
+    }
+
+    fn objective(&self) -> f64 {
+        self.edges.iter().map(|e| e.objective).sum()
+    }
+}
+
+/// Bounds a replacement must keep; checked as the edge is sampled, to stop early.
+#[derive(Debug, Clone, Copy)]
+struct Limit {
+    objective: f64,
+    max_danger: f64,
+    min_clearance: f64,
+}
+
+impl Limit {
+    fn refuses(&self, st: &EdgeStats) -> bool {
+        st.max_danger > self.max_danger
+            || st.min_clearance < self.min_clearance
+            || st.objective > self.objective
+    }
+}
+
+/// Improves `path` (with its `samples`, one per waypoint) within `settings.iterations` trial
+/// moves; `anchor` is a waypoint that shortcuts never skip (the stage switch). The result
+/// keeps the invariants of the module doc.
+pub fn improve<L: Landscape>(
+    land: &mut L,
+    cost: &Cost,
+    path: &[Vec<f64>],
+    samples: &[Sample],
+    anchor: Option<usize>,
+    settings: &ImproveSettings,
+) -> Result<Improved> {
+    validate(path, samples, settings, land.dof())?;
+    let clock = Instant::now();
+    let points: Vec<Point> = path
+        .iter()
+        .zip(samples)
+        .map(|(q, s)| Point {
+            q: q.clone(),
+            s: *s,
+            danger: danger(&cost.danger, s.measures.inertia, s.measures.com_distance),
+        })
+        .collect();
+    let mut im = Improver {
+        land,
+        cost,
+        settings: *settings,
+        points,
+        edges: Vec::new(),
+        anchor: anchor.filter(|a| *a < path.len()),
+        peak: f64::INFINITY,
+        length_cost: 0.0,
+        influence: cost.influence_distance,
+        used: 0,
+        accepted: 0,
+        clock,
+    };
+    let peak0 = im.points.iter().map(|p| p.danger).fold(0.0, f64::max);
+    im.length_cost = LENGTH_WEIGHT * peak0.max(f64::MIN_POSITIVE);
+    let open =
+        Limit { objective: f64::INFINITY, max_danger: f64::INFINITY, min_clearance: f64::NEG_INFINITY };
+    for i in 1..im.points.len() {
+        let (a, b) = (im.points[i - 1].clone(), im.points[i].clone());
+        let e = im.edge(&a, &b, &open);
+        im.edges.push(e);
+    }
+    im.refresh_peak();
+    let before = im.objective();
+    if im.points.len() >= 2 {
+        run(&mut im);
+    }
+    let after = im.objective();
+    im.resample();
+    Ok(Improved {
+        path: im.points.iter().map(|p| p.q.clone()).collect(),
+        samples: im.points.iter().map(|p| p.s).collect(),
+        anchor: im.anchor,
+        iterations: im.used,
+        accepted: im.accepted,
+        objective: (before, after),
+    })
+}
+
+/// Shortcuts, then descent sweeps from half a grid step, halving the step whenever a sweep
+/// finds nothing, down to half the check step.
+fn run<L: Landscape>(im: &mut Improver<'_, L>) {
+    let mut h = 0.5 * im.settings.output_step;
+    let h_min = 0.5 * im.settings.check_step;
+    while h >= h_min && !im.out_of_budget() {
+        im.shortcut_pass();
+        if !im.descent_pass(h) {
+            h *= 0.5;
+        }
+    }
+}
+
+fn validate(path: &[Vec<f64>], samples: &[Sample], s: &ImproveSettings, dof: usize) -> Result<()> {
+    if path.len() != samples.len() || path.is_empty() {
+        return Err(Error::input(
+            "samples",
+            samples.len(),
+            format!("expected one per waypoint ({})", path.len()),
+        ));
+    }
+    if path.iter().any(|q| q.len() != dof) {
+        return Err(Error::input("path", path.len(), format!("every waypoint needs {dof} values")));
+    }
+    for (name, v) in [("check_step", s.check_step), ("output_step", s.output_step), ("max_time", s.max_time)]
+    {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::input(name, v, "must be > 0"));
+        }
+    }
+    if s.active == 0 || s.active > dof {
+        return Err(Error::input("active_joints", s.active, format!("must be in 1..={dof}")));
+    }
+    Ok(())
+}
+
+/// What `improve_plan` did, for the result's report.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImproveReport {
+    /// Trial moves evaluated.
+    pub iterations: usize,
+    /// Trial moves accepted.
+    pub accepted: usize,
+    /// The objective before and after.
+    pub objective: (f64, f64),
+}
+
+/// The improvement of a solved plan of `problem`, in place: the default safe planner's last
+/// step, after the search and the smoother. Does nothing (and returns `None`) when
+/// `settings.improve_iterations` is 0 (the paper preset) or the plan is not solved.
+pub fn improve_plan(
+    problem: &Problem,
+    cost: &Cost,
+    settings: &PlannerSettings,
+    result: &mut PlanResult,
+) -> Result<Option<ImproveReport>> {
+    if settings.improve_iterations == 0 || result.status != Status::Solved || result.path.len() < 2 {
+        return Ok(None);
+    }
+    let clock = Instant::now();
+    let mut land = SceneLandscape::new(problem);
+    // Measured on this problem: a backwards plan's waypoints carry the IL's goal distances.
+    let samples: Vec<Sample> = result.path.iter().map(|q| land.sample(q)).collect();
+    let im = ImproveSettings {
+        iterations: settings.improve_iterations,
+        check_step: settings.check_step,
+        output_step: settings.resolution,
+        active: problem.active_joints,
+        free_end: matches!(problem.goal, Goal::Position(_)),
+        max_time: settings.max_time,
+    };
+    let out = improve(&mut land, cost, &result.path, &samples, result.stage2_index, &im)?;
+    let weights = |i: usize| match (settings.two_stage, out.anchor) {
+        (false, _) => settings.single_weights(),
+        (true, Some(a)) if i > a => settings.stages.stage2,
+        (true, _) => settings.stages.stage1,
+    };
+    result.waypoints =
+        out.samples.iter().enumerate().map(|(i, s)| Waypoint::new(cost, &weights(i), *s)).collect();
+    result.path = out.path;
+    result.stage2_index = result.stage2_index.and(out.anchor);
+    result.evaluations += land.samples;
+    result.nanoseconds += clock.elapsed().as_nanos() as u64;
+    Ok(Some(ImproveReport { iterations: out.iterations, accepted: out.accepted, objective: out.objective }))
+}
