@@ -97,7 +97,11 @@ pub fn plan_with_backwards(
     let clock = std::time::Instant::now();
     problem.validate()?;
     problem.robot.check_configuration(start, "start")?;
-    let cands = candidates(problem, start, cost, ik)?;
+    let mut cands = candidates(problem, start, cost, ik)?;
+    if settings.improve_iterations > 0 {
+        // The improved planner's goal posture: each solution settled in the goal set first.
+        crate::planning::improve::settle_candidates(problem, cost, settings, &mut cands);
+    }
     let chosen = (0..cands.len())
         .filter(|&i| !cands[i].collision)
         .min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger));

@@ -29,6 +29,11 @@ use crate::planning::settings::PlannerSettings;
 /// Ours: a radian of path costs as much as a radian spent at 5 % of the input's peak danger,
 /// so the descent does not lengthen the path where the danger is flat (e.g. beyond D_max).
 pub const LENGTH_WEIGHT: f64 = 0.05;
+/// Ours: the goal-set descent refines its step down to a quarter of the check step.
+const SETTLE_FINEST: f64 = 0.25;
+/// Ours: the goal-set descent tries every diagonal (3^n - 1 directions) up to this many
+/// active joints, and the 2n axis directions beyond.
+const SETTLE_FULL_JOINTS: usize = 4;
 /// Tolerance of the comparisons (danger and objective are O(1e-3..1)).
 const EPS: f64 = 1e-12;
 
@@ -168,17 +173,31 @@ impl<L: Landscape> Improver<'_, L> {
         })
     }
 
-    /// What a replacement of a stretch with stats `old` must keep.
-    fn limit_for(&self, old: &EdgeStats, need_lower: bool) -> Limit {
+    /// What a replacement of the edges `range` (with stats `old`) must keep. When those edges
+    /// alone hold the path's peak, a replacement that lowers the peak is accepted even if the
+    /// objective rises (the peak first, then the integral).
+    fn limit_for(&self, range: std::ops::Range<usize>, old: &EdgeStats, need_lower: bool) -> Limit {
+        let rest = self.edges[..range.start]
+            .iter()
+            .chain(&self.edges[range.end..])
+            .map(|e| e.max_danger)
+            .fold(0.0, f64::max);
+        let target = if need_lower { old.objective - EPS } else { f64::INFINITY };
+        let holds_peak = need_lower && rest < self.peak - EPS;
         Limit {
-            objective: if need_lower { old.objective - EPS } else { f64::INFINITY },
+            objective: if holds_peak { f64::INFINITY } else { target },
+            target,
+            peak_below: if holds_peak { self.peak - EPS } else { f64::NEG_INFINITY },
+            rest_peak: rest,
             max_danger: self.peak + EPS,
             min_clearance: old.min_clearance.min(self.influence) - EPS,
         }
     }
 
     fn accepts(limit: &Limit, new: &EdgeStats) -> bool {
-        new.free && !limit.refuses(new) && new.objective <= limit.objective
+        new.free
+            && !limit.refuses(new)
+            && (new.objective <= limit.target || new.max_danger.max(limit.rest_peak) < limit.peak_below)
     }
 
     fn refresh_peak(&mut self) {
@@ -214,7 +233,7 @@ impl<L: Landscape> Improver<'_, L> {
 
     fn try_shortcut(&mut self, i: usize, j: usize) -> bool {
         let old = self.stretch(i, j);
-        let limit = self.limit_for(&old, true);
+        let limit = self.limit_for(i..j, &old, true);
         let (a, b) = (self.points[i].clone(), self.points[j].clone());
         let pieces = (span(&a.q, &b.q) / self.settings.output_step).ceil().max(1.0) as usize;
         let mut inner = Vec::new();
@@ -288,7 +307,8 @@ impl<L: Landscape> Improver<'_, L> {
             return false;
         }
         let old = if is_end { self.edges[i - 1] } else { self.edges[i - 1].join(self.edges[i]) };
-        let limit = self.limit_for(&old, !is_end);
+        let range = if is_end { i - 1..i } else { i - 1..i + 1 };
+        let limit = self.limit_for(range, &old, !is_end);
         let before = self.points[i - 1].clone();
         let e1 = self.edge(&before, &p, &limit);
         if !Self::accepts(&limit, &e1) {
@@ -312,6 +332,54 @@ impl<L: Landscape> Improver<'_, L> {
         }
         self.accepted += 1;
         self.refresh_peak();
+        true
+    }
+
+    /// The goal posture with the lowest danger nearby (ours): a pattern search from the
+    /// path's end over the active joints, each step within the goal set, collision-free, to a
+    /// lower danger, and appended to the path as a certified edge that keeps the peak and the
+    /// end's clearance (or D_Omin); the shortcuts then cut the walk short.
+    fn settle_end(&mut self) -> bool {
+        let mut changed = false;
+        let dirs = directions(self.settings.active);
+        let mut h = self.settings.output_step;
+        while self.settings.free_end && h >= SETTLE_FINEST * self.settings.check_step {
+            let mut moved = false;
+            for d in &dirs {
+                if self.out_of_budget() {
+                    return changed;
+                }
+                self.used += 1;
+                if self.try_extend(d, h) {
+                    moved = true;
+                }
+            }
+            changed |= moved;
+            if !moved {
+                h *= 0.5;
+            }
+        }
+        changed
+    }
+
+    fn try_extend(&mut self, dir: &[f64], h: f64) -> bool {
+        let Some(end) = self.points.last().cloned() else { return false };
+        let Some(q) = stepped(self.land, &end.q, dir, h) else { return false };
+        let p = self.point(q);
+        if p.s.collision || !self.land.at_goal(&p.q, &p.s) || p.danger >= end.danger - EPS {
+            return false;
+        }
+        let limit = Limit {
+            min_clearance: end.s.measures.obstacle_distance.min(self.influence) - EPS,
+            ..Limit::open(self.peak + EPS)
+        };
+        let e = self.edge(&end, &p, &limit);
+        if !Self::accepts(&limit, &e) {
+            return false;
+        }
+        self.points.push(p);
+        self.edges.push(e);
+        self.accepted += 1;
         true
     }
 
@@ -344,12 +412,30 @@ impl<L: Landscape> Improver<'_, L> {
 /// Bounds a replacement must keep; checked as the edge is sampled, to stop early.
 #[derive(Debug, Clone, Copy)]
 struct Limit {
+    /// Sampling stops once the objective passes this.
     objective: f64,
+    /// The objective a replacement must stay below to be accepted...
+    target: f64,
+    /// ... unless its peak (with the rest of the path's, `rest_peak`) is below this.
+    peak_below: f64,
+    rest_peak: f64,
     max_danger: f64,
     min_clearance: f64,
 }
 
 impl Limit {
+    /// No bound on the objective; the peak at most `max_danger`.
+    fn open(max_danger: f64) -> Limit {
+        Limit {
+            objective: f64::INFINITY,
+            target: f64::INFINITY,
+            peak_below: f64::NEG_INFINITY,
+            rest_peak: 0.0,
+            max_danger,
+            min_clearance: f64::NEG_INFINITY,
+        }
+    }
+
     fn refuses(&self, st: &EdgeStats) -> bool {
         st.max_danger > self.max_danger
             || st.min_clearance < self.min_clearance
@@ -395,8 +481,7 @@ pub fn improve<L: Landscape>(
     };
     let peak0 = im.points.iter().map(|p| p.danger).fold(0.0, f64::max);
     im.length_cost = LENGTH_WEIGHT * peak0.max(f64::MIN_POSITIVE);
-    let open =
-        Limit { objective: f64::INFINITY, max_danger: f64::INFINITY, min_clearance: f64::NEG_INFINITY };
+    let open = Limit::open(f64::INFINITY);
     for i in 1..im.points.len() {
         let (a, b) = (im.points[i - 1].clone(), im.points[i].clone());
         let e = im.edge(&a, &b, &open);
@@ -419,9 +504,10 @@ pub fn improve<L: Landscape>(
     })
 }
 
-/// Shortcuts, then descent sweeps from half a grid step, halving the step whenever a sweep
+/// The goal posture first, then shortcuts and descent sweeps from half a grid step, halving the step whenever a sweep
 /// finds nothing, down to half the check step.
 fn run<L: Landscape>(im: &mut Improver<'_, L>) {
+    im.settle_end();
     let mut h = 0.5 * im.settings.output_step;
     let h_min = 0.5 * im.settings.check_step;
     while h >= h_min && !im.out_of_budget() {
@@ -503,4 +589,106 @@ pub fn improve_plan(
     result.evaluations += land.samples;
     result.nanoseconds += clock.elapsed().as_nanos() as u64;
     Ok(Some(ImproveReport { iterations: out.iterations, accepted: out.accepted, objective: out.objective }))
+}
+
+/// The directions of the goal-set descent over `active` joints, in a fixed order: every
+/// diagonal of {-1, 0, 1}^n when n <= SETTLE_FULL_JOINTS (a goal ball's boundary is seldom
+/// left along one joint), else the axes.
+fn directions(active: usize) -> Vec<Vec<f64>> {
+    if active > SETTLE_FULL_JOINTS {
+        return (0..2 * active)
+            .map(|k| {
+                let mut d = vec![0.0; active];
+                d[k / 2] = if k % 2 == 0 { 1.0 } else { -1.0 };
+                d
+            })
+            .collect();
+    }
+    let total = 3usize.pow(active as u32);
+    (1..total)
+        .map(|code| {
+            let mut rest = code;
+            (0..active)
+                .map(|_| {
+                    let v = (rest % 3) as f64 - 1.0;
+                    rest /= 3;
+                    v
+                })
+                .collect::<Vec<f64>>()
+        })
+        .filter(|d| d.iter().any(|v| *v != 0.0))
+        .collect()
+}
+
+/// q moved by h along `dir` (over the first joints), or None past a joint limit.
+fn stepped<L: Landscape>(land: &L, q: &[f64], dir: &[f64], h: f64) -> Option<Vec<f64>> {
+    let mut out = q.to_vec();
+    for (j, d) in dir.iter().enumerate() {
+        out[j] += d * h;
+        let (lo, hi) = land.limits(j);
+        if out[j] < lo || out[j] > hi {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// The lowest-danger configuration the goal-set descent reaches from `q` (collision-free, at
+/// the goal), with its sample and danger, in at most `budget` trials: how the improved
+/// planner ranks the IK solutions of a position goal (its goal posture).
+pub fn settle_goal<L: Landscape>(
+    land: &mut L,
+    cost: &Cost,
+    q: &[f64],
+    active: usize,
+    step: f64,
+    budget: usize,
+) -> (Vec<f64>, Sample, f64) {
+    let dirs = directions(active);
+    let dc = |s: &Sample| danger(&cost.danger, s.measures.inertia, s.measures.com_distance);
+    let mut best = (q.to_vec(), land.sample(q));
+    let mut best_d = dc(&best.1);
+    let (mut h, mut used) = (step, 0);
+    while h >= SETTLE_FINEST * 0.25 * step && used < budget {
+        let mut moved = false;
+        for d in &dirs {
+            used += 1;
+            let Some(c) = stepped(land, &best.0, d, h) else { continue };
+            let s = land.sample(&c);
+            if !s.collision && land.at_goal(&c, &s) && dc(&s) < best_d - EPS {
+                best_d = dc(&s);
+                best = (c, s);
+                moved = true;
+            }
+        }
+        if !moved {
+            h *= 0.5;
+        }
+    }
+    (best.0, best.1, best_d)
+}
+
+/// Ours: trials of the goal-set descent per IK solution.
+const SETTLE_BUDGET: usize = 2_000;
+
+/// Moves each collision-free IK solution of a position goal to the lowest danger its
+/// goal-set descent reaches (tool still within the tolerance), so the backwards search picks
+/// the goal posture of lowest danger in the goal set, not only at the exact goal point.
+pub fn settle_candidates(
+    problem: &Problem,
+    cost: &Cost,
+    settings: &PlannerSettings,
+    cands: &mut [crate::planning::backwards::Candidate],
+) {
+    let mut land = SceneLandscape::new(problem);
+    for c in cands.iter_mut().filter(|c| !c.collision) {
+        let (q, s, d) =
+            settle_goal(&mut land, cost, &c.q, problem.active_joints, settings.resolution, SETTLE_BUDGET);
+        *c = crate::planning::backwards::Candidate {
+            q,
+            danger: d,
+            clearance: s.measures.obstacle_distance,
+            collision: s.collision,
+        };
+    }
 }
