@@ -162,6 +162,7 @@ class _BestFirstBase:
             settings=self.settings_dict(),
             backwards=raw.get("backwards"),
             orientation_held=raw.get("orientation_held"),
+            improvement=raw.get("improvement"),
         )
 
     def evaluate(
@@ -216,9 +217,14 @@ class SafePlanner(_BestFirstBase):
         cost: CostSettings | None = None,
     ) -> SafePlanner:
         """The paper's algorithm exactly as published (Secs. 2-4): ``settings`` (default
-        ``PlannerSettings.paper()``) with the improvement off."""
+        the defaults) with what ``PlannerSettings.paper()`` turns off turned off: the
+        improvement and the relative stage-1 threshold."""
         base = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
-        return cls(criterion, stages, base.replace(improve_iterations=0), cost)
+        paper = PlannerSettings.paper()
+        base = base.replace(
+            improve_iterations=paper.improve_iterations, relative_threshold=paper.relative_threshold
+        )
+        return cls(criterion, stages, base, cost)
 
 
 class BestFirstPlanner(_BestFirstBase):

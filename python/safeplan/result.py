@@ -70,6 +70,10 @@ class PlanResult:
     backwards: dict | None = None
     #: Per waypoint, whether the tool orientation asked for was held; None when none was.
     orientation_held: list[bool] | None = None
+    #: What the anytime improvement did (``PlannerSettings.improve_iterations``), None when it
+    #: did not run: ``iterations`` (trial moves), ``accepted``, ``objective_before`` and
+    #: ``objective_after`` (the danger integral with its length term, ``planning/improve.rs``).
+    improvement: dict | None = None
 
     def __post_init__(self):
         self.status = Status(self.status)

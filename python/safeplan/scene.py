@@ -443,6 +443,20 @@ class PlannerModel(_Model):
         _engine(PlannerSettings, _PLANNER, "clearance_margin")
     )
     posture_half_width: PositiveReal = _engine(PlannerSettings, _PLANNER, "posture_half_width")
+    improve_iterations: Annotated[int, Field(ge=0, le=MAX_BUDGET)] = _engine(
+        PlannerSettings, _PLANNER, "improve_iterations"
+    )
+    relative_threshold: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = _engine(
+        PlannerSettings, _PLANNER, "relative_threshold"
+    )
+    preset: Literal["default", "paper"] = Field(
+        "default",
+        description=(
+            "The settings the table's fields start from: 'default' (the engine's defaults) or "
+            "'paper' (PlannerSettings.paper(): the paper's algorithm exactly as published, "
+            "improvement and relative threshold off)"
+        ),
+    )
     stage1: Weights = _engine(Stages, _STAGES, "stage1")
     stage2: Weights = _engine(Stages, _STAGES, "stage2")
     threshold: PositiveReal = _engine(Stages, _STAGES, "threshold")
@@ -891,7 +905,8 @@ def _settings(model: SceneModel):
         return {f: getattr(table, f) for f in table.model_fields_set if f in fields}
 
     try:
-        settings = PlannerSettings(**given(model.planner, PlannerSettings.fields))
+        base = PlannerSettings.paper() if model.planner.preset == "paper" else PlannerSettings()
+        settings = base.replace(**given(model.planner, PlannerSettings.fields))
         stages = Stages(**given(model.planner, Stages.fields))
         cost = CostSettings(**given(model.cost, CostSettings.fields))
         pf = PotentialFieldSettings(**given(model.potential_field, PotentialFieldSettings.fields))

@@ -130,6 +130,7 @@ const PLANNER_FIELDS: &[&str] = &[
     "clearance_margin",
     "posture_half_width",
     "improve_iterations",
+    "relative_threshold",
 ];
 
 impl PyPlannerSettings {
@@ -159,7 +160,8 @@ impl PyPlannerSettings {
     }
 
     /// The paper's algorithm exactly as published (Secs. 2-4): the defaults with the
-    /// improvement off (`improve_iterations = 0`); keyword arguments set fields.
+    /// improvement and the relative stage-1 threshold off (`improve_iterations = 0`,
+    /// `relative_threshold = 0`); keyword arguments set fields.
     #[staticmethod]
     #[pyo3(signature = (**kwargs))]
     fn paper(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -334,9 +336,9 @@ impl PyPlannerSettings {
         Ok(())
     }
 
-    /// Budget of the anytime improvement of a solved path: trial moves evaluated, counted so
-    /// plans are deterministic; `max_time` also bounds it (ours: 4000, about 1 s on the
-    /// PUMA560). 0 = off, the paper's algorithm (`PlannerSettings.paper()`).
+    /// Budget of the safe planner's anytime improvement of a solved path: trial moves
+    /// evaluated, counted so plans are deterministic; `max_time` also bounds it (ours: 4000,
+    /// under a second). 0 = off, the paper's algorithm (`PlannerSettings.paper()`).
     #[getter]
     fn improve_iterations(&self) -> usize {
         self.inner.improve_iterations
@@ -344,6 +346,19 @@ impl PyPlannerSettings {
     #[setter]
     fn set_improve_iterations(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
         self.inner.improve_iterations = count("improve_iterations", v)?;
+        Ok(())
+    }
+
+    /// Stage 1 also runs until the danger is below this fraction of the start's (ours: 0.5;
+    /// 0 = off, the paper's absolute threshold alone), within a tenth of the node budget;
+    /// short of it, stage 2 starts from the lowest danger reached. In [0, 1].
+    #[getter]
+    fn relative_threshold(&self) -> f64 {
+        self.inner.relative_threshold
+    }
+    #[setter]
+    fn set_relative_threshold(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.relative_threshold = real("relative_threshold", v)?;
         Ok(())
     }
 }

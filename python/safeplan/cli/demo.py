@@ -136,7 +136,8 @@ def file_planner(sf: SceneFile, settings: sp.PlannerSettings, threshold: float |
 
 
 def _settings() -> sp.PlannerSettings:
-    return sp.PlannerSettings(max_time=MAX_TIME)
+    # The paper's algorithm as published: the demo reproduces its figures.
+    return sp.PlannerSettings.paper(max_time=MAX_TIME)
 
 
 def _goal(g: dict):

@@ -97,6 +97,10 @@ struct Search<'a, L: Landscape> {
     clock: Instant,
     q: Vec<f64>,
     q_parent: Vec<f64>,
+    /// Stage 1 ends below this danger (`PlannerSettings::stage1_target`).
+    switch_below: f64,
+    /// The running stage stops at this many expansions (all of them but for a relative stage 1).
+    stage_limit: usize,
 }
 
 enum StageEnd {
@@ -129,15 +133,14 @@ impl<'a, L: Landscape> Search<'a, L> {
     }
 
     fn over_budget(&self) -> bool {
-        self.expansions >= self.settings.max_expansions
+        self.expansions >= self.settings.max_expansions.min(self.stage_limit)
             || (self.expansions % CLOCK_EVERY == 0
                 && self.clock.elapsed().as_secs_f64() > self.settings.max_time)
     }
 
     fn switch_reached(&self, sample: &Sample) -> bool {
         let d = self.cost.danger;
-        crate::cost::danger(&d, sample.measures.inertia, sample.measures.com_distance)
-            < self.settings.stages.threshold
+        crate::cost::danger(&d, sample.measures.inertia, sample.measures.com_distance) < self.switch_below
             && sample.measures.posture == 0.0
     }
 
@@ -226,6 +229,14 @@ impl<'a, L: Landscape> Search<'a, L> {
         (path, samples)
     }
 
+    fn stage2(&mut self, from: u32, weights: Weights) -> (Status, u32) {
+        match self.run_stage(from, weights, 2, false) {
+            StageEnd::Goal(g) => (Status::Solved, g),
+            StageEnd::Exhausted => (Status::NoPath, self.best_node(|s| s.measures.goal_distance)),
+            _ => (Status::BudgetExhausted, self.best_node(|s| s.measures.goal_distance)),
+        }
+    }
+
     fn best_node(&self, by: impl Fn(&Sample) -> f64) -> u32 {
         (0..self.nodes.len())
             .min_by(|a, b| by(&self.nodes[*a].sample).total_cmp(&by(&self.nodes[*b].sample)))
@@ -279,18 +290,23 @@ pub fn best_first<L: Landscape>(
         clock,
         q: start.to_vec(),
         q_parent: start.to_vec(),
+        switch_below: settings.stage1_target(danger_of(cost, &root_sample)),
+        stage_limit: settings.stage1_expansions(),
     };
     let stages = settings.stages;
     let (status, end) = if settings.two_stage {
-        match search.run_stage(0, stages.stage1, 1, true) {
+        let stage1 = search.run_stage(0, stages.stage1, 1, true);
+        search.stage_limit = usize::MAX;
+        // A relative stage 1 is a preference: short of its target, stage 2 goes on from the
+        // lowest danger reached, when that is below the paper's threshold.
+        let lowest = search.best_node(|s| danger_of(cost, s));
+        let fallback = settings.relative_threshold > 0.0
+            && danger_of(cost, &search.nodes[lowest as usize].sample) < stages.threshold;
+        match stage1 {
             StageEnd::Goal(n) => (Status::Solved, n),
-            StageEnd::Switch(n) => match search.run_stage(n, stages.stage2, 2, false) {
-                StageEnd::Goal(g) => (Status::Solved, g),
-                StageEnd::Exhausted => (Status::NoPath, search.best_node(|s| s.measures.goal_distance)),
-                _ => (Status::BudgetExhausted, search.best_node(|s| s.measures.goal_distance)),
-            },
-            StageEnd::Exhausted => (Status::NoSafePath, search.best_node(|s| danger_of(cost, s))),
-            StageEnd::Budget => (Status::NoSafePath, search.best_node(|s| danger_of(cost, s))),
+            StageEnd::Switch(n) => search.stage2(n, stages.stage2),
+            _ if fallback => search.stage2(lowest, stages.stage2),
+            _ => (Status::NoSafePath, lowest),
         }
     } else {
         match search.run_stage(0, settings.single_weights(), 1, false) {

@@ -104,9 +104,15 @@ pub const DEFAULT_THRESHOLD: f64 = 0.05;
 
 /// Ours: the node budget of a search, about 10 s of the PUMA560's search on this machine.
 pub const DEFAULT_MAX_EXPANSIONS: usize = 200_000;
-/// Ours: the improvement's budget of trial moves, about 1 s of the PUMA560's improvement on
-/// this machine, within the paper's "several seconds at most" for the global planner (Sec. 2).
+/// Ours: the improvement's budget of trial moves, a few tenths of a second on this machine
+/// (0.1-0.4 s on the benchmark's PUMA560, CRS A465 and Panda scenes), well within the paper's
+/// "several seconds at most" for the global planner (Sec. 2).
 pub const DEFAULT_IMPROVE_ITERATIONS: usize = 4_000;
+/// Ours: stage 1 halves the start's danger before seeking the goal (when the start is below
+/// the paper's threshold its stage 1 ends at once, and stage 2 weighs danger little).
+pub const DEFAULT_RELATIVE_THRESHOLD: f64 = 0.5;
+/// Ours: a relative stage 1 may use a tenth of the node budget.
+pub const STAGE1_SHARE: f64 = 0.1;
 /// Ours: shortcuts are checked at a quarter of the paper's 0.1 rad grid [rad].
 pub const DEFAULT_CHECK_STEP: f64 = 0.025;
 
@@ -150,6 +156,11 @@ pub struct PlannerSettings {
     /// moves evaluated (shortcuts and waypoint steps), counted, not timed, so a plan is
     /// deterministic; `max_time` also bounds it. 0 = off: the paper's algorithm (`paper()`).
     pub improve_iterations: usize,
+    /// Stage 1 also runs until the danger is below this fraction of the start's (ours: 0.5;
+    /// 0 = off, the paper's absolute threshold alone): it ends below
+    /// min(threshold, relative_threshold * D_start), within `STAGE1_SHARE` of the node
+    /// budget, and short of that target stage 2 starts from the lowest danger reached.
+    pub relative_threshold: f64,
 }
 
 impl Default for PlannerSettings {
@@ -170,6 +181,7 @@ impl Default for PlannerSettings {
             clearance_margin: 0.0,
             posture_half_width: DEFAULT_POSTURE_HALF_WIDTH,
             improve_iterations: DEFAULT_IMPROVE_ITERATIONS,
+            relative_threshold: DEFAULT_RELATIVE_THRESHOLD,
         }
     }
 }
@@ -178,7 +190,29 @@ impl PlannerSettings {
     /// The paper's algorithm exactly as published (Secs. 2-4): the search and its smoother,
     /// with no improvement after them. Every other field is the default.
     pub fn paper() -> PlannerSettings {
-        PlannerSettings { improve_iterations: 0, ..Default::default() }
+        PlannerSettings { improve_iterations: 0, relative_threshold: 0.0, ..Default::default() }
+    }
+
+    /// The danger below which stage 1 ends, given the start's: the paper's threshold (Sec. 3),
+    /// or with a relative threshold the lower of it and that fraction of the start's danger.
+    pub fn stage1_target(&self, start_danger: f64) -> f64 {
+        if self.relative_threshold > 0.0 {
+            // At a start of no danger at all, stage 1 ends at once (nothing to lower).
+            let relative = self.relative_threshold * start_danger;
+            self.stages.threshold.min(if relative > 0.0 { relative } else { f64::MIN_POSITIVE })
+        } else {
+            self.stages.threshold
+        }
+    }
+
+    /// The expansions stage 1 may use: all of the budget for the paper's stage 1, and
+    /// `STAGE1_SHARE` of it for a relative one, a preference that must leave stage 2 its budget.
+    pub fn stage1_expansions(&self) -> usize {
+        if self.relative_threshold > 0.0 {
+            ((self.max_expansions as f64 * STAGE1_SHARE).ceil() as usize).max(1)
+        } else {
+            usize::MAX
+        }
     }
 
     /// Checks every range; `dof` is the robot's joint count.
@@ -215,6 +249,10 @@ impl PlannerSettings {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::input(name, v, format!("must be > 0 {unit}")));
             }
+        }
+        let r = self.relative_threshold;
+        if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
+            return Err(Error::input("relative_threshold", r, "must be in [0, 1] (0 = off)"));
         }
         let m = self.clearance_margin;
         if !(m.is_finite() && (0.0..=crate::limits::MAX_OBJECT_SIZE).contains(&m)) {
