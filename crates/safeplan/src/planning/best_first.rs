@@ -291,7 +291,7 @@ pub fn best_first<L: Landscape>(
         q: start.to_vec(),
         q_parent: start.to_vec(),
         switch_below: settings.stage1_target(danger_of(cost, &root_sample)),
-        stage_limit: settings.stage1_expansions(),
+        stage_limit: if settings.two_stage { settings.stage1_expansions() } else { usize::MAX },
     };
     let stages = settings.stages;
     let (status, end) = if settings.two_stage {

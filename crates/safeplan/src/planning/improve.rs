@@ -692,3 +692,211 @@ pub fn settle_candidates(
         };
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cost::{DangerCriterion, DangerSettings, Measures};
+
+    /// A point robot in the plane (q is its position) beside a disc obstacle, a person at a
+    /// fixed point and a goal disc: the danger rises toward the person and with |q_1|.
+    struct Plane {
+        obstacle: [f64; 2],
+        radius: f64,
+        person: [f64; 2],
+        goal: [f64; 2],
+    }
+
+    fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+    }
+
+    impl Landscape for Plane {
+        fn dof(&self) -> usize {
+            2
+        }
+        fn limits(&self, _joint: usize) -> (f64, f64) {
+            (-3.0, 3.0)
+        }
+        fn sample(&mut self, q: &[f64]) -> Sample {
+            let p = [q[0], q[1]];
+            let clearance = dist(p, self.obstacle) - self.radius;
+            Sample {
+                measures: Measures {
+                    goal_distance: dist(p, self.goal),
+                    obstacle_distance: clearance.max(0.0),
+                    inertia: 1.0 + 0.2 * q[1].abs(),
+                    com_distance: dist(p, self.person),
+                    posture: 0.0,
+                },
+                collision: clearance <= 0.0,
+                level: 0,
+                tool: [q[0], q[1], 0.0],
+            }
+        }
+        fn edge_is_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+            ca + cb > dist([a[0], a[1]], [b[0], b[1]])
+        }
+        fn at_goal(&self, _q: &[f64], s: &Sample) -> bool {
+            s.measures.goal_distance < 0.08
+        }
+    }
+
+    fn plane() -> Plane {
+        Plane { obstacle: [1.0, 0.0], radius: 0.4, person: [1.0, 1.2], goal: [2.0, 0.0] }
+    }
+
+    fn cost() -> Cost {
+        Cost {
+            danger: DangerSettings {
+                criterion: DangerCriterion::Product { max_inertia: 1.6 },
+                min_distance: 0.3,
+                max_distance: 2.5,
+            },
+            ..Default::default()
+        }
+    }
+
+    fn settings(free_end: bool) -> ImproveSettings {
+        ImproveSettings {
+            iterations: 3_000,
+            check_step: 0.025,
+            output_step: 0.1,
+            active: 2,
+            free_end,
+            max_time: 60.0,
+        }
+    }
+
+    /// A seeded detour from (0, 0) over the obstacle (toward the person) to the goal, cut into
+    /// steps of 0.1 with a jitter, or None where the jitter made it collide.
+    fn detour(seed: u64, land: &mut Plane) -> Option<(Vec<Vec<f64>>, Vec<Sample>)> {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut noise = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let corners = [[0.0, 0.0], [0.4, 0.6 + 0.2 * noise()], [1.6, 0.6 + 0.2 * noise()], [2.0, 0.0]];
+        let mut path = vec![vec![0.0, 0.0]];
+        for w in corners.windows(2) {
+            let n = (dist(w[0], w[1]) / 0.1).ceil() as usize;
+            for k in 1..=n {
+                let t = k as f64 / n as f64;
+                let jitter = if k == n { 0.0 } else { 0.03 * noise() };
+                path.push(vec![
+                    w[0][0] + t * (w[1][0] - w[0][0]) + jitter,
+                    w[0][1] + t * (w[1][1] - w[0][1]) - jitter,
+                ]);
+            }
+        }
+        let samples: Vec<Sample> = path.iter().map(|q| land.sample(q)).collect();
+        let free = samples.iter().all(|s| !s.collision)
+            && (1..path.len()).all(|i| {
+                let (a, b) =
+                    (samples[i - 1].measures.obstacle_distance, samples[i].measures.obstacle_distance);
+                land.edge_is_free(&path[i - 1], &path[i], a, b)
+            });
+        free.then_some((path, samples))
+    }
+
+    fn danger_at(land: &mut Plane, q: &[f64]) -> f64 {
+        let s = land.sample(q);
+        danger(&cost().danger, s.measures.inertia, s.measures.com_distance)
+    }
+
+    /// The path's peak danger and every edge's checks, sampled every `step`.
+    fn dense(land: &mut Plane, path: &[Vec<f64>], step: f64) -> (f64, bool) {
+        let (mut peak, mut free) = (danger_at(land, &path[0]), true);
+        for w in path.windows(2) {
+            let n = (span(&w[0], &w[1]) / step).ceil().max(1.0) as usize;
+            let mut prev = w[0].clone();
+            for k in 1..=n {
+                let q = lerp(&w[0], &w[1], k as f64 / n as f64);
+                let (sa, sb) = (land.sample(&prev), land.sample(&q));
+                peak = peak.max(danger_at(land, &q));
+                free &= !sb.collision
+                    && land.edge_is_free(
+                        &prev,
+                        &q,
+                        sa.measures.obstacle_distance,
+                        sb.measures.obstacle_distance,
+                    );
+                prev = q;
+            }
+        }
+        (peak, free)
+    }
+
+    fn cases() -> impl Iterator<Item = (Plane, Vec<Vec<f64>>, Vec<Sample>)> {
+        (0..12u64).filter_map(|seed| {
+            let mut land = plane();
+            detour(seed, &mut land).map(|(p, s)| (land, p, s))
+        })
+    }
+
+    #[test]
+    fn the_improvement_never_raises_the_peak_danger_and_lowers_the_integral() {
+        let mut n = 0;
+        for (mut land, path, samples) in cases() {
+            let (peak0, _) = dense(&mut land, &path, 0.025);
+            let out = improve(&mut land, &cost(), &path, &samples, None, &settings(false)).unwrap();
+            let (peak1, _) = dense(&mut land, &out.path, 0.025);
+            assert!(peak1 <= peak0 + 1e-9, "peak rose: {peak0} -> {peak1}");
+            assert!(out.objective.1 < out.objective.0, "objective {:?}", out.objective);
+            assert!(out.accepted > 0);
+            n += 1;
+        }
+        assert!(n >= 6, "only {n} seeded detours were free");
+    }
+
+    #[test]
+    fn every_edge_of_an_improved_path_stays_collision_free_and_certified() {
+        for (mut land, path, samples) in cases() {
+            let out = improve(&mut land, &cost(), &path, &samples, None, &settings(true)).unwrap();
+            let (_, free) = dense(&mut land, &out.path, 0.025);
+            assert!(free);
+            for w in out.path.windows(2) {
+                assert!(span(&w[0], &w[1]) <= 0.1 + 1e-9, "an output step is longer than the grid");
+            }
+        }
+    }
+
+    #[test]
+    fn the_start_stays_and_the_end_stays_or_moves_within_the_goal_set_to_lower_danger() {
+        for (mut land, path, samples) in cases() {
+            let fixed = improve(&mut land, &cost(), &path, &samples, None, &settings(false)).unwrap();
+            assert_eq!(fixed.path[0], path[0]);
+            assert_eq!(fixed.path.last(), path.last());
+            let free = improve(&mut land, &cost(), &path, &samples, None, &settings(true)).unwrap();
+            assert_eq!(free.path[0], path[0]);
+            let end = free.path.last().unwrap().clone();
+            let s = land.sample(&end);
+            assert!(land.at_goal(&end, &s));
+            assert!(danger_at(&mut land, &end) <= danger_at(&mut land, path.last().unwrap()));
+        }
+    }
+
+    #[test]
+    fn the_improvement_is_deterministic_and_keeps_the_anchor_a_waypoint() {
+        for (mut land, path, samples) in cases() {
+            let anchor = Some(path.len() / 2);
+            let a = improve(&mut land, &cost(), &path, &samples, anchor, &settings(true)).unwrap();
+            let b = improve(&mut land, &cost(), &path, &samples, anchor, &settings(true)).unwrap();
+            assert_eq!(a, b);
+            let i = a.anchor.expect("the anchor is kept");
+            assert!(i > 0 && i < a.path.len() - 1);
+        }
+    }
+
+    #[test]
+    fn a_budget_of_zero_trials_leaves_the_path_as_it_was_but_cut_at_the_grid_step() {
+        let (mut land, path, samples) = cases().next().unwrap();
+        let none = ImproveSettings { iterations: 0, ..settings(true) };
+        let out = improve(&mut land, &cost(), &path, &samples, None, &none).unwrap();
+        assert_eq!((out.iterations, out.accepted), (0, 0));
+        let mut kept = out.path.iter();
+        assert!(path.iter().all(|q| kept.any(|p| p == q)), "every waypoint is kept, in order");
+    }
+}

@@ -311,6 +311,28 @@ mod tests {
     }
 
     #[test]
+    fn the_paper_preset_turns_off_the_improvement_and_the_relative_threshold_only() {
+        let paper = PlannerSettings::paper();
+        assert_eq!((paper.improve_iterations, paper.relative_threshold), (0, 0.0));
+        let same = PlannerSettings { improve_iterations: 0, relative_threshold: 0.0, ..Default::default() };
+        assert_eq!(paper, same);
+        assert_eq!(paper.stage1_target(0.02), paper.stages.threshold);
+        assert_eq!(paper.stage1_expansions(), usize::MAX);
+    }
+
+    #[test]
+    fn a_relative_stage_one_ends_below_the_lower_of_the_threshold_and_half_the_start() {
+        let s = PlannerSettings::default();
+        assert_eq!(s.stage1_target(0.02), 0.5 * 0.02);
+        assert_eq!(s.stage1_target(0.5), s.stages.threshold);
+        // No danger at the start: nothing to lower, stage 1 ends at once (0 < target).
+        assert!(s.stage1_target(0.0) > 0.0);
+        assert_eq!(s.stage1_expansions(), DEFAULT_MAX_EXPANSIONS / 10);
+        let bad = PlannerSettings { relative_threshold: 1.5, ..Default::default() };
+        assert!(bad.validate(6).is_err());
+    }
+
+    #[test]
     fn smoothing_off_gives_no_smoother_settings() {
         let s = PlannerSettings { smoothing: false, ..Default::default() };
         assert!(s.smoothing_settings().is_none());
