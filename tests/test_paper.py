@@ -27,12 +27,15 @@ def _plan_task(planner, sf):
 def test_product_criterion_arrives_at_the_person_with_lower_inertia_than_the_sum():
     # Sec. 5, Fig. 7: "near the point of interaction, the sum based criterion results in a
     # higher inertia". Table 1 weights; the sum threshold is ours (its scale is I_s/m + f_CM).
+    # A claim about the paper's algorithm: its preset (the default planner's improvement then
+    # lowers each criterion's own integral, which is not what Fig. 7 compares).
     sf = sp.load_scene("examples/scenes/planar_handover.toml")
     g = sf.goals[0]
     target = [(sf.scene.humans[0].name, region) for _, region in g["excluded"]]
     runs = {}
     for criterion, threshold in (("sum", 0.3), ("product", 0.05)):
-        planner = sp.SafePlanner(criterion=criterion, stages=sp.Stages.table1(threshold=threshold))
+        stages = sp.Stages.table1(threshold=threshold)
+        planner = sp.SafePlanner.paper(criterion=criterion, stages=stages)
         runs[criterion] = planner.plan(
             sf.scene, sf.start, g["position"], interactive=True, target=target
         )

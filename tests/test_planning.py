@@ -160,9 +160,9 @@ def test_a_seven_dof_arm_plans_over_its_four_gross_motion_joints():
 def test_both_neighbourhoods_solve_and_axis_steps_move_one_joint_at_a_time(scene):
     goal = [0.45, -0.35, 0.15]
     full = sp.SafePlanner(settings=sp.PlannerSettings(smoothing=False)).plan(scene, START, goal)
-    axis = sp.SafePlanner(settings=sp.PlannerSettings(neighbourhood="axis", smoothing=False)).plan(
-        scene, START, goal, backwards=False
-    )
+    # The grid path itself: neither the smoother nor the improvement (both cut corners).
+    grid = sp.PlannerSettings(neighbourhood="axis", smoothing=False, improve_iterations=0)
+    axis = sp.SafePlanner(settings=grid).plan(scene, START, goal, backwards=False)
     assert full.solved and axis.solved
     steps = np.abs(np.diff(axis.path[:, :3], axis=0))
     assert np.all((steps > 1e-9).sum(axis=1) == 1)

@@ -1,0 +1,118 @@
+"""The default safe planner (the paper's two-stage search with a relative stage-1 threshold,
+then the anytime improvement of crates/safeplan/src/planning/improve.rs) on seeded random
+scenes of the safety benchmark's generator, and the paper preset against results recorded
+before the improvement existed (tests/data/paper_preset.json)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import safeplan as sp
+from safeplan.benchmark import measure, scenes
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Seeded scenes (seed, index) of a seed neither the benchmark's default runs nor the
+#: planner's development used: the first twelve of seed 11 that the baseline solves within
+#: BASELINE_EXPANSIONS (it ends budget_exhausted on 0, 1, 3, 5-8), all three robots.
+SCENES = [(11, 2), (11, 4), (11, 9), (11, 10), (11, 11)]
+#: The baseline's node budget here (ours: keeps the test in seconds; a scene it does not
+#: solve within it is not compared).
+BASELINE_EXPANSIONS = 30_000
+
+
+def _segments(sf):
+    """The file's segments as the recording planned them (planar_handover: its first)."""
+    goals = sf.goals[:1] if sf.path.stem == "planar_handover" else sf.goals
+    for g in goals:
+        goal = g["position"] if "position" in g else {"configuration": list(g["configuration"])}
+        target = [(sf.scene.humans[0].name, region) for _, region in g["excluded"]] or None
+        yield goal, target
+
+
+@pytest.mark.parametrize("name", ["crs_pp", "crs_rr", "planar_handover"])
+def test_the_paper_preset_reproduces_the_results_recorded_before_the_improvement(name):
+    golden = json.loads((ROOT / "tests" / "data" / "paper_preset.json").read_text())[name]
+    sf = sp.load_scene(ROOT / "examples" / "scenes" / f"{name}.toml")
+    planner = sp.SafePlanner.paper(None, sf.stages, sf.settings, sf.cost)
+    q = sf.start
+    for want, (goal, target) in zip(golden, _segments(sf), strict=True):
+        r = planner.plan(sf.scene, q, goal, interactive=bool(target), target=target)
+        assert r.improvement is None
+        assert (r.status.value, r.expansions, len(r.path)) == (
+            want["status"],
+            want["expansions"],
+            want["waypoints"],
+        )
+        np.testing.assert_allclose(r.path[-1], want["end"], atol=1e-12)
+        assert r.metrics["danger"].max() == pytest.approx(want["max_danger"], abs=1e-12)
+        q = r.path[-1]
+
+
+def test_the_paper_preset_is_the_default_with_the_improvement_and_relative_threshold_off():
+    paper = sp.PlannerSettings.paper()
+    assert paper == sp.PlannerSettings(improve_iterations=0, relative_threshold=0.0)
+    assert sp.PlannerSettings().improve_iterations > 0
+    assert sp.SafePlanner.paper().settings == paper
+    given = sp.SafePlanner.paper(settings=sp.PlannerSettings(max_time=3.0)).settings
+    assert given == paper.replace(max_time=3.0)
+    # The baseline never runs the danger improvement.
+    assert sp.BestFirstPlanner().settings.improve_iterations == 0
+
+
+def test_a_scene_file_preset_paper_starts_from_the_paper_settings(tmp_path):
+    text = (ROOT / "examples" / "scenes" / "crs_pp.toml").read_text()
+    path = tmp_path / "s.toml"
+    path.write_text(text.replace("[planner]", '[planner]\npreset = "paper"\nmax_time = 4.0', 1))
+    sf = sp.load_scene(path)
+    assert sf.settings.improve_iterations == 0 and sf.settings.relative_threshold == 0.0
+    assert sf.settings.max_time == 4.0
+    path.write_text(text.replace("[planner]", '[planner]\npreset = "papers"', 1))
+    with pytest.raises(sp.SceneError):
+        sp.load_scene(path)
+
+
+def _bench(seed: int, index: int):
+    try:
+        scenes.robot(scenes.robot_of(index))
+    except (sp.SafeplanError, ImportError, OSError) as e:
+        pytest.skip(f"{scenes.robot_of(index)} not available: {e}")
+    return scenes.generate(seed, index)
+
+
+def _plan(planner, b):
+    return planner.plan(b.scene, b.start, b.goal, interactive=b.interactive, target=b.target)
+
+
+@pytest.mark.parametrize(("seed", "index"), SCENES)
+def test_the_safe_plan_has_a_lower_dense_mean_danger_than_best_first_without_danger(seed, index):
+    b = _bench(seed, index)
+    safe = _plan(sp.SafePlanner(), b)
+    assert safe.solved, safe.status
+    assert safe.improvement is not None
+    assert safe.improvement["iterations"] <= sp.PlannerSettings().improve_iterations
+    budget = sp.PlannerSettings(max_expansions=BASELINE_EXPANSIONS)
+    base = _plan(sp.BestFirstPlanner(settings=budget), b)
+    assert base.solved, base.status
+    ours = measure.dense_measure(b, np.asarray(safe.path))
+    theirs = measure.dense_measure(b, np.asarray(base.path))
+    assert not ours.collision
+    assert ours.mean_danger < theirs.mean_danger, (ours.mean_danger, theirs.mean_danger)
+    assert ours.max_danger <= 1.01 * theirs.max_danger, (ours.max_danger, theirs.max_danger)
+
+
+def test_the_improved_plan_is_deterministic_and_never_above_the_searched_peak():
+    b = _bench(*SCENES[0])
+    a, again = _plan(sp.SafePlanner(), b), _plan(sp.SafePlanner(), b)
+    np.testing.assert_array_equal(a.path, again.path)
+    searched = _plan(sp.SafePlanner(settings=sp.PlannerSettings(improve_iterations=0)), b)
+    # Both measured at the same dense step; the improvement keeps the peak it was given
+    # (checked every check_step), so densely it may differ by the sampling only.
+    peak = measure.dense_measure(b, np.asarray(a.path)).max_danger
+    before = measure.dense_measure(b, np.asarray(searched.path)).max_danger
+    assert peak <= before * 1.001
+    np.testing.assert_array_equal(a.path[0], b.start)
