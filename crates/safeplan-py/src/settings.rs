@@ -337,7 +337,7 @@ impl PyPlannerSettings {
     }
 
     /// Budget of the safe planner's anytime improvement of a solved path: trial moves
-    /// evaluated, counted so plans are deterministic; `max_time` also bounds it (ours: 4000,
+    /// evaluated per candidate path, counted so plans are deterministic; `max_time` also bounds it (ours: 4000,
     /// under a second). 0 = off, the paper's algorithm (`PlannerSettings.paper()`).
     #[getter]
     fn improve_iterations(&self) -> usize {

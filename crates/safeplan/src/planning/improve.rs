@@ -69,6 +69,16 @@ pub struct Improved {
     pub accepted: usize,
     /// The objective before and after.
     pub objective: (f64, f64),
+    /// The peak danger after, sampled every `check_step`.
+    pub peak: f64,
+}
+
+impl Improved {
+    /// Whether this path is the safer of two: the lower peak, then the lower objective.
+    pub fn safer_than(&self, other: &Improved) -> bool {
+        self.peak < other.peak - EPS
+            || (self.peak <= other.peak + EPS && self.objective.1 < other.objective.1)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -501,6 +511,7 @@ pub fn improve<L: Landscape>(
         iterations: im.used,
         accepted: im.accepted,
         objective: (before, after),
+        peak: im.peak,
     })
 }
 
@@ -576,7 +587,16 @@ pub fn improve_plan(
         free_end: matches!(problem.goal, Goal::Position(_)),
         max_time: settings.max_time,
     };
-    let out = improve(&mut land, cost, &result.path, &samples, result.stage2_index, &im)?;
+    let mut out = improve(&mut land, cost, &result.path, &samples, result.stage2_index, &im)?;
+    // A second candidate, as cheap as one edge: the straight motion from the start to the
+    // searched end, when it is free; the safer of the two improved paths is kept.
+    let ends = (result.path[0].clone(), result.path[result.path.len() - 1].clone());
+    if let Some((line, line_samples)) = straight(&mut land, &ends.0, &ends.1, settings.resolution) {
+        let alt = improve(&mut land, cost, &line, &line_samples, None, &im)?;
+        if alt.safer_than(&out) {
+            out = alt;
+        }
+    }
     let weights = |i: usize| match (settings.two_stage, out.anchor) {
         (false, _) => settings.single_weights(),
         (true, Some(a)) if i > a => settings.stages.stage2,
@@ -585,7 +605,7 @@ pub fn improve_plan(
     result.waypoints =
         out.samples.iter().enumerate().map(|(i, s)| Waypoint::new(cost, &weights(i), *s)).collect();
     result.path = out.path;
-    result.stage2_index = result.stage2_index.and(out.anchor);
+    result.stage2_index = out.anchor;
     result.evaluations += land.samples;
     result.nanoseconds += clock.elapsed().as_nanos() as u64;
     Ok(Some(ImproveReport { iterations: out.iterations, accepted: out.accepted, objective: out.objective }))
@@ -668,6 +688,30 @@ pub fn settle_goal<L: Landscape>(
     (best.0, best.1, best_d)
 }
 
+/// The straight motion a -> b cut every `step`, with its samples, when every sample is free
+/// and every piece certified by the landscape's edge check.
+fn straight<L: Landscape>(
+    land: &mut L,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+) -> Option<(Vec<Vec<f64>>, Vec<Sample>)> {
+    let n = (span(a, b) / step).ceil().max(1.0) as usize;
+    let mut path = vec![a.to_vec()];
+    let mut samples = vec![land.sample(a)];
+    for k in 1..=n {
+        let q = if k == n { b.to_vec() } else { lerp(a, b, k as f64 / n as f64) };
+        let s = land.sample(&q);
+        let prev = samples[k - 1].measures.obstacle_distance;
+        if s.collision || !land.edge_is_free(&path[k - 1], &q, prev, s.measures.obstacle_distance) {
+            return None;
+        }
+        path.push(q);
+        samples.push(s);
+    }
+    Some((path, samples))
+}
+
 /// Ours: trials of the goal-set descent per IK solution.
 const SETTLE_BUDGET: usize = 2_000;
 
@@ -684,12 +728,11 @@ pub fn settle_candidates(
     for c in cands.iter_mut().filter(|c| !c.collision) {
         let (q, s, d) =
             settle_goal(&mut land, cost, &c.q, problem.active_joints, settings.resolution, SETTLE_BUDGET);
-        *c = crate::planning::backwards::Candidate {
-            q,
-            danger: d,
-            clearance: s.measures.obstacle_distance,
-            collision: s.collision,
-        };
+        // The clearance stays the IK solution's: whether to search backwards is still the
+        // paper's test of the exact goal (Sec. 4), only the posture searched from moves.
+        c.q = q;
+        c.danger = d;
+        c.collision = s.collision;
     }
 }
 
