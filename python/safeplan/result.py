@@ -77,6 +77,10 @@ class PlanResult:
     #: (max-norm; ``planning/path_metrics.rs``): ``max_danger``, ``min_clearance`` [m],
     #: ``collision`` (any sample in contact), ``samples``, ``step``. Empty when not measured.
     along_path: dict = field(default_factory=dict)
+    #: What the anytime improvement did (``PlannerSettings.improve_iterations``), None when it
+    #: did not run: ``iterations`` (trial moves), ``accepted``, ``objective_before`` and
+    #: ``objective_after`` (the danger integral with its length term, ``planning/improve.rs``).
+    improvement: dict | None = None
 
     def __post_init__(self):
         self.status = Status(self.status)

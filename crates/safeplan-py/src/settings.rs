@@ -129,6 +129,8 @@ const PLANNER_FIELDS: &[&str] = &[
     "self_collision",
     "clearance_margin",
     "posture_half_width",
+    "improve_iterations",
+    "relative_threshold",
 ];
 
 impl PyPlannerSettings {
@@ -157,11 +159,17 @@ impl PyPlannerSettings {
         PLANNER_FIELDS.to_vec()
     }
 
-    /// The planner as the paper published it (the engine's `PlannerSettings::paper`): the
-    /// defaults with self-collision off.
+    /// The paper's algorithm exactly as published (Secs. 2-4): the defaults with the
+    /// improvement, the relative stage-1 threshold and self-collision off
+    /// (`improve_iterations = 0`, `relative_threshold = 0`, `self_collision = false`); keyword arguments set fields.
     #[staticmethod]
-    fn paper() -> Self {
-        PyPlannerSettings { inner: PlannerSettings::paper() }
+    #[pyo3(signature = (**kwargs))]
+    fn paper(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let obj = Bound::new(py, PyPlannerSettings { inner: PlannerSettings::paper() })?;
+        apply(obj.as_any(), PLANNER_FIELDS, kwargs)?;
+        let out = obj.borrow().clone();
+        out.check()?;
+        Ok(out)
     }
 
     /// A copy with the given fields changed (types checked as by the setters).
@@ -327,6 +335,32 @@ impl PyPlannerSettings {
     #[setter]
     fn set_posture_half_width(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
         self.inner.posture_half_width = real("posture_half_width", v)?;
+        Ok(())
+    }
+
+    /// Budget of the safe planner's anytime improvement of a solved path: trial moves
+    /// evaluated per candidate path, counted so plans are deterministic; `max_time` also bounds it (ours: 4000,
+    /// under a second). 0 = off, the paper's algorithm (`PlannerSettings.paper()`).
+    #[getter]
+    fn improve_iterations(&self) -> usize {
+        self.inner.improve_iterations
+    }
+    #[setter]
+    fn set_improve_iterations(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.improve_iterations = count("improve_iterations", v)?;
+        Ok(())
+    }
+
+    /// Stage 1 also runs until the danger is below this fraction of the start's (ours: 0.5;
+    /// 0 = off, the paper's absolute threshold alone), within a tenth of the node budget;
+    /// short of it, stage 2 starts from the lowest danger reached. In [0, 1].
+    #[getter]
+    fn relative_threshold(&self) -> f64 {
+        self.inner.relative_threshold
+    }
+    #[setter]
+    fn set_relative_threshold(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.relative_threshold = real("relative_threshold", v)?;
         Ok(())
     }
 }

@@ -140,8 +140,9 @@ def file_planner(sf: SceneFile, settings: sp.PlannerSettings, threshold: float |
 
 
 def _settings() -> sp.PlannerSettings:
-    # The paper's planner as published (no self-collision, ``PlannerSettings.paper``).
-    return sp.PlannerSettings.paper().replace(max_time=MAX_TIME)
+    # The paper's algorithm as published (no improvement, no self-collision,
+    # ``PlannerSettings.paper``): the demo reproduces its figures.
+    return sp.PlannerSettings.paper(max_time=MAX_TIME)
 
 
 def _goal(g: dict):

@@ -103,7 +103,11 @@ pub fn plan_with_backwards(
             BackwardsReport { reason: "the goal is beyond the arm's reach".into(), ..Default::default() };
         return Ok((r, report));
     }
-    let cands = candidates(problem, start, cost, ik)?;
+    let mut cands = candidates(problem, start, cost, ik)?;
+    if settings.improve_iterations > 0 {
+        // The improved planner's goal posture: each solution settled in the goal set first.
+        crate::planning::improve::settle_candidates(problem, cost, settings, &mut cands);
+    }
     let chosen = (0..cands.len())
         .filter(|&i| !cands[i].collision)
         .min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger));
