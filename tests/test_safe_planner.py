@@ -1,7 +1,9 @@
 """The default safe planner (the paper's two-stage search with a relative stage-1 threshold,
 then the anytime improvement of crates/safeplan/src/planning/improve.rs) on seeded random
 scenes of the safety benchmark's generator, and the paper preset against results recorded
-before the improvement existed (tests/data/paper_preset.json)."""
+with the search alone (tests/data/paper_preset.json: recorded before the improvement existed,
+re-recorded once when goals became tested at generation and configuration goals exact, which
+changed expansion counts and the last edges, not the danger peaks of crs_pp and crs_rr)."""
 
 from __future__ import annotations
 
@@ -53,9 +55,11 @@ def test_the_paper_preset_reproduces_the_results_recorded_before_the_improvement
         q = r.path[-1]
 
 
-def test_the_paper_preset_is_the_default_with_the_improvement_and_relative_threshold_off():
+def test_the_paper_preset_turns_off_the_improvement_relative_threshold_and_self_collision():
     paper = sp.PlannerSettings.paper()
-    assert paper == sp.PlannerSettings(improve_iterations=0, relative_threshold=0.0)
+    assert paper == sp.PlannerSettings(
+        improve_iterations=0, relative_threshold=0.0, self_collision=False
+    )
     assert sp.PlannerSettings().improve_iterations > 0
     assert sp.SafePlanner.paper().settings == paper
     given = sp.SafePlanner.paper(settings=sp.PlannerSettings(max_time=3.0)).settings

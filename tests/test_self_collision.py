@@ -29,9 +29,12 @@ def panda(srdf=None):
 def test_self_collision_is_on_by_default_and_off_in_the_paper_preset():
     assert sp.PlannerSettings().self_collision is True
     assert sp.PlannerSettings.paper().self_collision is False
+    # The preset turns off what the paper does not have: self-collision, the improvement and
+    # the relative stage-1 threshold (tests/test_safe_planner.py); nothing else differs.
+    off = {"self_collision", "improve_iterations", "relative_threshold"}
     paper = sp.PlannerSettings.paper().to_dict()
-    assert {k: v for k, v in paper.items() if k != "self_collision"} == {
-        k: v for k, v in sp.PlannerSettings().to_dict().items() if k != "self_collision"
+    assert {k: v for k, v in paper.items() if k not in off} == {
+        k: v for k, v in sp.PlannerSettings().to_dict().items() if k not in off
     }
 
 

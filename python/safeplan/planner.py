@@ -219,11 +219,13 @@ class SafePlanner(_BestFirstBase):
     ) -> SafePlanner:
         """The paper's algorithm exactly as published (Secs. 2-4): ``settings`` (default
         the defaults) with what ``PlannerSettings.paper()`` turns off turned off: the
-        improvement and the relative stage-1 threshold."""
+        improvement, the relative stage-1 threshold and the self-collision check."""
         base = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
         paper = PlannerSettings.paper()
         base = base.replace(
-            improve_iterations=paper.improve_iterations, relative_threshold=paper.relative_threshold
+            improve_iterations=paper.improve_iterations,
+            relative_threshold=paper.relative_threshold,
+            self_collision=paper.self_collision,
         )
         return cls(criterion, stages, base, cost)
 
