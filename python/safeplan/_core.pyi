@@ -146,6 +146,16 @@ class CoreScene:
     @property
     def self_pairs(self) -> list[tuple[int, int]]: ...
 
+class SafetyStepper:
+    """One safety step per call: link balls at a level against a person's primitives."""
+
+    def __init__(self, scene: CoreScene, level: int = 2) -> None: ...
+    def set_motion(self, capsules: ArrayLike, boxes: ArrayLike) -> None: ...
+    def set_counted(self, capsule_on: list[bool], box_on: list[bool]) -> None: ...
+    def step(
+        self, q: list[float], frame: int, dt: float
+    ) -> tuple[float, int, int, float, list[float], float]: ...
+
 class Trajectory:
     """A jerk-limited, time-parameterised joint path (eqs. 13-14)."""
 

@@ -7,6 +7,7 @@ mod distance_result;
 mod dynamics;
 mod geometry;
 mod mass_properties;
+mod online;
 mod planning;
 mod robot;
 mod settings;
@@ -27,5 +28,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     planning::register(m)?;
     trajectory::register(m)?;
     dynamics::register(m)?;
+    online::register(m)?;
     Ok(())
 }

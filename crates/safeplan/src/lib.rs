@@ -24,6 +24,7 @@ pub mod inertia;
 pub mod kinematics;
 pub mod limits;
 pub mod math;
+pub mod online;
 pub mod planning;
 pub mod robot;
 pub mod trajectory;

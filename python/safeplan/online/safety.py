@@ -1,0 +1,147 @@
+"""The safety control module (Fig. 1): evaluated at every control step.
+
+Per step (:meth:`SafetyModule.assess`): the distance between the robot's link balls and the
+moving person (``separation.person_distance``; the target region of an interactive segment
+left out, as the planner leaves it out, Sec. 2.1.3), the product danger criterion
+DC = f_I(I_s) f_CM(D_CM) (eqs. 5-8, with the scene's D_min, D_max and the robot's I_max;
+the product form is used online whatever the planner's criterion, since its scale
+[0, 1 = unsafe] is the one a threshold can read), the ISO/TS 15066 protective distance S_p,
+and the ISO margin v_max - v_r of the nearest body region (ISO/TS 15066 Annex A, v_max for
+the standard's robot mass M/2; ours: the robot's fastest ball speed stands for v_r).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import iso
+from .._core import SafetyStepper
+from ..planner import _max_inertia
+from .separation import SeparationSettings, protective_distance
+
+__all__ = ["Assessment", "SafetyModule", "SafetySettings"]
+
+
+@dataclass(frozen=True)
+class SafetySettings:
+    """Thresholds of the safety module (all ours)."""
+
+    #: Width of the zone outside S_p where the speed is scaled down linearly [m], to
+    #: ``zone_floor`` at S_p (the stop at S_p is the guard; the zone only smooths).
+    warning_width: float = 0.1
+    zone_floor: float = 0.2
+    #: Danger below which the speed is not scaled (product criterion, eq. 8).
+    danger_low: float = 0.5
+    #: Danger at which a protective stop is made (eq. 8: 1 is unsafe).
+    danger_high: float = 1.0
+    #: Clear again: S_p + this [m], held for ``clear_time`` [s], before resuming.
+    hysteresis: float = 0.05
+    clear_time: float = 0.3
+    #: A person slower than this keeps still [m/s]: outside S_p, resuming is then allowed
+    #: without the hysteresis (a path planned close to a person would deadlock otherwise).
+    still_speed: float = 0.2
+    #: Stopped and still threatened this long [s] -> deviate to a lower-danger configuration.
+    deviate_after: float = 0.3
+    #: Link-ball level of the engine's sphere trees (coarser levels enclose finer ones).
+    level: int = 2
+    separation: SeparationSettings = field(default_factory=SeparationSettings)
+
+
+@dataclass
+class Assessment:
+    """One step's view: distance [m], danger, S_p [m], ISO margin [m/s], robot and person
+    speeds [m/s], the nearest region, and the speed factor the zone allows."""
+
+    distance: float
+    danger: float
+    protective: float
+    iso_margin: float
+    robot_speed: float
+    human_speed: float
+    region: str
+    zone_speed: float
+    danger_speed: float
+
+
+class SafetyModule:
+    """Per-step safety checks for ``scene`` (a ``Scene``; its people are not used: the moving
+    person comes in each step), with the scene file's D_min and D_max."""
+
+    def __init__(self, scene, cost, settings: SafetySettings | None = None):
+        from ..scene import Scene
+
+        self.settings = settings or SafetySettings()
+        self.robot = scene.robot
+        self.static = Scene(scene.robot, [], scene.obstacles)
+        self.level = min(self.settings.level, self.static.core.max_level)
+        self.d_min, self.d_max = cost.min_distance, cost.max_distance
+        self.k = (self.d_min * self.d_max / (self.d_min - self.d_max)) ** 2  # eq. 7
+        self.i_max = cost.max_inertia or _max_inertia(scene.robot)
+        body = iso.load_body_model()
+        m_r = iso.iso_robot_mass(scene.robot.total_mass)
+        self._v_max = {}
+        for name in list(scene.humans[0].regions) if scene.humans else []:
+            try:
+                self._v_max[name] = float(iso.permissible_speed(body.region(name), m_r))
+            except Exception:  # a region the body model does not name
+                self._v_max[name] = float("inf")
+        self.stepper = SafetyStepper(self.static.core, self.level)
+
+    def balls(self, q) -> np.ndarray:
+        return self.static.core.link_spheres(q, self.level)[0]
+
+    def danger(self, q, human_com) -> float:
+        """Product criterion DC (eq. 8) at q for a person whose CoM is ``human_com``."""
+        return self._danger_of(
+            float(self.robot.scalar_inertia(q)), self.robot.center_of_mass(q), human_com
+        )
+
+    def _danger_of(self, i_s, com, human_com) -> float:
+        d_cm = float(np.linalg.norm(np.asarray(com) - human_com))
+        f_cm = (
+            self.k * (1.0 / max(d_cm, 1e-6) - 1.0 / self.d_max) ** 2 if d_cm <= self.d_max else 0.0
+        )
+        return i_s / self.i_max * f_cm
+
+    def clearance(self, q) -> float:
+        """Distance to the static obstacles [m] (inf without any)."""
+        return float(self.static.distance(q).distance) if self.static.obstacles else float("inf")
+
+    def set_motion(self, prims) -> None:
+        """Hands the person's frames (``BodyPrimitives``, one per control step) to the engine
+        once; each step then reads frame i. The person's speed per frame [m/s]: the fastest
+        capsule end between frames (0 for the first)."""
+        self.prims = prims
+        self.stepper.set_motion(prims.capsules, prims.boxes)
+        self.regions = prims.capsule_regions + prims.box_regions
+        self._counted = None
+        ends = prims.capsules[:, :, :6].reshape(len(prims.com), -1, 3)
+        moved = (
+            np.linalg.norm(np.diff(ends, axis=0), axis=-1).max(axis=1)
+            if len(ends) > 1
+            else np.zeros(0)
+        )
+        self.human_speeds = np.concatenate([[0.0], moved])
+
+    def count(self, masks) -> None:
+        key = (tuple(masks[0]), tuple(masks[1]))
+        if key != self._counted:
+            self.stepper.set_counted(list(map(bool, masks[0])), list(map(bool, masks[1])))
+            self._counted = key
+
+    def assess(self, q, i: int, dt: float, stop_time: float, stop_fraction: float) -> Assessment:
+        """The measures of step ``i`` (frame i of ``set_motion``) at ``q``: one engine call."""
+        s = self.settings
+        d, _, p, v_r, com, i_s = self.stepper.step(q.tolist(), i, dt)
+        v_h = float(self.human_speeds[i]) / dt
+        s_p = protective_distance(
+            s.separation, v_r, stop_time, v_r * stop_time * stop_fraction, v_h
+        )
+        danger = self._danger_of(i_s, com, self.prims.com[i])
+        region = self.regions[p] if p >= 0 else ""
+        zone = float(np.clip((d - s_p) / s.warning_width, s.zone_floor, 1.0))
+        dz = float(np.clip(1 - (danger - s.danger_low) / (s.danger_high - s.danger_low), 0.0, 1.0))
+        margin = self._v_max.get(region, float("inf")) - v_r
+        return Assessment(d, danger, s_p, margin, v_r, v_h, region, zone, dz)
