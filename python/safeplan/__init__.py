@@ -9,11 +9,12 @@ planning for human-robot interaction: design and experiments".
 
 from __future__ import annotations
 
-from . import robots
+from . import online, robots
 from ._core import Robot, __version__
 from .command import Task, interpret
 from .errors import CommandError, InputError, ModelError, SafeplanError, SceneError
 from .human import Human
+from .online import run
 from .planner import (
     BestFirstPlanner,
     CostSettings,
@@ -66,5 +67,7 @@ __all__ = [
     "interpret",
     "load_scene",
     "plan_task",
+    "online",
     "robots",
+    "run",
 ]

@@ -76,6 +76,7 @@ impl PySafetyStepper {
 
     /// The person's frames: capsules (T, C, 7) [a, b, r] and boxes (T, K, 15) [centre, half
     /// extents, world_from_box row-major] [m]. Every primitive counts until `set_counted`.
+    /// The previous step is kept (a tracker hands over one frame per step): `reset` forgets it.
     fn set_motion(&mut self, capsules: RealArray<'_>, boxes: RealArray<'_>) -> PyResult<()> {
         let c = frames(&capsules, "capsules", 7, capsule)?;
         let b = frames(&boxes, "boxes", 15, body_box)?;
@@ -91,8 +92,12 @@ impl PySafetyStepper {
         self.motion.box_on = vec![true; b.first().map_or(0, Vec::len)];
         self.motion.capsules = c;
         self.motion.boxes = b;
-        self.workspace.reset();
         Ok(())
+    }
+
+    /// Forgets the previous step: the next step's ball speed is 0 (a new episode).
+    fn reset(&mut self) {
+        self.workspace.reset();
     }
 
     /// Which primitives count (false: an excluded region, e.g. an interactive segment's target).

@@ -72,6 +72,9 @@ COMMANDS: dict[str, Command] = {
     "study": Command("safeplan.cli.study", "study ...", "the user-study analysis (Sec. 6.2)"),
     "bench": Command("safeplan.cli.bench", "bench WHAT", "benchmarks printed beside a peer"),
     "view": Command("safeplan.cli.view", "view SCENE --out HTML", "a 3-D viewer page of its plans"),
+    "run": Command(
+        "safeplan.cli.run", "run SCENE --motion M --out DIR", "execute next to a moving person"
+    ),
 }
 
 

@@ -79,4 +79,4 @@ class ApprovalModel:
         if head is None or tool is None:
             return 1.0
         d = float(np.linalg.norm(np.asarray(head) - np.asarray(tool)))
-        return float(np.clip((d - self.near) / (self.far - self.near), 0.0, 1.0))
+        return min(max((d - self.near) / (self.far - self.near), 0.0), 1.0)

@@ -155,6 +155,7 @@ def run_episode(
     if replanner is None and executive == "full":
         replanner = Replanner(_plan_fn(plan, stream))
     safety.set_motion(prims)
+    safety.stepper.reset()
     ex = Executive(executive, plan.paths, robot, safety, _masks(plan, prims), replanner, dt)
     cols = {
         k: []
@@ -208,7 +209,8 @@ def run_episode(
             replanner.close()
     log = {k: np.asarray(v, float) for k, v in cols.items()}
     summary = _summary(log, ex, done_at, executive, stream.name)
-    return Episode(log, actions, summary)
+    names = robot.joint_names or [f"joint{i + 1}" for i in range(robot.dof)]
+    return Episode(log, actions, summary, [samples_of(f, names) for f in ex.replanned])
 
 
 def _events(mask: np.ndarray) -> int:

@@ -53,10 +53,11 @@ class Executive:
     """Runs ``paths`` (one per segment, each from the previous one's end) under ``kind``.
 
     safety: a ``SafetyModule``; masks(segment) -> (capsule_mask, box_mask) of the regions that
-    count; replanner: a ``Replanner`` (full loop only)."""
+    count (None: all of them); replanner: a ``Replanner`` (full loop only)."""
 
-    def __init__(self, kind, paths, robot, safety, masks, replanner=None, dt: float = 0.01):
-        self.kind, self.robot, self.safety, self.masks, self.dt = kind, robot, safety, masks, dt
+    def __init__(self, kind, paths, robot, safety, masks=None, replanner=None, dt: float = 0.01):
+        self.kind, self.robot, self.safety, self.dt = kind, robot, safety, dt
+        self.masks = masks or (lambda segment: None)
         self.paths = [np.asarray(p, float) for p in paths]
         self.replanner = replanner if kind == "full" else None
         self.segment = 0
@@ -68,6 +69,8 @@ class Executive:
         self.stops = 0
         self.deviations = 0
         self.switches = 0
+        #: The followers of the replanned segments, in the order they were switched to.
+        self.replanned: list[PathFollower] = []
 
     @property
     def done(self) -> bool:
@@ -154,7 +157,7 @@ class Executive:
             if self.follower.done:
                 self._set_mode("hold", t)
                 return 0.0
-            return 0.0 if a.distance <= 0.5 * a.protective else 1.0
+            return 0.0 if inp.stale or a.distance <= 0.5 * a.protective else 1.0
         if self.mode == "return":
             if self.follower.done:  # a trajectory rests at its end: q' = 0 there
                 self.follower = self._back
@@ -211,6 +214,7 @@ class Executive:
     def _distance(self, q, prims, masks) -> float:
         from .separation import person_distance
 
+        masks = masks or (None, None)
         return person_distance(self.safety.balls(q), prims.capsules[0], prims.boxes[0], *masks)[0]
 
     def _leave_hold(self, q, t) -> None:
@@ -219,6 +223,7 @@ class Executive:
             rest = self.paths[self.segment + 1 :]
             self.paths = self.paths[: self.segment] + [new] + rest
             self._start(new)
+            self.replanned.append(self.follower)
             self.switches += 1
             self._set_mode("follow", t)
             return

@@ -24,6 +24,8 @@ from ..trajectory import Trajectory, TrajectorySettings
 
 __all__ = ["PathFollower", "rate_limits"]
 
+#: Factor on the time-optimal stopping time (ours, measured: see ``stop_time``).
+STOP_MARGIN = 1.35
 #: Nominal speed factor the global path is timed at (ours: "medium", Sec. 6.1.1).
 NOMINAL_SPEED = 0.5
 
@@ -39,6 +41,10 @@ def rate_limits(robot, k: float) -> tuple[float, float]:
     return a_s, j_s
 
 
+def _clamp(x: float, bound: float) -> float:
+    return -bound if x < -bound else (bound if x > bound else x)
+
+
 class PathFollower:
     """Follows ``trajectory`` (a ``Trajectory`` at rest at both ends) with a jerk-limited rate.
 
@@ -49,6 +55,7 @@ class PathFollower:
         self.trajectory = trajectory
         self.a_s, self.j_s = float(a_s), float(j_s)
         self.s, self.rate, self.rate_dot = 0.0, 0.0, 0.0
+        self._state = None
 
     @classmethod
     def along(cls, path, robot, k: float = NOMINAL_SPEED, period: float = 0.01) -> PathFollower:
@@ -62,7 +69,13 @@ class PathFollower:
         return self.s >= self.trajectory.duration - 1e-9
 
     def stop_time(self) -> float:
-        """Time a protective stop from the current rate takes [s] (jerk-limited)."""
+        """An upper bound on the time a protective stop from the current rate takes [s]: the
+        time-optimal jerk-limited S-curve's, times ``STOP_MARGIN`` plus two periods (the
+        discrete landing rule of ``_jerk`` is up to 31 % slower on the rates
+        tests/test_online.py tries)."""
+        return STOP_MARGIN * self._optimal_stop_time() + 0.02
+
+    def _optimal_stop_time(self) -> float:
         v, a = self.rate, max(self.rate_dot, 0.0)
         v = v + a * a / (2 * self.j_s)  # the rate still gained while the acceleration unwinds
         extra = a / self.j_s
@@ -99,7 +112,7 @@ class PathFollower:
         if need >= j:
             return -math.copysign(min(need, j), a) if need < math.inf else math.copysign(j, d)
         for jerk in (math.copysign(j, d), 0.0):
-            a1 = float(np.clip(a + jerk * dt, -self.a_s, self.a_s))
+            a1 = _clamp(a + jerk * dt, self.a_s)
             v1 = v + 0.5 * (a + a1) * dt
             if (target - v1) * d > 0 and self._needed(v1, a1, target) < j:
                 return (a1 - a) / dt
@@ -109,16 +122,20 @@ class PathFollower:
         """Step 2: integrate the rate (trapezoidal) and s."""
         target = min(max(float(target), 0.0), 1.0)
         jerk = self._jerk(target, dt)
-        a = float(np.clip(self.rate_dot + jerk * dt, -self.a_s, self.a_s))
+        a = _clamp(self.rate_dot + jerk * dt, self.a_s)
         v = self.rate + 0.5 * (self.rate_dot + a) * dt
         if (v - target) * (self.rate - target) <= 0.0 and abs(a) <= self.j_s * dt:
             v, a = target, 0.0  # landed (the last acceleration step is within one jerk step)
         v = min(max(v, 0.0), 1.0)
         self.s = min(self.s + 0.5 * (self.rate + v) * dt, self.trajectory.duration)
         self.rate, self.rate_dot = v, a
+        self._state = None
 
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        q, d1, d2, _ = self.trajectory.evaluate(np.array([self.s]))
-        qd = d1[0] * self.rate
-        qdd = d2[0] * self.rate**2 + d1[0] * self.rate_dot
-        return q[0], qd, qdd
+        """q, qd, qdd at the current s, rate and rate of the rate (kept until the next step)."""
+        if self._state is None:
+            _, q, d1, d2, _ = self.trajectory._core.evaluate(np.array([self.s]))
+            qd = d1[0] * self.rate
+            qdd = d2[0] * self.rate**2 + d1[0] * self.rate_dot
+            self._state = (q[0], qd, qdd)
+        return self._state

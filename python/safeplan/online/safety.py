@@ -12,6 +12,7 @@ the standard's robot mass M/2; ours: the robot's fastest ball speed stands for v
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -99,7 +100,8 @@ class SafetyModule:
         )
 
     def _danger_of(self, i_s, com, human_com) -> float:
-        d_cm = float(np.linalg.norm(np.asarray(com) - human_com))
+        c = human_com
+        d_cm = math.sqrt((com[0] - c[0]) ** 2 + (com[1] - c[1]) ** 2 + (com[2] - c[2]) ** 2)
         f_cm = (
             self.k * (1.0 / max(d_cm, 1e-6) - 1.0 / self.d_max) ** 2 if d_cm <= self.d_max else 0.0
         )
@@ -126,7 +128,15 @@ class SafetyModule:
         self.human_speeds = np.concatenate([[0.0], moved])
 
     def count(self, masks) -> None:
-        key = (tuple(masks[0]), tuple(masks[1]))
+        """Which primitives count: (capsule flags, box flags), or None for all of them."""
+        if masks is None:
+            masks = (
+                np.ones(len(self.prims.capsule_regions), bool),
+                np.ones(len(self.prims.box_regions), bool),
+            )
+            self._all = getattr(self, "_all", masks)
+            masks = self._all
+        key = id(masks)
         if key != self._counted:
             self.stepper.set_counted(list(map(bool, masks[0])), list(map(bool, masks[1])))
             self._counted = key
@@ -141,7 +151,7 @@ class SafetyModule:
         )
         danger = self._danger_of(i_s, com, self.prims.com[i])
         region = self.regions[p] if p >= 0 else ""
-        zone = float(np.clip((d - s_p) / s.warning_width, s.zone_floor, 1.0))
-        dz = float(np.clip(1 - (danger - s.danger_low) / (s.danger_high - s.danger_low), 0.0, 1.0))
+        zone = min(max((d - s_p) / s.warning_width, s.zone_floor), 1.0)
+        dz = min(max(1 - (danger - s.danger_low) / (s.danger_high - s.danger_low), 0.0), 1.0)
         margin = self._v_max.get(region, float("inf")) - v_r
         return Assessment(d, danger, s_p, margin, v_r, v_h, region, zone, dz)

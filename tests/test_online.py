@@ -1,0 +1,394 @@
+"""The online half of Fig. 1 (safeplan.online): person motion as input, the jerk-limited path
+follower, the safety module (engine SafetyStepper against numpy), the ISO/TS 15066 S_p,
+replanning that never blocks the loop, episodes deterministic per seed, the executives'
+comparison (small, seeded), the callback API with a fake driver, and ``safeplan run``."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+import pytest
+
+import safeplan as sp
+from safeplan import online
+from safeplan.data import scene_path
+from safeplan.errors import InputError
+from safeplan.human import COCO17
+from safeplan.online.compare import _plan, compare, table
+from safeplan.online.executive import Executive, StepInput
+from safeplan.online.interfaces import FakeDriver, OnlineLoop, joint_state
+from safeplan.online.motion import KeypointStream, body_primitives, keypoints_of, read_motion
+from safeplan.online.replan import Replanner
+from safeplan.online.safety import SafetyModule
+from safeplan.online.separation import SeparationSettings, person_distance, protective_distance
+
+
+@pytest.fixture(scope="module")
+def handover():
+    return _plan("planar_handover")
+
+
+def _person():
+    return sp.Human.seated((1.05, 0.1, -0.66), (-1, 0, 0), right_hand=(0.55, 0.25, 0.0))
+
+
+# ----- person motion ---------------------------------------------------------------------------
+
+
+def test_body_primitives_are_the_regions_of_human_from_keypoints():
+    person = _person()
+    kp = keypoints_of(person)
+    h = sp.Human.from_keypoints(kp, height=person.height)
+    p = body_primitives(kp, person.height)
+    for i, name in enumerate(p.capsule_regions):
+        prim = h.regions[name][0]
+        a, b = (prim.center, prim.center) if name == "head" else (prim.a, prim.b)
+        np.testing.assert_allclose(p.capsules[0, i], [*a, *b, prim.radius], atol=1e-12)
+    for i, name in enumerate(p.box_regions):
+        box = h.regions[name][0]
+        np.testing.assert_allclose(p.boxes[0, i, :3], box.center, atol=1e-12)
+        np.testing.assert_allclose(p.boxes[0, i, 3:6] * 2, box.size, atol=1e-12)
+        np.testing.assert_allclose(p.boxes[0, i, 6:].reshape(3, 3), box.rotation, atol=1e-12)
+    np.testing.assert_allclose(p.com[0], h.com, atol=1e-12)
+
+
+def _stream(n=10, rate=30.0):
+    kp = np.repeat(keypoints_of(_person())[None], n, 0)
+    return np.arange(n) / rate, kp
+
+
+def test_timestamps_that_do_not_increase_are_refused():
+    t, kp = _stream()
+    t[4] = t[3]
+    with pytest.raises(InputError, match=r"t\[4\]"):
+        KeypointStream(t, kp)
+
+
+def test_infinite_keypoints_are_refused_and_nan_is_missing():
+    t, kp = _stream()
+    bad = kp.copy()
+    bad[2, 3, 0] = np.inf
+    with pytest.raises(InputError):
+        KeypointStream(t, bad)
+    kp[2, 3] = np.nan  # one frame: filled from the frame before (within max_gap)
+    s = KeypointStream(t, kp)
+    assert s.usable.all()
+    np.testing.assert_allclose(s.keypoints[2, 3], s.keypoints[1, 3])
+
+
+def test_low_confidence_keypoints_are_held_for_max_gap_then_the_frames_are_unusable():
+    t, kp = _stream(30)
+    conf = np.ones((30, 17))
+    conf[5:, COCO17.index("right_wrist")] = 0.1  # lost from frame 5 on
+    s = KeypointStream(t, kp, conf, max_gap=0.2, stale_after=0.2)
+    gap_frames = int(0.2 * 30)
+    assert s.usable[: 5 + gap_frames].all() and not s.usable[5 + gap_frames + 1 :].any()
+    last_good = t[np.flatnonzero(s.usable)[-1]]
+    assert not s.stale(last_good + 0.19) and s.stale(last_good + 0.21)
+
+
+def test_a_stream_that_stops_is_stale_after_stale_after():
+    t, kp = _stream(10)
+    s = KeypointStream(t, kp, stale_after=0.2)
+    assert not s.stale(t[-1] + 0.1) and s.stale(t[-1] + 0.25)
+    _, stale = s.at(np.array([0.0, t[-1] + 0.5]))
+    assert stale.tolist() == [False, True]
+
+
+def test_csv_and_json_streams_read_back(tmp_path):
+    s = online.scripted_motion("reach", _person(), seed=3, duration=2.0)
+    (tmp_path / "m.csv").write_text(s.to_csv_text())
+    (tmp_path / "m.json").write_text(json.dumps(s.to_json_dict()))
+    for name in ("m.csv", "m.json"):
+        back = read_motion(tmp_path / name)
+        np.testing.assert_allclose(back.t, s.t)
+        np.testing.assert_allclose(back.keypoints, s.keypoints)
+
+
+def test_a_csv_with_a_bad_number_names_row_and_column(tmp_path):
+    s = online.scripted_motion("reach", _person(), seed=3, duration=0.2)
+    lines = s.to_csv_text().splitlines()
+    cells = lines[2].split(",")
+    cells[1] = "abc"
+    lines[2] = ",".join(cells)
+    (tmp_path / "m.csv").write_text("\n".join(lines))
+    with pytest.raises(InputError, match="nose_x"):
+        read_motion(tmp_path / "m.csv")
+
+
+@pytest.mark.parametrize("kind", online.MOTIONS)
+def test_scripted_motions_are_seeded_and_move_the_person(kind):
+    person = _person()
+    a = online.scripted_motion(kind, person, seed=1, duration=8.0)
+    b = online.scripted_motion(kind, person, seed=1, duration=8.0)
+    c = online.scripted_motion(kind, person, seed=2, duration=8.0)
+    np.testing.assert_array_equal(a.keypoints, b.keypoints)
+    assert not np.array_equal(a.keypoints, c.keypoints)
+    assert np.abs(a.keypoints - a.keypoints[0]).max() > 0.05
+
+
+def test_approval_file_and_mapping(tmp_path):
+    (tmp_path / "a.csv").write_text("t,approval\n0,1\n1,0\n")
+    a = online.ApprovalSignal.read(tmp_path / "a.csv")
+    assert a(0.5) == pytest.approx(0.5) and a(5.0) == 0.0
+    (tmp_path / "b.csv").write_text("t,approval\n0,1\n1,1.5\n")
+    with pytest.raises(InputError, match="approval"):
+        online.ApprovalSignal.read(tmp_path / "b.csv")
+    ks = [online.speed_from_approval(x) for x in np.linspace(0, 1, 11)]
+    assert ks == sorted(ks) and ks[0] == 0.25 and ks[-1] == 1.0
+
+
+# ----- the path follower -----------------------------------------------------------------------
+
+
+def test_slowing_stopping_and_resuming_stay_within_the_joint_limits():
+    robot = sp.robots.puma560()
+    path = np.array(
+        [[0, 0.2, -0.4, 0, 0, 0], [0.8, 0.5, -0.9, 0.3, 0, 0], [1.2, 0.2, -0.4, 0, 0.5, 0]]
+    )
+    f = online.PathFollower.along(path, robot)
+    rng = np.random.default_rng(7)
+    dt, qs, qds, qdds, targets = 0.01, [], [], [], []
+    target = 1.0
+    for k in range(4000):
+        if k % 60 == 0:
+            target = float(rng.choice([0.0, 0.2, 0.6, 1.0]))
+        f.step(target, dt)
+        q, qd, qdd = f.state()
+        qs.append(q), qds.append(qd), qdds.append(qdd), targets.append(f.rate)
+        if f.done:
+            break
+    assert f.done
+    lim = robot.limits
+    qs, qds, qdds = np.array(qs), np.array(qds), np.array(qdds)
+    assert (np.abs(qds) <= np.array(lim["max_velocity"]) * 1.001).all()
+    assert (np.abs(qdds) <= np.array(lim["max_acceleration"]) * 1.001).all()
+    jerk = np.abs(np.diff(qdds, axis=0)) / dt
+    assert (jerk <= np.array(lim["max_jerk"]) * 1.05).all()
+    assert 0.0 <= min(targets) and max(targets) <= 1.0
+    # positions integrate the velocities (no jump)
+    assert np.abs(np.diff(qs, axis=0) - (qds[1:] + qds[:-1]) / 2 * dt).max() < 1e-3
+
+
+@pytest.mark.parametrize("rate", [0.05, 0.1, 0.2, 0.35, 0.5, 0.8, 1.0])
+@pytest.mark.parametrize("warm", [20, 150])
+def test_a_stop_lands_at_rest_within_the_stop_time(rate, warm):
+    robot = sp.robots.puma560()
+    f = online.PathFollower.along(np.array([[0.0] * 6, [2.5, 0.5, -0.5, 0, 0, 0]]), robot)
+    for _ in range(warm):  # 20 steps: still accelerating; 150: at the rate
+        f.step(rate, 0.01)
+    predicted = f.stop_time()
+    steps = 0
+    while f.rate > 0:
+        f.step(0.0, 0.01)
+        steps += 1
+    assert f.rate_dot == 0.0
+    assert steps * 0.01 <= predicted
+
+
+# ----- the safety module -----------------------------------------------------------------------
+
+
+def test_protective_distance_is_the_sum_of_its_terms():
+    s = SeparationSettings(human_speed_source="iso13855")
+    got = protective_distance(s, robot_speed=0.5, stop_time=0.3, stop_distance=0.07)
+    assert got == pytest.approx(1.6 * (0.1 + 0.3) + 0.5 * 0.1 + 0.07 + 0.0 + 0.05 + 0.01)
+    m = SeparationSettings()
+    assert protective_distance(m, 0.0, 0.0, 0.0, human_speed=0.0) == pytest.approx(0.1 * 0.1 + 0.06)
+
+
+def test_engine_safety_step_agrees_with_numpy_and_the_danger_criterion(handover):
+    sf = handover.scene_file
+    stream = online.scripted_motion("reach", sf.scene.humans[0], seed=0, duration=3.0)
+    prims, _ = stream.at(np.arange(200) * 0.01)
+    safety = SafetyModule(sf.scene, sf.cost)
+    safety.set_motion(prims)
+    rng = np.random.default_rng(0)
+    lo, hi = (np.array(sf.scene.robot.limits[k]) for k in ("lower", "upper"))
+    for i in range(0, 200, 7):
+        q = rng.uniform(lo, hi)
+        d, _, p, _, com, i_s = safety.stepper.step(list(q), i, 0.01)
+        ref = person_distance(safety.balls(q), prims.capsules[i], prims.boxes[i])
+        assert d == pytest.approx(ref[0], abs=1e-9) and p == ref[2]
+        assert safety._danger_of(i_s, com, prims.com[i]) == pytest.approx(
+            safety.danger(q, prims.com[i])
+        )
+
+
+def test_engine_distance_never_exceeds_the_finest_balls_distance(handover):
+    """The balls of a coarser level enclose the finer ones: never farther than the finest."""
+    sf = handover.scene_file
+    person = sf.scene.humans[0]
+    prims = body_primitives(keypoints_of(person), person.height)
+    safety = SafetyModule(sf.scene, sf.cost)
+    safety.set_motion(prims)
+    finest = safety.static.core.max_level
+    for q in np.vstack(handover.paths)[::3]:
+        d = safety.stepper.step(list(q), 0, 0.01)[0]
+        balls = safety.static.core.link_spheres(q, finest)[0]
+        assert d <= person_distance(balls, prims.capsules[0], prims.boxes[0])[0] + 1e-9
+
+
+# ----- replanning ------------------------------------------------------------------------------
+
+
+def test_replanning_never_blocks_the_loop(handover):
+    """Steps per wall second do not depend on the planner: the same 200 steps with a planner
+    that takes 0.5 s pending and with none, each step's wall time bounded."""
+    sf = handover.scene_file
+    stream = online.scripted_motion("reach", sf.scene.humans[0], seed=0, duration=4.0)
+    prims, stale = stream.at(np.arange(400) * 0.01)
+
+    def slow(start, context):
+        time.sleep(0.5)
+        return None
+
+    def steps(replanner):
+        safety = SafetyModule(sf.scene, sf.cost)
+        safety.set_motion(prims)
+        ex = Executive("full", handover.paths, sf.scene.robot, safety, None, replanner)
+        if replanner is not None:
+            replanner.request(0.0, handover.paths[0][0], None)
+        worst, t0 = 0.0, time.perf_counter()
+        for i in range(200):
+            s0 = time.perf_counter()
+            ex.step(StepInput(i * 0.01, i, prims.frame(i), bool(stale[i]), 1.0))
+            worst = max(worst, time.perf_counter() - s0)
+        return time.perf_counter() - t0, worst
+
+    r = Replanner(slow, lockstep=False)
+    with_planner, worst = steps(r)
+    assert r.pending is not None  # still planning after all 200 steps
+    r.close()
+    without, _ = steps(None)
+    assert worst < 0.1
+    assert with_planner < 0.45  # 200 steps ran while the 0.5 s plan had not returned
+    assert with_planner < 3 * without + 0.05
+
+
+# ----- episodes --------------------------------------------------------------------------------
+
+
+def test_episodes_are_deterministic_per_seed(handover):
+    a = online.run(handover.scene_file, "walk_past", seed=4, plan=handover)
+    b = online.run(handover.scene_file, "walk_past", seed=4, plan=handover)
+    for k in a.log:
+        np.testing.assert_array_equal(a.log[k], b.log[k])
+    assert a.actions == b.actions and a.summary == b.summary
+
+
+def test_switching_paths_never_jumps_in_q_or_qd(handover):
+    robot = handover.scene_file.scene.robot
+    lim = robot.limits
+    switched = 0
+    for motion, seed in (("reach", 1), ("withdraw", 1), ("lean_in", 1)):
+        ep = online.run(handover.scene_file, motion, seed=seed, plan=handover)
+        switched += ep.summary["switches"]
+        q, qd = ep.log["q"], ep.log["qd"]
+        assert (np.abs(np.diff(q, axis=0)) <= np.array(lim["max_velocity"]) * 0.01 * 1.01).all()
+        assert (
+            np.abs(np.diff(qd, axis=0)) <= np.array(lim["max_acceleration"]) * 0.01 * 1.01
+        ).all()
+    assert switched > 0  # the check above covered at least one switch
+
+
+def test_a_stream_that_stops_stops_the_robot(handover):
+    sf = handover.scene_file
+    s = online.scripted_motion("withdraw", sf.scene.humans[0], seed=0, duration=1.0)
+    for executive in ("separation", "full"):
+        ep = online.run_episode(handover, s, executive, max_time=4.0)
+        late = ep.log["t"] > 1.0 + 0.2 + 0.6  # stale after 0.2 s, then a stop
+        assert ep.log["stale"][late].all()
+        assert (ep.log["speed_factor"][late] == 0).all()
+
+
+def test_run_writes_the_log_whole(tmp_path):
+    out = tmp_path / "run"
+    ep = sp.run(scene_path("planar_handover"), "reach", seed=0, out=out)
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["log.csv", "motion.csv", "summary.json"] + [
+        f"trajectory_{k}.json" for k in range(len(ep.replanned))
+    ]
+    rows = (out / "log.csv").read_text().splitlines()
+    assert len(rows) == ep.summary["steps"] + 1
+    assert rows[0].startswith("t,q_") and "speed_factor" in rows[0] and rows[0].endswith("action")
+    assert json.loads((out / "summary.json").read_text())["executive"] == "full"
+
+
+def test_cli_run_and_its_bad_input(tmp_path, capsys):
+    from safeplan.cli import main
+
+    assert (
+        main(
+            [
+                "run",
+                str(scene_path("planar_handover")),
+                "--motion",
+                "walk_past",
+                "--out",
+                str(tmp_path / "r"),
+            ]
+        )
+        == 0
+    )
+    (tmp_path / "bad.csv").write_text("t,nose_x\n0,1\n")
+    assert (
+        main(
+            [
+                "run",
+                str(scene_path("planar_handover")),
+                "--motion",
+                str(tmp_path / "bad.csv"),
+                "--out",
+                str(tmp_path / "s"),
+            ]
+        )
+        == 1
+    )
+    assert "missing columns" in capsys.readouterr().err
+    assert not (tmp_path / "s").exists()
+
+
+def test_the_executives_compared_on_a_few_seeded_episodes():
+    rows = compare(1, backend="serial", scenes=("planar_handover",), motions=("walk_past", "reach"))
+    t = {r["executive"]: r for r in table(rows)}
+    assert set(t) == set(online.EXECUTIVES) and all(r["episodes"] == 2 for r in t.values())
+    assert t["open_loop"]["completed"] == 1.0  # it ignores the person
+    for ex in ("separation", "full"):
+        assert t[ex]["contact_moving"] <= t["open_loop"]["contact_moving"]
+
+
+# ----- interfaces ------------------------------------------------------------------------------
+
+
+def test_the_callback_loop_drives_a_fake_robot_and_stops_on_stale_poses(handover):
+    sf = handover.scene_file
+    robot = sf.scene.robot
+    kp = keypoints_of(sf.scene.humans[0])
+
+    class Tracker:
+        def __init__(self):
+            self.t = 0.0
+
+        def latest(self):
+            return (self.t, kp, np.ones(17)) if self.t < 1.0 else None  # the tracker dies at 1 s
+
+    tracker = Tracker()
+    driver = FakeDriver(robot.joint_names, handover.paths[0][0])
+    safety = SafetyModule(sf.scene, sf.cost)
+    ex = Executive("full", handover.paths, robot, safety)
+    loop = OnlineLoop(ex, tracker, driver)
+    for i in range(250):
+        tracker.t = i * 0.01
+        out = loop.step(i * 0.01)
+    assert len(driver.sent) == 250 and driver.sent[-1]["name"] == list(robot.joint_names)
+    assert out.rate == 0.0 and np.abs(driver.qd).max() == 0.0  # stale since 1.2 s: stopped
+    assert max(np.abs(m["velocity"]).max() for m in driver.sent) > 0.0  # it moved before
+
+
+def test_joint_state_has_the_ros_shape():
+    msg = joint_state(1.25, ["a", "b"], [0.1, 0.2], [0.0, 1.0])
+    assert msg["header"]["stamp"] == {"sec": 1, "nanosec": 250_000_000}
+    assert set(msg) == {"header", "name", "position", "velocity", "effort"}
