@@ -209,7 +209,7 @@ def test_engine_safety_step_agrees_with_numpy_and_the_danger_criterion(handover)
     lo, hi = (np.array(sf.scene.robot.limits[k]) for k in ("lower", "upper"))
     for i in range(0, 200, 7):
         q = rng.uniform(lo, hi)
-        d, _, p, _, com, i_s = safety.stepper.step(list(q), i, 0.01)
+        d, _, p, _, _, com, i_s = safety.stepper.step(list(q), i, 0.01)
         ref = person_distance(safety.balls(q), prims.capsules[i], prims.boxes[i])
         assert d == pytest.approx(ref[0], abs=1e-9) and p == ref[2]
         assert safety._danger_of(i_s, com, prims.com[i]) == pytest.approx(

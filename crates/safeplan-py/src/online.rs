@@ -108,8 +108,14 @@ impl PySafetyStepper {
 
     /// One step at `q` against frame `frame`, `dt` [s] after the previous step: (distance [m],
     /// ball index, primitive index (capsules first; -1 when none counts), fastest ball speed
-    /// [m/s], arm CoM [m], I_s [kg m^2]).
-    fn step(&mut self, q: Vec<f64>, frame: usize, dt: f64) -> PyResult<(f64, i64, i64, f64, [f64; 3], f64)> {
+    /// [m/s], the nearest ball's speed toward the person [m/s], arm CoM [m], I_s [kg m^2]).
+    #[allow(clippy::type_complexity)]
+    fn step(
+        &mut self,
+        q: Vec<f64>,
+        frame: usize,
+        dt: f64,
+    ) -> PyResult<(f64, i64, i64, f64, f64, [f64; 3], f64)> {
         guard(|| self.robot.check_q(&q, "q"))?;
         let m = &self.motion;
         let (Some(caps), Some(boxes)) = (m.capsules.get(frame), m.boxes.get(frame)) else {
@@ -128,6 +134,7 @@ impl PySafetyStepper {
             index(s.nearest.ball),
             index(s.nearest.primitive),
             s.robot_speed,
+            s.approach_speed,
             s.com,
             s.inertia,
         ))

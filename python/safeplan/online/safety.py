@@ -5,9 +5,11 @@ moving person (``separation.person_distance``; the target region of an interacti
 left out, as the planner leaves it out, Sec. 2.1.3), the product danger criterion
 DC = f_I(I_s) f_CM(D_CM) (eqs. 5-8, with the scene's D_min, D_max and the robot's I_max;
 the product form is used online whatever the planner's criterion, since its scale
-[0, 1 = unsafe] is the one a threshold can read), the ISO/TS 15066 protective distance S_p,
-and the ISO margin v_max - v_r of the nearest body region (ISO/TS 15066 Annex A, v_max for
-the standard's robot mass M/2; ours: the robot's fastest ball speed stands for v_r).
+[0, 1 = unsafe] is the one a threshold can read), the ISO/TS 15066 protective distance S_p
+(v_r there is the fastest ball's speed, or with ``directed_robot_speed`` the nearest ball's
+speed toward the person, from the engine), and the
+ISO margin v_max - v of the nearest body region (ISO/TS 15066 Annex A, v_max for the
+standard's robot mass M/2; ours: v is the fastest ball's speed in any direction).
 """
 
 from __future__ import annotations
@@ -144,10 +146,13 @@ class SafetyModule:
     def assess(self, q, i: int, dt: float, stop_time: float, stop_fraction: float) -> Assessment:
         """The measures of step ``i`` (frame i of ``set_motion``) at ``q``: one engine call."""
         s = self.settings
-        d, _, p, v_r, com, i_s = self.stepper.step(q.tolist(), i, dt)
+        d, _, p, v_r, v_approach, com, i_s = self.stepper.step(q.tolist(), i, dt)
         v_h = float(self.human_speeds[i]) / dt
+        # ISO/TS 15066's v_r is the robot's speed toward the person; by default the fastest
+        # ball's speed in any direction stands for it (conservative, see SeparationSettings)
+        v_dir = max(v_approach, 0.0) if s.separation.directed_robot_speed else v_r
         s_p = protective_distance(
-            s.separation, v_r, stop_time, v_r * stop_time * stop_fraction, v_h
+            s.separation, v_dir, stop_time, v_dir * stop_time * stop_fraction, v_h
         )
         danger = self._danger_of(i_s, com, self.prims.com[i])
         region = self.regions[p] if p >= 0 else ""

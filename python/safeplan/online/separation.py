@@ -54,6 +54,10 @@ class SeparationSettings:
     human_uncertainty: float = 0.05
     #: Z_r [m]: position uncertainty of the robot (ours).
     robot_uncertainty: float = 0.01
+    #: v_r: False (default) the fastest link ball's speed in any direction (conservative);
+    #: True the nearest ball's speed toward the person, the standard's directed speed (in the
+    #: seeded episodes it chattered more: more stops, fewer completions).
+    directed_robot_speed: bool = False
 
 
 def protective_distance(

@@ -36,6 +36,30 @@ pub struct Nearest {
     pub ball: usize,
     /// Index of the primitive: capsules first, then boxes.
     pub primitive: usize,
+    /// The primitive's axis or box point nearest the ball's centre [m].
+    pub closest: Vec3,
+}
+
+/// The point of segment `a`-`b` nearest `p`.
+pub fn segment_point(p: Vec3, a: Vec3, b: Vec3) -> Vec3 {
+    let ab = sub(b, a);
+    let len2 = dot(ab, ab);
+    let u = if len2 > 1e-18 { (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    [a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]]
+}
+
+/// The point of the box nearest `p` (`p` itself inside).
+pub fn box_point(p: Vec3, b: &BodyBox) -> Vec3 {
+    let d = sub(p, b.center);
+    let r = &b.rotation;
+    let mut out = b.center;
+    for k in 0..3 {
+        let local = (r[0][k] * d[0] + r[1][k] * d[1] + r[2][k] * d[2]).clamp(-b.half[k], b.half[k]);
+        for i in 0..3 {
+            out[i] += r[i][k] * local;
+        }
+    }
+    out
 }
 
 /// Distance from point `p` to segment `a`-`b` [m].
@@ -72,7 +96,8 @@ pub fn person_distance(
     boxes: &[BodyBox],
     box_on: &[bool],
 ) -> Nearest {
-    let mut best = Nearest { distance: f64::INFINITY, ball: usize::MAX, primitive: usize::MAX };
+    let mut best =
+        Nearest { distance: f64::INFINITY, ball: usize::MAX, primitive: usize::MAX, closest: [0.0; 3] };
     for (i, ball) in balls.iter().enumerate() {
         let (p, r) = ([ball[0], ball[1], ball[2]], ball[3]);
         for (k, c) in capsules.iter().enumerate() {
@@ -81,7 +106,7 @@ pub fn person_distance(
             }
             let d = point_segment(p, c.a, c.b) - r - c.radius;
             if d < best.distance {
-                best = Nearest { distance: d, ball: i, primitive: k };
+                best = Nearest { distance: d, ball: i, primitive: k, closest: segment_point(p, c.a, c.b) };
             }
         }
         for (k, b) in boxes.iter().enumerate() {
@@ -90,7 +115,8 @@ pub fn person_distance(
             }
             let d = point_box(p, b) - r;
             if d < best.distance {
-                best = Nearest { distance: d, ball: i, primitive: capsules.len() + k };
+                best =
+                    Nearest { distance: d, ball: i, primitive: capsules.len() + k, closest: box_point(p, b) };
             }
         }
     }
@@ -117,6 +143,7 @@ mod tests {
         assert!((n.distance + 0.1).abs() < 1e-12);
         let far = person_distance(&[[0.0, 0.0, 1.5, 0.25]], &[], &[], &[b], &[true]);
         assert!((far.distance - 0.75).abs() < 1e-12);
+        assert_eq!(far.closest, [0.0, 0.0, 0.5]);
     }
 
     #[test]

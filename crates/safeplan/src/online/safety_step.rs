@@ -6,10 +6,14 @@
 use crate::geometry::RobotGeometry;
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
-use crate::math::{distance, Vec3};
+use crate::math::{distance, dot, norm, sub, Vec3};
 use crate::robot::Robot;
 
 use super::person::{person_distance, BodyBox, BodyCapsule, Nearest};
+
+fn robot_speed_of(now: [f64; 4], before: [f64; 4], dt: f64) -> f64 {
+    distance([now[0], now[1], now[2]], [before[0], before[1], before[2]]) / dt
+}
 
 /// The measures of one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,6 +22,9 @@ pub struct SafetyMeasures {
     pub nearest: Nearest,
     /// Fastest ball speed since the previous step [m/s] (0 on the first step).
     pub robot_speed: f64,
+    /// Speed of the nearest ball toward the person's nearest point [m/s]: positive when
+    /// approaching (ISO/TS 15066's directed robot speed; 0 on the first step).
+    pub approach_speed: f64,
     /// Arm's centre of mass [m].
     pub com: Vec3,
     /// Scalar inertia I_s (the robot's inertia measure) [kg m^2].
@@ -84,6 +91,24 @@ impl SafetyWorkspace {
         moved.fold(0.0, f64::max) / dt
     }
 
+    /// Step 3: the nearest ball's displacement since the last step along the unit vector
+    /// from its centre to the person's nearest point, over `dt`.
+    fn approach_speed(&self, nearest: &Nearest, dt: f64) -> f64 {
+        let i = nearest.ball;
+        if !self.started || i >= self.balls.len() || self.previous.len() != self.balls.len() || dt <= 0.0 {
+            return 0.0;
+        }
+        let (now, before) = (self.balls[i], self.previous[i]);
+        let centre = [now[0], now[1], now[2]];
+        let to_person = sub(nearest.closest, centre);
+        let len = norm(to_person);
+        if len < 1e-12 {
+            return robot_speed_of(now, before, dt);
+        }
+        let moved = [now[0] - before[0], now[1] - before[1], now[2] - before[2]];
+        dot(moved, to_person) / len / dt
+    }
+
     /// One step at `q` (checked by the caller) against the person's primitives.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
@@ -99,10 +124,11 @@ impl SafetyWorkspace {
     ) -> SafetyMeasures {
         self.place_balls(robot, geometry, q);
         let robot_speed = self.ball_speed(dt);
-        self.started = true;
         let nearest = person_distance(&self.balls, capsules, capsule_on, boxes, box_on);
+        let approach_speed = self.approach_speed(&nearest, dt);
+        self.started = true;
         let mp = mass_properties(robot, &self.frames);
         let inertia = inertia_measure(robot, &self.frames, &mp.base_inertia);
-        SafetyMeasures { nearest, robot_speed, com: mp.com, inertia }
+        SafetyMeasures { nearest, robot_speed, approach_speed, com: mp.com, inertia }
     }
 }
