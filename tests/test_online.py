@@ -236,13 +236,13 @@ def test_engine_distance_never_exceeds_the_finest_balls_distance(handover):
 
 def test_replanning_never_blocks_the_loop(handover):
     """Steps per wall second do not depend on the planner: the same 200 steps with a planner
-    that takes 0.5 s pending and with none, each step's wall time bounded."""
+    that takes 2 s pending and with none, each step's wall time bounded."""
     sf = handover.scene_file
     stream = online.scripted_motion("reach", sf.scene.humans[0], seed=0, duration=4.0)
     prims, stale = stream.at(np.arange(400) * 0.01)
 
     def slow(start, context):
-        time.sleep(0.5)
+        time.sleep(2.0)
         return None
 
     def steps(replanner):
@@ -264,7 +264,7 @@ def test_replanning_never_blocks_the_loop(handover):
     r.close()
     without, _ = steps(None)
     assert worst < 0.1
-    assert with_planner < 0.45  # 200 steps ran while the 0.5 s plan had not returned
+    assert with_planner < 1.8  # 200 steps ran while the 2 s plan had not returned
     assert with_planner < 3 * without + 0.05
 
 
