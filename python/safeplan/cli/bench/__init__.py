@@ -11,7 +11,16 @@ import sys
 
 from .. import EXIT_USAGE, error
 
-BENCHMARKS = ("kinematics", "distance", "planner", "trajectory", "dynamics", "calls", "safety")
+BENCHMARKS = (
+    "kinematics",
+    "distance",
+    "planner",
+    "trajectory",
+    "dynamics",
+    "calls",
+    "safety",
+    "online",
+)
 
 
 def machine() -> str:
