@@ -34,7 +34,7 @@ from ._core import (
     Stages,
 )
 from .errors import SafeplanError, SceneError, invalid
-from .shapes import Box, Capsule, Primitive, Sphere, rpy_matrix
+from .shapes import Box, Capsule, Cylinder, Primitive, Sphere, rpy_matrix
 from .things import PersonPlaces, Place, Support, Thing, check_things
 
 if TYPE_CHECKING:
@@ -88,7 +88,7 @@ def _named(objs, kind: str) -> list[Obstacle]:
     for i, o in enumerate(objs):
         if isinstance(o, Obstacle):
             out.append(o)
-        elif isinstance(o, Sphere | Capsule | Box):
+        elif isinstance(o, Sphere | Capsule | Box | Cylinder):
             out.append(Obstacle(f"{kind}{i}", (o,)))
         elif isinstance(o, tuple) and len(o) == 2:
             shapes = o[1] if isinstance(o[1], list | tuple) else (o[1],)

@@ -1,4 +1,5 @@
-"""Shapes: the primitives a scene is made of (:class:`Sphere`, :class:`Capsule`, :class:`Box`),
+"""Shapes: the primitives a scene is made of (:class:`Sphere`, :class:`Capsule`, :class:`Box`,
+:class:`Cylinder`),
 validated on construction. Units: metres, radians. Below scenes and humans: imports neither."""
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import numpy as np
 from ._core import MAX_COORDINATE, MAX_OBJECT_SIZE
 from .errors import SceneError, invalid
 
-__all__ = ["Box", "Capsule", "Primitive", "Sphere", "rpy_matrix"]
+__all__ = ["Box", "Capsule", "Cylinder", "Primitive", "Sphere", "rpy_matrix"]
 
 
 def _vec3(v, field_name: str) -> np.ndarray:
@@ -61,6 +62,19 @@ def rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
             [-sp, cp * sr, cp * cr],
         ]
     )
+
+
+def _rotation(rotation) -> np.ndarray:
+    """A 3x3 rotation matrix (identity for None)."""
+    r = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
+    if (
+        r.shape != (3, 3)
+        or not np.isfinite(r).all()
+        or not np.allclose(r @ r.T, np.eye(3), atol=1e-6)
+        or np.linalg.det(r) < 0
+    ):
+        raise invalid(SceneError, "rotation", r.tolist(), "expected a 3x3 rotation matrix")
+    return r
 
 
 @dataclass(frozen=True, init=False)
@@ -114,14 +128,7 @@ class Box:
         for axis, v in zip("xyz", s, strict=True):
             _positive(float(v), f"size.{axis}")
         object.__setattr__(self, "size", s)
-        r = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
-        if (
-            r.shape != (3, 3)
-            or not np.allclose(r @ r.T, np.eye(3), atol=1e-6)
-            or np.linalg.det(r) < 0
-        ):
-            raise invalid(SceneError, "rotation", r.tolist(), "expected a 3x3 rotation matrix")
-        object.__setattr__(self, "rotation", r)
+        object.__setattr__(self, "rotation", _rotation(rotation))
 
     @classmethod
     def from_rpy(cls, center, size, rpy=(0.0, 0.0, 0.0)) -> Box:
@@ -133,4 +140,26 @@ class Box:
         return ("box", [*map(float, self.center), *half, *map(float, self.rotation.ravel())])
 
 
-Primitive = Sphere | Capsule | Box
+@dataclass(frozen=True, init=False)
+class Cylinder:
+    """A solid cylinder with flat ends: ``center`` [m], ``radius`` [m] and full ``length`` [m]
+    along the third column of ``rotation`` (3x3, world from cylinder; identity: along z). An
+    exact primitive in the engine (covered by balls as a box is), not a capsule."""
+
+    center: np.ndarray
+    radius: float
+    length: float
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
+
+    def __init__(self, center: Sequence[float], radius: float, length: float, rotation=None):
+        object.__setattr__(self, "center", _vec3(center, "center"))
+        object.__setattr__(self, "radius", _positive(radius, "radius"))
+        object.__setattr__(self, "length", _positive(length, "length"))
+        object.__setattr__(self, "rotation", _rotation(rotation))
+
+    def _core(self):
+        values = [*map(float, self.center), self.radius, 0.5 * self.length]
+        return ("cylinder", [*values, *map(float, self.rotation.ravel())])
+
+
+Primitive = Sphere | Capsule | Box | Cylinder

@@ -20,7 +20,8 @@ use crate::distance_result::{region_offsets, Columns, PyDistanceResult, Row, Val
 use crate::robot::PyRobot;
 
 /// A primitive as Python passes it: (kind, values) with kind "sphere" [cx cy cz r],
-/// "capsule" [ax ay az bx by bz r] or "box" [cx cy cz hx hy hz r00 .. r22] (half extents [m]).
+/// "capsule" [ax ay az bx by bz r], "box" [cx cy cz hx hy hz r00 .. r22] (half extents [m]) or
+/// "cylinder" [cx cy cz radius half_height r00 .. r22] (axis: the rotation's third column).
 type ShapeArgs = (String, Vec<f64>);
 /// A named object: (name, primitives).
 type ObjectArgs = (String, Vec<ShapeArgs>);
@@ -33,7 +34,8 @@ fn shape(args: &ShapeArgs, field: &str) -> Result<Shape, Error> {
         "sphere" => 4,
         "capsule" => 7,
         "box" => 15,
-        other => return Err(Error::scene(field, other, "expected 'sphere', 'capsule' or 'box'")),
+        "cylinder" => 14,
+        other => return Err(Error::scene(field, other, "expected 'sphere', 'capsule', 'box' or 'cylinder'")),
     };
     if v.len() != want {
         return Err(Error::scene(
@@ -46,6 +48,9 @@ fn shape(args: &ShapeArgs, field: &str) -> Result<Shape, Error> {
     let s = match kind.as_str() {
         "sphere" => Shape::Sphere { center: p(0), radius: v[3] },
         "capsule" => Shape::Capsule { a: p(0), b: p(3), radius: v[6] },
+        "cylinder" => {
+            Shape::Cylinder { pose: Pose::new([p(5), p(8), p(11)], p(0)), radius: v[3], half_height: v[4] }
+        }
         _ => Shape::Cuboid { pose: Pose::new([p(6), p(9), p(12)], p(0)), half_extents: p(3) },
     };
     s.validate(field)?;

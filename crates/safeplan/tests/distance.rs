@@ -135,6 +135,51 @@ fn hierarchical_distance_equals_brute_force_on_random_scenes() {
     assert!(collisions > agreed / 20 && collisions < agreed, "{collisions} collisions in {agreed}");
 }
 
+fn random_cylinder(rng: &mut Rng) -> Shape {
+    Shape::Cylinder {
+        pose: Pose::new(
+            rpy(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)),
+            rng.point(1.0),
+        ),
+        radius: rng.uniform(0.01, 0.3),
+        half_height: rng.uniform(0.01, 0.5),
+    }
+}
+
+/// Cylinders (an exact primitive, covered like a box: no leaf grid, the tree walks), alone or
+/// merged with another primitive, against the finest balls by brute force.
+#[test]
+fn cylinder_obstacles_equal_brute_force() {
+    let robots = [builtin::puma560().unwrap(), builtin::crs_a465().unwrap()];
+    let mut rng = Rng(1313);
+    let (mut collisions, mut agreed) = (0, 0);
+    for case_index in 0..cases() / 2 {
+        let settings = TreeSettings { levels: 1 + rng.below(5), ..TreeSettings::default() };
+        let robot = &robots[rng.below(2)];
+        let geometry = RobotGeometry::from_robot(robot, &settings).unwrap();
+        let obstacles = (0..1 + rng.below(3))
+            .map(|i| {
+                let mut shapes = vec![random_cylinder(&mut rng)];
+                if rng.below(3) == 0 {
+                    shapes.push(random_shape(&mut rng));
+                }
+                Obstacle::from_shapes(format!("c{i}"), &shapes, &settings).unwrap()
+            })
+            .collect();
+        let env = Environment::new(obstacles, vec![]).unwrap();
+        let frames = forward_kinematics(robot, &random_q(&mut rng, robot)).unwrap();
+        let mut scratch = DistanceScratch::new(&geometry);
+        let none = Excluded::none();
+        let fast = robot_distance(&geometry, &frames.links[1..], &env, &none, &mut scratch);
+        let slow = robot_distance_brute_force(&geometry, &frames.links[1..], &env, &none, &mut scratch);
+        assert_eq!(fast.collision, slow.collision, "case {case_index}: {fast:?} vs {slow:?}");
+        assert!((fast.distance - slow.distance).abs() <= 1e-12, "case {case_index}: {fast:?} vs {slow:?}");
+        collisions += usize::from(fast.collision);
+        agreed += 1;
+    }
+    assert!(collisions > agreed / 20 && collisions < agreed, "{collisions} collisions in {agreed}");
+}
+
 #[test]
 fn hierarchical_self_distance_equals_brute_force() {
     let robots = [builtin::puma560().unwrap(), builtin::crs_a465().unwrap()];

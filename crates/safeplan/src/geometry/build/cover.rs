@@ -3,8 +3,11 @@
 //!
 //! A piece of a primitive has a bounding ball and splits into smaller pieces whose union is
 //! the piece: a capsule into its two halves along the axis, a box into up to eight sub-boxes
-//! (every side longer than half the longest is halved, so pieces stay roughly cubic). A ball
-//! does not split.
+//! (every side longer than half the longest is halved, so pieces stay roughly cubic). A
+//! cylinder is split as its bounding box is, each cell kept when it meets the cylinder: the
+//! cells' union holds the cylinder, and each cell's ball bounds the cell's part of it, so the
+//! balls cover the cylinder with an excess that shrinks with the cells (conservative, as for
+//! the box; its flat ends are not rounded into a capsule). A ball does not split.
 
 use super::ball::Ball;
 use super::shape::Shape;
@@ -35,6 +38,18 @@ pub enum Piece {
         /// Half side lengths [m].
         half_extents: Vec3,
     },
+    /// The part of a cylinder (radius [m] around the z axis of `pose`, owner_from_cylinder)
+    /// inside the cell of `half` [m] around `center` [m], both in the cylinder's frame.
+    CylinderCell {
+        /// Owner-from-cylinder pose.
+        pose: Pose,
+        /// Radius of the whole cylinder [m].
+        radius: f64,
+        /// Centre of the cell, cylinder frame [m].
+        center: Vec3,
+        /// Half side lengths of the cell [m].
+        half: Vec3,
+    },
 }
 
 impl Piece {
@@ -46,6 +61,12 @@ impl Piece {
             Shape::Cuboid { pose, half_extents } => {
                 Piece::Cuboid { pose: *pose, half_extents: *half_extents }
             }
+            Shape::Cylinder { pose, radius, half_height } => Piece::CylinderCell {
+                pose: *pose,
+                radius: *radius,
+                center: [0.0; 3],
+                half: [*radius, *radius, *half_height],
+            },
         }
     }
 
@@ -57,6 +78,12 @@ impl Piece {
                 Ball::new(scale(0.5, add(*a, *b)), 0.5 * norm(sub(*b, *a)) + radius)
             }
             Piece::Cuboid { pose, half_extents } => Ball::new(pose.translation, norm(*half_extents)),
+            Piece::CylinderCell { pose, radius, center, half } => {
+                // A point of the cell's part lies within the cell's half diagonal of its centre
+                // across the axis, and within |centre| + radius (it is in the disc).
+                let across = (half[0].hypot(half[1])).min(center[0].hypot(center[1]) + radius);
+                Ball::new(pose.transform_point(*center), across.hypot(half[2]))
+            }
         }
     }
 
@@ -67,7 +94,7 @@ impl Piece {
         match self {
             Piece::Ball(_) => true,
             Piece::Capsule { a, b, radius } => norm(sub(*b, *a)) <= 2.0 * radius,
-            Piece::Cuboid { half_extents: h, .. } => {
+            Piece::Cuboid { half_extents: h, .. } | Piece::CylinderCell { half: h, .. } => {
                 h[0].max(h[1]).max(h[2]) <= COMPACT_ASPECT * h[0].min(h[1]).min(h[2])
             }
         }
@@ -79,6 +106,41 @@ impl Piece {
             Piece::Ball(_) => Vec::new(),
             Piece::Capsule { a, b, radius } => split_capsule(*a, *b, *radius),
             Piece::Cuboid { pose, half_extents } => split_cuboid(pose, *half_extents),
+            Piece::CylinderCell { .. } => {
+                self.split_all().into_iter().filter(Piece::meets_its_cylinder).collect()
+            }
+        }
+    }
+
+    /// The pieces one level finer before cells outside their cylinder are dropped: all of one
+    /// size, so `tree_budget` counts from the first (an upper bound for cylinders).
+    pub fn split_all(&self) -> Vec<Piece> {
+        match self {
+            Piece::CylinderCell { pose, radius, center, half } => split_cuboid(&Pose::IDENTITY, *half)
+                .into_iter()
+                .map(|p| match p {
+                    Piece::Cuboid { pose: cell, half_extents } => Piece::CylinderCell {
+                        pose: *pose,
+                        radius: *radius,
+                        center: add(*center, cell.translation),
+                        half: half_extents,
+                    },
+                    other => other,
+                })
+                .collect(),
+            other => other.split(),
+        }
+    }
+
+    /// False for a cylinder cell whose square across the axis misses the disc (a cell is
+    /// always within the cylinder's length); true for every other piece.
+    fn meets_its_cylinder(&self) -> bool {
+        match self {
+            Piece::CylinderCell { radius, center, half, .. } => {
+                let gap = |k: usize| (center[k].abs() - half[k]).max(0.0);
+                gap(0).hypot(gap(1)) <= *radius
+            }
+            _ => true,
         }
     }
 }
@@ -125,6 +187,34 @@ mod tests {
         for child in p.split() {
             assert!(parent.contains(&child.bounding_ball(), 1e-12));
         }
+    }
+
+    #[test]
+    fn a_cylinders_finest_cells_cover_it() {
+        let pose = Pose::new(crate::math::rpy(0.4, -0.3, 1.1), [0.2, -0.1, 0.5]);
+        let root = Piece::from_shape(&Shape::Cylinder { pose, radius: 0.1, half_height: 0.3 });
+        let mut level = vec![root];
+        for _ in 0..4 {
+            level = level.iter().flat_map(Piece::split).collect();
+        }
+        // Points of the cylinder (on its rim, ends and axis) lie in some finest ball.
+        for i in 0..200 {
+            let t = i as f64 * 0.7;
+            let local = [
+                0.1 * t.cos() * (i % 3) as f64 / 2.0,
+                0.1 * t.sin() * (i % 3) as f64 / 2.0,
+                0.3 * (t * 1.3).sin(),
+            ];
+            let p = pose.transform_point(local);
+            assert!(
+                level.iter().any(|c| {
+                    let b = c.bounding_ball();
+                    crate::math::distance(p, b.center) <= b.radius + 1e-12
+                }),
+                "{local:?}"
+            );
+        }
+        assert!(level.len() < 8usize.pow(4), "cells outside the disc are dropped");
     }
 
     #[test]

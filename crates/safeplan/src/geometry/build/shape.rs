@@ -30,6 +30,17 @@ pub enum Shape {
         /// Half side lengths [m], all positive.
         half_extents: Vec3,
     },
+    /// A solid cylinder of `radius` [m] around the z axis of `pose` (owner_from_cylinder),
+    /// from `-half_height` to `half_height` [m] along it: an exact primitive (flat ends), not a
+    /// capsule.
+    Cylinder {
+        /// Owner-from-cylinder pose; the cylinder is centred on its origin, its axis local z.
+        pose: Pose,
+        /// Radius [m].
+        radius: f64,
+        /// Half the length along the axis [m].
+        half_height: f64,
+    },
 }
 
 impl Shape {
@@ -67,6 +78,12 @@ impl Shape {
                 }
                 Ok(())
             }
+            Shape::Cylinder { pose, radius, half_height } => {
+                limits::coordinates(&at("pose.translation"), &pose.translation)?;
+                limits::rotation(&at("pose.rotation"), &pose.rotation)?;
+                limits::size(&at("radius"), *radius, MAX_OBJECT_SIZE)?;
+                limits::size(&at("half_height"), *half_height, 0.5 * MAX_OBJECT_SIZE)
+            }
         }
     }
 
@@ -84,6 +101,11 @@ impl Shape {
             Shape::Cuboid { pose, half_extents } => {
                 Shape::Cuboid { pose: parent_from_owner.compose(pose), half_extents: *half_extents }
             }
+            Shape::Cylinder { pose, radius, half_height } => Shape::Cylinder {
+                pose: parent_from_owner.compose(pose),
+                radius: *radius,
+                half_height: *half_height,
+            },
         }
     }
 }

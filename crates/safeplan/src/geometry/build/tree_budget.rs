@@ -99,7 +99,8 @@ pub fn shape_balls(shapes: &[Shape], levels: usize) -> u64 {
 }
 
 /// Balls of the hierarchy of one piece, and whether its root has children. Exact without
-/// building it: the pieces of one level all have the same size, so one stands for all.
+/// building it: the pieces of one level all have the same size, so one stands for all (for a
+/// cylinder an upper bound: its cells outside the disc are counted, then dropped).
 fn piece_balls(piece: &Piece, levels: usize) -> (u64, bool) {
     let (mut total, mut count, mut piece, mut level) = (0u64, 1u64, piece.clone(), 0);
     loop {
@@ -107,7 +108,7 @@ fn piece_balls(piece: &Piece, levels: usize) -> (u64, bool) {
         if !splits_further(&piece, level, levels) {
             break;
         }
-        let children = piece.split();
+        let children = piece.split_all();
         let Some(first) = children.first() else { break };
         count = count.saturating_mul(children.len() as u64);
         piece = first.clone();

@@ -295,6 +295,8 @@ impl LeafLine {
 /// and two normals; any for a ball. None when a box's rotation is not orthonormal to 1e-12.
 fn frame(shape: &Shape) -> Option<Mat3> {
     match shape {
+        // Its cells outside the disc are dropped: not a full grid, the tree walks.
+        Shape::Cylinder { .. } => None,
         Shape::Sphere { .. } => Some(IDENTITY),
         Shape::Capsule { a, b, .. } => {
             let axis = sub(*b, *a);

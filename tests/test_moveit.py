@@ -1,0 +1,122 @@
+"""MoveIt planning scenes and motion plan requests: read, written, read back; errors name the
+file and the key or object; MotionBenchMaker problems (extracted at run time) load."""
+
+import tarfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from safeplan import moveit, robots
+from safeplan.errors import SceneError
+from safeplan.scene import Obstacle, Scene
+from safeplan.shapes import Box, Capsule, Cylinder, Sphere, rpy_matrix
+
+MBM = Path("/work/shared/benchmarks/motionbenchmaker")
+FINGERS = ("panda_finger_joint1", "panda_finger_joint2")
+
+
+def _obstacles():
+    return [
+        Obstacle("shelf", (Box([0.5, 0.1, 0.3], [0.4, 0.2, 0.05], rpy_matrix(0.3, -0.2, 0.9)),)),
+        Obstacle("can", (Cylinder([0.4, -0.3, 0.2], 0.04, 0.15, rpy_matrix(1.0, 0.4, 0.0)),)),
+        Obstacle("ball", (Sphere([-0.3, 0.4, 0.5], 0.1),)),
+        Obstacle("pole", (Capsule([0.0, 0.5, 0.0], [0.2, 0.5, 0.6], 0.05),)),
+    ]
+
+
+def test_a_scene_written_as_moveit_yaml_reads_back_to_the_same_distances(tmp_path):
+    robot = robots.builtin("puma560")
+    obstacles = _obstacles()
+    allowed = {("link1", "link2"): True, ("link2", "link1"): True}
+    moveit.write_scene(tmp_path / "s.yaml", obstacles, allowed, name="round")
+    back = moveit.read_scene(tmp_path / "s.yaml")
+    assert [o.name for o in back.obstacles] == [o.name for o in obstacles]
+    assert back.allowed[("link1", "link2")] and not back.allowed[("link1", "link1")]
+    assert isinstance(back.obstacles[1].shapes[0], Cylinder)
+    assert len(back.obstacles[3].shapes) == 3  # capsule: a cylinder and two end spheres
+    a, b = Scene(robot, obstacles=obstacles), Scene(robot, obstacles=back.obstacles)
+    rng = np.random.default_rng(3)
+    lim = robot.limits
+    qs = rng.uniform(lim["lower"], lim["upper"], size=(40, robot.dof))
+    # The capsule's cylinder and end balls are covered by other balls: close, not equal.
+    np.testing.assert_allclose(a.distance(qs).distance, b.distance(qs).distance, atol=0.05)
+    # Boxes, spheres and cylinders come back exactly (rotations to rounding).
+    for k in (0, 1):
+        r, r0 = back.obstacles[k].shapes[0].rotation, obstacles[k].shapes[0].rotation
+        np.testing.assert_allclose(r, r0, atol=1e-12)
+
+
+def test_a_request_round_trips_and_maps_joints_by_name(tmp_path):
+    robot = robots.builtin("puma560")
+    start, goal = np.linspace(-0.5, 0.5, 6), np.linspace(0.3, -0.2, 6)
+    moveit.write_request(tmp_path / "r.yaml", robot, start, goal, group="arm")
+    r = moveit.read_request(tmp_path / "r.yaml", robot)
+    np.testing.assert_array_equal(r.start, start)
+    np.testing.assert_array_equal(r.goal, goal)
+    assert r.group == "arm"
+    text = (tmp_path / "r.yaml").read_text()
+    (tmp_path / "bad.yaml").write_text(text.replace(robot.joint_names[2], "elbow_joint", 1))
+    with pytest.raises(SceneError, match=r"bad\.yaml.*elbow_joint"):
+        moveit.read_request(tmp_path / "bad.yaml", robot)
+
+
+def test_bad_moveit_input_names_the_file_and_the_object(tmp_path):
+    mesh = "world:\n  collision_objects:\n    - id: mug\n      meshes: [{vertices: []}]\n"
+    (tmp_path / "mesh.yaml").write_text(mesh)
+    with pytest.raises(SceneError, match=r"mesh\.yaml.*mug"):
+        moveit.read_scene(tmp_path / "mesh.yaml")
+    cone = (
+        "world:\n  collision_objects:\n    - id: funnel\n      primitives: [{type: cone, "
+        "dimensions: [1, 1]}]\n      primitive_poses: [{position: [0, 0, 0]}]\n"
+    )
+    (tmp_path / "cone.yaml").write_text(cone)
+    with pytest.raises(SceneError, match=r"cone\.yaml.*primitives\[0\]\.type.*funnel"):
+        moveit.read_scene(tmp_path / "cone.yaml")
+    (tmp_path / "broken.yaml").write_text("world: [\n")
+    with pytest.raises(SceneError, match=r"broken\.yaml.*malformed YAML"):
+        moveit.read_scene(tmp_path / "broken.yaml")
+    neg = (
+        "world:\n  collision_objects:\n    - id: slab\n      primitives: [{type: box, "
+        "dimensions: [1, -1, 1]}]\n      primitive_poses: [{position: [0, 0, 0]}]\n"
+    )
+    (tmp_path / "neg.yaml").write_text(neg)
+    with pytest.raises(SceneError, match=r"neg\.yaml.*slab"):
+        moveit.read_scene(tmp_path / "neg.yaml")
+
+
+def extract_mbm(where: Path, family: str, numbers) -> list[tuple[Path, Path]]:
+    """Problems ``numbers`` of ``family``, extracted from the tarball into ``where``."""
+    out = []
+    with tarfile.open(MBM / "panda-table_pick-box-bookshelf_small.tar.bz2") as tar:
+        for n in numbers:
+            pair = []
+            for kind in ("scene", "request"):
+                member = tar.getmember(f"problems/{family}_panda/{kind}{n:04d}.yaml")
+                tar.extract(member, where, filter="data")
+                pair.append(where / member.name)
+            out.append(tuple(pair))
+    return out
+
+
+def panda():
+    return robots.from_urdf(MBM / "panda_spherized.urdf", "panda_link0", "panda_grasptarget",
+                            allow_massless=True)  # fmt: skip
+
+
+@pytest.mark.skipif(not MBM.is_dir(), reason="MotionBenchMaker problems not present")
+def test_motionbenchmaker_problems_load_with_free_start_and_goal(tmp_path):
+    robot = panda()
+    for family in ("box", "table_pick", "bookshelf_small"):
+        for scene_path, request_path in extract_mbm(tmp_path, family, [1, 2]):
+            ms = moveit.read_scene(scene_path)
+            req = moveit.read_request(request_path, robot, ignore=FINGERS)
+            assert ms.obstacles and any(isinstance(s, Box) for o in ms.obstacles for s in o.shapes)
+            scene = Scene(robot, obstacles=ms.obstacles)
+            assert not bool(scene.distance(req.start).collision)
+            if family == "box":
+                # Some shelf and table goals touch our conservative covering (its finest balls
+                # stand out of a box's faces): not asserted there.
+                assert not bool(scene.distance(req.goal).collision)
+    with pytest.raises(SceneError, match=r"request0001\.yaml.*panda_finger_joint1"):
+        moveit.read_request(request_path.with_name("request0001.yaml"), robot)
