@@ -86,6 +86,9 @@ pub fn shape_is_past_limits(shape: &Shape) -> bool {
         Shape::Sphere { center, radius } => center.iter().all(within) && within(radius),
         Shape::Capsule { a, b, radius } => a.iter().chain(b).all(within) && within(radius),
         Shape::Cuboid { pose, half_extents } => pose.translation.iter().chain(half_extents).all(within),
+        Shape::Cylinder { pose, radius, half_height } => {
+            pose.translation.iter().all(within) && within(radius) && within(half_height)
+        }
     };
     !ok
 }

@@ -141,6 +141,9 @@ fn urdf_collision(input: &mut Input) -> String {
         Shape::Sphere { radius, .. } => format!("<sphere radius=\"{radius}\"/>"),
         Shape::Capsule { radius, a, .. } => format!("<cylinder radius=\"{radius}\" length=\"{}\"/>", a[0]),
         Shape::Cuboid { half_extents: [x, y, z], .. } => format!("<box size=\"{x} {y} {z}\"/>"),
+        Shape::Cylinder { radius, half_height, .. } => {
+            format!("<cylinder radius=\"{radius}\" length=\"{}\"/>", 2.0 * half_height)
+        }
     };
     let [x, y, z] = input.point(-0.3, 0.3);
     format!("    <collision><origin xyz=\"{x} {y} {z}\"/><geometry>{geometry}</geometry></collision>\n")

@@ -65,6 +65,14 @@ fn surface_points(shape: &Shape, input: &mut Input) -> Vec<Vec3> {
                 pose.transform_point([sign(0) * h[0], sign(1) * h[1], sign(2) * h[2]])
             })
             .collect(),
+        // Points of the rims of both ends.
+        Shape::Cylinder { pose, radius, half_height } => (0..16)
+            .map(|k| {
+                let t = k as f64 * std::f64::consts::PI / 4.0;
+                let z = if k < 8 { *half_height } else { -half_height };
+                pose.transform_point([radius * t.cos(), radius * t.sin(), z])
+            })
+            .collect(),
     }
 }
 

@@ -20,11 +20,13 @@ from .planner import (
     PlannerSettings,
     PotentialFieldPlanner,
     PotentialFieldSettings,
+    RRTConnectPlanner,
     SafePlanner,
+    SamplingSettings,
     Stages,
 )
 from .result import PlanResult, Status
-from .scene import Box, Capsule, Scene, Sphere, load_scene
+from .scene import Box, Capsule, Cylinder, Scene, Sphere, load_scene
 from .task import Segment, TaskPlan, plan_task
 from .things import PersonPlaces, Place, Support, Thing
 from .trajectory import Trajectory, TrajectorySettings, compare_speeds
@@ -34,6 +36,7 @@ __all__ = [
     "BestFirstPlanner",
     "Box",
     "Capsule",
+    "Cylinder",
     "CommandError",
     "CostSettings",
     "Human",
@@ -45,6 +48,8 @@ __all__ = [
     "PlannerSettings",
     "PotentialFieldPlanner",
     "PotentialFieldSettings",
+    "RRTConnectPlanner",
+    "SamplingSettings",
     "Robot",
     "SafePlanner",
     "SafeplanError",

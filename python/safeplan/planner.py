@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _core
 from ._arrays import real_array
-from ._core import CostSettings, PlannerSettings, PotentialFieldSettings, Stages
+from ._core import CostSettings, PlannerSettings, PotentialFieldSettings, SamplingSettings, Stages
 from .errors import InputError, invalid
 from .result import PlanResult, Status
 
@@ -22,7 +22,9 @@ __all__ = [
     "PlannerSettings",
     "PotentialFieldPlanner",
     "PotentialFieldSettings",
+    "RRTConnectPlanner",
     "SafePlanner",
+    "SamplingSettings",
     "Stages",
     "Status",
 ]
@@ -96,6 +98,9 @@ class _BestFirstBase:
     def _potential_field(self) -> PotentialFieldSettings | None:
         return None
 
+    def _sampling(self) -> SamplingSettings | None:
+        return None
+
     def settings_dict(self) -> dict:
         """Every setting this planner plans with, by table: what ``PlanResult.settings``
         records and ``safeplan check`` prints."""
@@ -107,6 +112,9 @@ class _BestFirstBase:
         pf = self._potential_field()
         if pf is not None:
             out["potential_field"] = pf.to_dict()
+        sampling = self._sampling()
+        if sampling is not None:
+            out["sampling"] = sampling.to_dict()
         return out
 
     def plan(
@@ -149,6 +157,7 @@ class _BestFirstBase:
             posture=None if posture is None else [float(v) for v in posture],
             orientation=_rotation(orientation),
             robot_max_inertia=self._robot_max_inertia(scene),
+            sampling=self._sampling(),
         )
         return PlanResult(
             status=raw["status"],
@@ -267,3 +276,34 @@ class PotentialFieldPlanner(_BestFirstBase):
 
     def _potential_field(self) -> PotentialFieldSettings:
         return self.potential_field
+
+
+class RRTConnectPlanner(_BestFirstBase):
+    """RRT-Connect over all joints, in the engine (``planning/rrt_connect.rs``): seeded and
+    deterministic per seed, every edge certified free, then shortcuts that never raise the peak
+    danger. Goals: ``{"configuration": q}`` over all joints. ``sampling``: its settings (seed,
+    iteration and time budget, step, shortcuts); ``seed`` and ``time_limit`` replace those
+    fields when given. The result has the same statuses and metrics as the other planners."""
+
+    name = "rrt_connect"
+    method = "rrt_connect"
+
+    def __init__(
+        self,
+        settings: PlannerSettings | None = None,
+        cost: CostSettings | None = None,
+        *,
+        sampling: SamplingSettings | None = None,
+        seed: int | None = None,
+        time_limit: float | None = None,
+    ):
+        settings = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
+        super().__init__(cost or CostSettings(), Stages(), settings)
+        sampling = _typed(sampling or SamplingSettings(), SamplingSettings, "sampling")
+        given = {"seed": seed, "time_limit": time_limit}
+        self.sampling = SamplingSettings(
+            **{**sampling.to_dict(), **{k: v for k, v in given.items() if v is not None}}
+        )
+
+    def _sampling(self) -> SamplingSettings:
+        return self.sampling

@@ -8,8 +8,9 @@ use safeplan::cost::Cost;
 use safeplan::geometry::Excluded;
 use safeplan::ik::{solve_all, IkGoal, IkSettings};
 use safeplan::planning::{
-    evaluate, hold_orientation, max_inertia, plan_best_first, plan_potential_field, plan_with_backwards,
-    BackwardsReport, Goal, PlanResult, PlannerSettings, Posture, PotentialFieldSettings, Problem, Waypoint,
+    evaluate, hold_orientation, max_inertia, plan_best_first, plan_potential_field, plan_rrt_connect,
+    plan_with_backwards, BackwardsReport, Goal, PlanResult, PlannerSettings, Posture, PotentialFieldSettings,
+    Problem, SamplingSettings, Waypoint,
 };
 use safeplan::Error;
 use std::borrow::Cow;
@@ -17,7 +18,9 @@ use std::borrow::Cow;
 use crate::convert::{array, detached, guard, QBatch};
 use crate::geometry::CoreScene as PyCoreScene;
 use crate::robot::PyRobot;
-use crate::settings::{PyCostSettings, PyPlannerSettings, PyPotentialFieldSettings, PyStages};
+use crate::settings::{
+    PyCostSettings, PyPlannerSettings, PyPotentialFieldSettings, PySamplingSettings, PyStages,
+};
 
 /// The goal of a segment as Python passes it: ("position", [x, y, z]) [m] or
 /// ("configuration", q) [rad].
@@ -130,7 +133,8 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, dof: usize) -> PyResult<Boun
 /// expansions, evaluations and nanoseconds (and "backwards", "orientation_held").
 #[pyfunction]
 #[pyo3(signature = (scene, method, start, goal, excluded, settings, stages, cost,
-                    potential_field = None, posture = None, orientation = None, robot_max_inertia = None))]
+                    potential_field = None, posture = None, orientation = None, robot_max_inertia = None,
+                    sampling = None))]
 #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
 fn plan<'py>(
     py: Python<'py>,
@@ -146,15 +150,17 @@ fn plan<'py>(
     posture: Option<Vec<f64>>,
     orientation: Option<[[f64; 3]; 3]>,
     robot_max_inertia: Option<f64>,
+    sampling: Option<PyRef<'py, PySamplingSettings>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scene_ref: &PyCoreScene = &scene;
     let dof = scene_ref.robot.dof();
+    let sampling = sampling.map(|s| s.inner.clone()).unwrap_or_default();
     let req = guard(|| {
         request(scene_ref, goal, excluded, &settings, Some(&stages), &cost, posture, robot_max_inertia)
     })?;
     let pf = potential_field.map(|p| p.inner).unwrap_or_default();
     let (result, report, held) = detached(py, || {
-        let (mut result, report) = plan_with(&method, &start, &req, &pf)?;
+        let (mut result, report) = plan_with(&method, &start, &req, &pf, &sampling)?;
         let held = match &orientation {
             Some(r) => Some(hold_orientation(&req.problem, &mut result, r, &req.cost, &req.settings)?),
             None => None,
@@ -176,6 +182,7 @@ fn plan_with(
     start: &[f64],
     req: &Request,
     pf: &PotentialFieldSettings,
+    sampling: &SamplingSettings,
 ) -> Result<Planned, Error> {
     let (problem, cost, settings) = (&req.problem, &req.cost, &req.settings);
     let smoothing = settings.smoothing_settings();
@@ -190,9 +197,14 @@ fn plan_with(
         "potential_field" => {
             plan_potential_field(problem, start, cost, pf, smoothing.as_ref()).map(|r| (r, None))
         }
-        other => {
-            Err(Error::input("method", other, "expected 'best_first', 'backwards' or 'potential_field'"))
+        "rrt_connect" => {
+            plan_rrt_connect(problem, start, cost, sampling, settings.check_step).map(|r| (r, None))
         }
+        other => Err(Error::input(
+            "method",
+            other,
+            "expected 'best_first', 'backwards', 'potential_field' or 'rrt_connect'",
+        )),
     }
 }
 

@@ -7,7 +7,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyTuple};
 use safeplan::cost::{CostSettings, Criterion, Weights};
-use safeplan::planning::{Neighbourhood, PlannerSettings, PotentialFieldSettings, Stages};
+use safeplan::planning::{Neighbourhood, PlannerSettings, PotentialFieldSettings, SamplingSettings, Stages};
 use safeplan::Error;
 
 use crate::convert::to_py_err;
@@ -798,10 +798,128 @@ impl PyPotentialFieldSettings {
     }
 }
 
+// ----- SamplingSettings ------------------------------------------------------------------------
+
+/// Settings of the sampling planner, RRT-Connect over all joints with shortcuts (the engine's
+/// `SamplingSettings`). All values are ours.
+#[pyclass(name = "SamplingSettings", module = "safeplan._core", eq)]
+#[derive(Clone, PartialEq)]
+pub struct PySamplingSettings {
+    pub inner: SamplingSettings,
+}
+
+const SAMPLING_FIELDS: &[&str] =
+    &["seed", "max_iterations", "time_limit", "step", "shortcut_attempts", "edge_depth"];
+
+#[pymethods]
+impl PySamplingSettings {
+    #[new]
+    #[pyo3(signature = (**kwargs))]
+    fn new(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let obj = Bound::new(py, PySamplingSettings { inner: SamplingSettings::default() })?;
+        apply(obj.as_any(), SAMPLING_FIELDS, kwargs)?;
+        let out = obj.borrow().clone();
+        out.inner.validate().map_err(to_py_err)?;
+        Ok(out)
+    }
+
+    /// The field names, in order.
+    #[classattr]
+    fn fields() -> Vec<&'static str> {
+        SAMPLING_FIELDS.to_vec()
+    }
+
+    /// A copy with the given fields changed (types checked as by the setters).
+    #[pyo3(signature = (**kwargs))]
+    fn replace(slf: &Bound<'_, Self>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let obj = Bound::new(slf.py(), slf.borrow().clone())?;
+        apply(obj.as_any(), SAMPLING_FIELDS, kwargs)?;
+        let out = obj.borrow().clone();
+        Ok(out)
+    }
+
+    /// Every field and its value.
+    fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        as_dict(slf.as_any(), SAMPLING_FIELDS)
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        repr_of(slf.as_any(), SAMPLING_FIELDS)
+    }
+
+    /// Seed of the random samples: the same seed gives the same path. Ours: 0.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.seed
+    }
+    #[setter]
+    fn set_seed(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.seed = count("seed", v)? as u64;
+        Ok(())
+    }
+
+    /// Most tree extensions. Ours: 100 000.
+    #[getter]
+    fn max_iterations(&self) -> usize {
+        self.inner.max_iterations
+    }
+    #[setter]
+    fn set_max_iterations(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.max_iterations = count("max_iterations", v)?;
+        Ok(())
+    }
+
+    /// Wall-time budget of the search and the shortcuts [s]. Ours: 1 s.
+    #[getter]
+    fn time_limit(&self) -> f64 {
+        self.inner.time_limit
+    }
+    #[setter]
+    fn set_time_limit(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.time_limit = real("time_limit", v)?;
+        Ok(())
+    }
+
+    /// Longest extension step, the largest joint difference [rad]. Ours: 0.5 rad.
+    #[getter]
+    fn step(&self) -> f64 {
+        self.inner.step
+    }
+    #[setter]
+    fn set_step(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.step = real("step", v)?;
+        Ok(())
+    }
+
+    /// Shortcut attempts after a path is found (0: none). Ours: 100.
+    #[getter]
+    fn shortcut_attempts(&self) -> usize {
+        self.inner.shortcut_attempts
+    }
+    #[setter]
+    fn set_shortcut_attempts(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.shortcut_attempts = count("shortcut_attempts", v)?;
+        Ok(())
+    }
+
+    /// Deepest bisection of an edge before it is refused as uncertified. Ours: 10.
+    #[getter]
+    fn edge_depth(&self) -> u32 {
+        self.inner.edge_depth
+    }
+    #[setter]
+    fn set_edge_depth(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.edge_depth =
+            u32::try_from(count("edge_depth", v)?).map_err(|_| refused("edge_depth", v, "too large"))?;
+        Ok(())
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPlannerSettings>()?;
     m.add_class::<PyStages>()?;
     m.add_class::<PyCostSettings>()?;
     m.add_class::<PyPotentialFieldSettings>()?;
+    m.add_class::<PySamplingSettings>()?;
     Ok(())
 }

@@ -11,6 +11,7 @@ pub mod orientation;
 pub mod plan;
 pub mod potential_field;
 pub mod result;
+pub mod rrt_connect;
 pub mod scene;
 pub mod settings;
 pub mod smoothing;
@@ -22,6 +23,7 @@ pub use orientation::hold_orientation;
 pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use result::{PlanResult, Status, Waypoint};
+pub use rrt_connect::{plan_rrt_connect, SamplingSettings};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
     Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_MAX_EXPANSIONS, DEFAULT_THRESHOLD,

@@ -1,0 +1,406 @@
+//! RRT-Connect (Kuffner & LaValle 2000) over all joints of the robot, for a configuration
+//! goal: two trees, one from the start and one from the goal, each extended toward a seeded
+//! random sample and the other tree then connected greedily toward the new node. Then
+//! shortcutting that never raises the peak danger. Deterministic per seed (a time budget can
+//! only cut it short).
+//!
+//! Edges are certified as `SceneLandscape`'s are (the clearance at both ends, less the
+//! margin, covers the bound on how far any robot ball moves, from `reach_bounds`), bisected
+//! where it does not; unlike the grid search's check, an edge still uncertified at the deepest
+//! bisection is refused, so every returned edge is certified free. Checks are collision only
+//! (forward kinematics and the distance query, no mass properties), run in the engine, and
+//! stop at the first colliding sample.
+
+use std::time::{Duration, Instant};
+
+use crate::cost::{Cost, Weights};
+use crate::error::{Error, Result};
+use crate::geometry::{robot_distance_among, self_distance, DistanceScratch, ObjectRoots};
+use crate::kinematics::{forward_kinematics_into, Frames};
+use crate::planning::landscape::Landscape;
+use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::scene::{reach_bounds, Goal, Problem, SceneLandscape};
+
+/// Most tree extensions one search may ask for (ours: trees of this many nodes take ~1 GB).
+pub const MAX_ITERATIONS: usize = 10_000_000;
+
+/// Settings of the sampling planner (all ours).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SamplingSettings {
+    /// Seed of the random samples: the same seed gives the same path.
+    pub seed: u64,
+    /// Most tree extensions (ours: 100 000).
+    pub max_iterations: usize,
+    /// Wall-time budget [s] for the search and the shortcuts (ours: 1 s).
+    pub time_limit: f64,
+    /// Longest extension step, the largest joint difference [rad] (ours: 0.5 rad).
+    pub step: f64,
+    /// Shortcut attempts after a path is found (ours: 100; 0: none).
+    pub shortcut_attempts: usize,
+    /// Deepest bisection of an edge before it is refused as uncertified (ours: 10, 2^-10 of
+    /// an edge).
+    pub edge_depth: u32,
+}
+
+impl Default for SamplingSettings {
+    fn default() -> SamplingSettings {
+        SamplingSettings {
+            seed: 0,
+            max_iterations: 100_000,
+            time_limit: 1.0,
+            step: 0.5,
+            shortcut_attempts: 100,
+            edge_depth: 10,
+        }
+    }
+}
+
+impl SamplingSettings {
+    /// Checks every field's range.
+    pub fn validate(&self) -> Result<()> {
+        if self.max_iterations == 0 || self.max_iterations > MAX_ITERATIONS {
+            return Err(Error::input(
+                "max_iterations",
+                self.max_iterations,
+                format!("must be in [1, {MAX_ITERATIONS}] (ours)"),
+            ));
+        }
+        if !(self.time_limit.is_finite() && self.time_limit > 0.0 && self.time_limit <= 86_400.0) {
+            return Err(Error::input("time_limit", self.time_limit, "must be in (0, 86400] [s]"));
+        }
+        if !(self.step.is_finite() && self.step > 0.0 && self.step <= 10.0) {
+            return Err(Error::input("step", self.step, "must be in (0, 10] [rad]"));
+        }
+        if self.shortcut_attempts > 1_000_000 {
+            return Err(Error::input("shortcut_attempts", self.shortcut_attempts, "must be <= 1000000"));
+        }
+        if !(1..=20).contains(&self.edge_depth) {
+            return Err(Error::input("edge_depth", self.edge_depth, "must be in [1, 20]"));
+        }
+        Ok(())
+    }
+}
+
+/// SplitMix64: a small seeded generator, the same on every platform.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The collision checker of the search: clearance of one configuration, and certified edges.
+struct Checker<'a> {
+    problem: &'a Problem,
+    frames: Frames,
+    scratch: DistanceScratch,
+    objects: ObjectRoots,
+    reach: Vec<f64>,
+    depth: u32,
+    checks: usize,
+    mid: Vec<f64>,
+}
+
+impl<'a> Checker<'a> {
+    fn new(problem: &'a Problem, depth: u32) -> Checker<'a> {
+        Checker {
+            problem,
+            frames: Frames::new(&problem.robot),
+            scratch: DistanceScratch::new(&problem.geometry),
+            objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
+            reach: reach_bounds(&problem.robot, &problem.geometry),
+            depth,
+            checks: 0,
+            mid: Vec::new(),
+        }
+    }
+
+    /// Obstacle clearance less the margin [m]; negative (-1) in collision.
+    fn clearance(&mut self, q: &[f64]) -> f64 {
+        self.checks += 1;
+        let p = self.problem;
+        forward_kinematics_into(&p.robot, q, &mut self.frames);
+        let poses = &self.frames.links[1..];
+        let d = robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        if d.collision || d.distance < p.clearance_margin {
+            return -1.0;
+        }
+        if p.self_collision && self_distance(&p.geometry, poses, &mut self.scratch).collision {
+            return -1.0;
+        }
+        d.distance - p.clearance_margin
+    }
+
+    fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).zip(&self.reach).map(|((x, y), r)| (y - x).abs() * r).sum()
+    }
+
+    /// True when the straight motion a -> b is certified free; `ca`, `cb`: end clearances.
+    /// Intervals are kept on a stack (no recursion), the first collision ends the check.
+    fn edge_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+        let dof = a.len();
+        // (t0, t1, c0, c1, depth) along a + t (b - a).
+        let mut stack = vec![(0.0f64, 1.0f64, ca, cb, 0u32)];
+        let mut q = std::mem::take(&mut self.mid);
+        q.resize(dof, 0.0);
+        let full = self.motion_bound(a, b);
+        let mut free = true;
+        while let Some((t0, t1, c0, c1, depth)) = stack.pop() {
+            if c0 + c1 > full * (t1 - t0) {
+                continue;
+            }
+            if depth >= self.depth {
+                free = false;
+                break;
+            }
+            let tm = 0.5 * (t0 + t1);
+            for k in 0..dof {
+                q[k] = a[k] + tm * (b[k] - a[k]);
+            }
+            let cm = self.clearance(&q);
+            if cm < 0.0 {
+                free = false;
+                break;
+            }
+            stack.push((tm, t1, cm, c1, depth + 1));
+            stack.push((t0, tm, c0, cm, depth + 1));
+        }
+        self.mid = q;
+        free
+    }
+}
+
+struct Tree {
+    nodes: Vec<Vec<f64>>,
+    clearance: Vec<f64>,
+    parent: Vec<usize>,
+}
+
+impl Tree {
+    fn new(root: &[f64], clearance: f64) -> Tree {
+        Tree { nodes: vec![root.to_vec()], clearance: vec![clearance], parent: vec![usize::MAX] }
+    }
+    fn nearest(&self, q: &[f64]) -> usize {
+        let mut best = (f64::INFINITY, 0);
+        for (i, n) in self.nodes.iter().enumerate() {
+            let d: f64 = n.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum();
+            if d < best.0 {
+                best = (d, i);
+            }
+        }
+        best.1
+    }
+    fn path_to_root(&self, mut i: usize) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        while i != usize::MAX {
+            out.push(self.nodes[i].clone());
+            i = self.parent[i];
+        }
+        out
+    }
+}
+
+enum Extend {
+    Trapped,
+    Advanced(usize),
+    Reached(usize),
+}
+
+/// The configuration at most `step` (largest joint difference) from `from` toward `to`.
+fn steer(from: &[f64], to: &[f64], step: f64) -> (Vec<f64>, bool) {
+    let span = from.iter().zip(to).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
+    if span <= step {
+        return (to.to_vec(), true);
+    }
+    let s = step / span;
+    (from.iter().zip(to).map(|(a, b)| a + s * (b - a)).collect(), false)
+}
+
+fn extend(tree: &mut Tree, checker: &mut Checker, target: &[f64], step: f64) -> Extend {
+    let near = tree.nearest(target);
+    let (q, reached) = steer(&tree.nodes[near], target, step);
+    let c = checker.clearance(&q);
+    if c < 0.0 {
+        return Extend::Trapped;
+    }
+    let from = tree.nodes[near].clone();
+    if !checker.edge_free(&from, &q, tree.clearance[near], c) {
+        return Extend::Trapped;
+    }
+    tree.nodes.push(q);
+    tree.clearance.push(c);
+    tree.parent.push(near);
+    let i = tree.nodes.len() - 1;
+    if reached {
+        Extend::Reached(i)
+    } else {
+        Extend::Advanced(i)
+    }
+}
+
+fn connect(tree: &mut Tree, checker: &mut Checker, target: &[f64], step: f64, deadline: Instant) -> Extend {
+    loop {
+        match extend(tree, checker, target, step) {
+            Extend::Advanced(_) if Instant::now() < deadline => continue,
+            other => return other,
+        }
+    }
+}
+
+/// RRT-Connect from `start` to the configuration goal of `problem` over all joints, then
+/// shortcuts that keep every edge certified and never raise the peak danger (the danger term
+/// of `cost`, measured every `check_step` [rad] along each edge). Statuses: `Solved`,
+/// `BudgetExhausted` (iterations or time; the path is then the start alone), and an error for
+/// a start or goal in collision or a goal that is not a configuration.
+pub fn plan_rrt_connect(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &SamplingSettings,
+    check_step: f64,
+) -> Result<PlanResult> {
+    settings.validate()?;
+    problem.validate()?;
+    problem.robot.check_configuration(start, "start")?;
+    let Goal::Configuration(goal) = &problem.goal else {
+        return Err(Error::input("goal", "a position", "the sampling planner takes a configuration goal"));
+    };
+    let clock = Instant::now();
+    let deadline = clock + Duration::from_secs_f64(settings.time_limit);
+    let mut checker = Checker::new(problem, settings.edge_depth);
+    let cs = checker.clearance(start);
+    if cs < 0.0 {
+        return Err(Error::input("start", format!("{start:?}"), "the start configuration is in collision"));
+    }
+    let cg = checker.clearance(goal);
+    if cg < 0.0 {
+        return Err(Error::input("goal", format!("{goal:?}"), "the goal configuration is in collision"));
+    }
+    let robot = &problem.robot;
+    let bounds: Vec<(f64, f64)> = robot
+        .joints
+        .iter()
+        .map(|j| {
+            (j.limits.lower.max(-8.0 * std::f64::consts::PI), j.limits.upper.min(8.0 * std::f64::consts::PI))
+        })
+        .collect();
+    let mut rng = Rng(settings.seed ^ 0x5AFE_B1A5);
+    let mut trees = [Tree::new(start, cs), Tree::new(goal, cg)];
+    let mut found: Option<Vec<Vec<f64>>> = None;
+    let mut iterations = 0;
+    // The straight motion first: free space is common.
+    if checker.edge_free(start, goal, cs, cg) {
+        found = Some(vec![start.to_vec(), goal.clone()]);
+    }
+    while found.is_none() && iterations < settings.max_iterations && Instant::now() < deadline {
+        iterations += 1;
+        let sample: Vec<f64> = bounds.iter().map(|(lo, hi)| lo + rng.unit() * (hi - lo)).collect();
+        let a = if iterations % 2 == 1 { 0 } else { 1 };
+        let [t0, t1] = &mut trees;
+        let (ta, tb) = if a == 0 { (t0, t1) } else { (t1, t0) };
+        let new = match extend(ta, &mut checker, &sample, settings.step) {
+            Extend::Trapped => continue,
+            Extend::Advanced(i) | Extend::Reached(i) => i,
+        };
+        let target = ta.nodes[new].clone();
+        if let Extend::Reached(j) = connect(tb, &mut checker, &target, settings.step, deadline) {
+            let mut from_a = ta.path_to_root(new);
+            let from_b = tb.path_to_root(j);
+            from_a.reverse();
+            // from_a: root of ta .. new; from_b: the same node (reached) .. root of tb.
+            from_a.extend(from_b.into_iter().skip(1));
+            if a == 1 {
+                from_a.reverse();
+            }
+            found = Some(from_a);
+        }
+    }
+    let mut land = SceneLandscape::new(problem);
+    let weights = Weights::new(1.0, 1.0, 1.0);
+    let Some(mut path) = found else {
+        let s = land.sample(start);
+        return Ok(PlanResult {
+            status: Status::BudgetExhausted,
+            path: vec![start.to_vec()],
+            waypoints: vec![Waypoint::new(cost, &weights, s)],
+            stage2_index: None,
+            expansions: iterations,
+            evaluations: checker.checks + land.samples,
+            nanoseconds: clock.elapsed().as_nanos() as u64,
+        });
+    };
+    shortcut(&mut path, &mut checker, &mut land, cost, settings, check_step, &mut rng, deadline);
+    let waypoints = path.iter().map(|q| Waypoint::new(cost, &weights, land.sample(q))).collect();
+    Ok(PlanResult {
+        status: Status::Solved,
+        path,
+        waypoints,
+        stage2_index: None,
+        expansions: iterations,
+        evaluations: checker.checks + land.samples,
+        nanoseconds: clock.elapsed().as_nanos() as u64,
+    })
+}
+
+/// Peak danger term along the straight motion a -> b, sampled every `step` [rad].
+fn peak_danger(land: &mut SceneLandscape, cost: &Cost, a: &[f64], b: &[f64], step: f64) -> f64 {
+    let span = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
+    let n = ((span / step).ceil() as usize).max(1);
+    (0..=n)
+        .map(|k| {
+            let t = k as f64 / n as f64;
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
+            cost.terms(&land.sample(&q).measures).danger
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Seeded random shortcuts: (i, j) replaced by the straight edge when it is certified free
+/// and its peak danger is at most the replaced stretch's. Without people (no danger) only
+/// the edge check decides, and the danger is not measured.
+#[allow(clippy::too_many_arguments)]
+fn shortcut(
+    path: &mut Vec<Vec<f64>>,
+    checker: &mut Checker,
+    land: &mut SceneLandscape,
+    cost: &Cost,
+    settings: &SamplingSettings,
+    check_step: f64,
+    rng: &mut Rng,
+    deadline: Instant,
+) {
+    let danger_matters = !checker.problem.environment.humans.is_empty();
+    for _ in 0..settings.shortcut_attempts {
+        if path.len() < 3 || Instant::now() >= deadline {
+            return;
+        }
+        let n = path.len();
+        let i = (rng.next() % n as u64) as usize;
+        let j = (rng.next() % n as u64) as usize;
+        let (i, j) = (i.min(j), i.max(j));
+        if j < i + 2 {
+            continue;
+        }
+        let (ci, cj) = (checker.clearance(&path[i]), checker.clearance(&path[j]));
+        if !checker.edge_free(&path[i].clone(), &path[j].clone(), ci, cj) {
+            continue;
+        }
+        if danger_matters {
+            let old = (i..j)
+                .map(|k| peak_danger(land, cost, &path[k], &path[k + 1], check_step))
+                .fold(0.0, f64::max);
+            if peak_danger(land, cost, &path[i], &path[j], check_step) > old {
+                continue;
+            }
+        }
+        path.drain(i + 1..j);
+    }
+}
