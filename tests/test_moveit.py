@@ -120,3 +120,39 @@ def test_motionbenchmaker_problems_load_with_free_start_and_goal(tmp_path):
                 assert not bool(scene.distance(req.goal).collision)
     with pytest.raises(SceneError, match=r"request0001\.yaml.*panda_finger_joint1"):
         moveit.read_request(request_path.with_name("request0001.yaml"), robot)
+
+
+SCENE_FILE = """
+[robot]
+urdf = "{urdf}"
+base = "panda_link0"
+tip = "panda_grasptarget"
+
+[moveit]
+scene = "{scene}"
+request = "{request}"
+ignore_joints = ["panda_finger_joint1", "panda_finger_joint2"]
+"""
+
+
+@pytest.mark.skipif(not MBM.is_dir(), reason="MotionBenchMaker problems not present")
+def test_a_scene_file_naming_a_moveit_scene_plans_with_rrt_connect(tmp_path, capsys):
+    from safeplan.cli import main
+    from safeplan.scene import load_scene
+
+    [(scene_path, request_path)] = extract_mbm(tmp_path, "box", [3])
+    text = SCENE_FILE.format(
+        urdf=MBM / "panda_spherized.urdf", scene=scene_path, request=request_path
+    )
+    (tmp_path / "p.toml").write_text(text)
+    sf = load_scene(tmp_path / "p.toml")
+    assert len(sf.scene.obstacles) == len(moveit.read_scene(scene_path).obstacles)
+    assert sf.goals[0]["configuration"].shape == (7,)
+    out = tmp_path / "out"
+    assert (
+        main(["plan", str(tmp_path / "p.toml"), "--planner", "rrt_connect", "--out", str(out)]) == 0
+    )
+    assert (out / "segment0.csv").is_file()
+    (tmp_path / "twice.toml").write_text("start = [0, 0, 0, -1, 0, 1, 0]\n" + text)
+    with pytest.raises(SceneError, match=r"twice\.toml.*start.*moveit\.request"):
+        load_scene(tmp_path / "twice.toml")

@@ -16,6 +16,7 @@ from safeplan.scene import (
     CostModel,
     PlannerModel,
     PotentialFieldModel,
+    SamplingModel,
     load_scene,
     scene_schema,
 )
@@ -29,6 +30,7 @@ TABLES = [
     ("planner", sp.Stages, PlannerModel),
     ("cost", sp.CostSettings, CostModel),
     ("potential_field", sp.PotentialFieldSettings, PotentialFieldModel),
+    ("sampling", sp.SamplingSettings, SamplingModel),
 ]
 
 EMPTY = """
@@ -67,6 +69,7 @@ def test_the_scene_schema_states_the_engine_defaults():
         "planner": "PlannerModel",
         "cost": "CostModel",
         "potential_field": "PotentialFieldModel",
+        "sampling": "SamplingModel",
     }
     for key, value in engine_defaults().items():
         table, name = key.split(".")
@@ -81,6 +84,7 @@ def test_the_planners_default_to_the_engine_values():
     pf = sp.PotentialFieldPlanner()
     assert pf.settings.max_expansions == sp.PlannerSettings().max_expansions
     assert pf.potential_field == sp.PotentialFieldSettings()
+    assert sp.RRTConnectPlanner().sampling == sp.SamplingSettings()
 
 
 def test_the_cli_planners_of_a_file_without_settings_use_the_engine_defaults(tmp_path):
@@ -92,13 +96,16 @@ def test_the_cli_planners_of_a_file_without_settings_use_the_engine_defaults(tmp
     assert safe.cost == sp.CostSettings()
     pf = planner_for(sf, "potential_field")
     assert pf.potential_field == sp.PotentialFieldSettings()
+    assert planner_for(sf, "rrt_connect").sampling == sp.SamplingSettings()
     # The potential field has its own budget; the search's is left as it is, not replaced.
     assert pf.settings.max_expansions == sp.PlannerSettings().max_expansions
 
 
 def readme_defaults() -> dict[str, str]:
     text = (ROOT / "README.md").read_text()
-    rows = re.findall(r"^\| `(planner|cost|potential_field)\.(\w+)` \| ([^|]+) \|", text, re.M)
+    rows = re.findall(
+        r"^\| `(planner|cost|potential_field|sampling)\.(\w+)` \| ([^|]+) \|", text, re.M
+    )
     return {f"{t}.{n}": v.strip() for t, n, v in rows}
 
 

@@ -25,17 +25,26 @@ import yaml
 from .atomic import write_text
 from .errors import SceneError, invalid
 from .robots import Robot
-from .scene import Obstacle
 from .shapes import Box, Capsule, Cylinder, Sphere
 
 __all__ = [
     "MoveItRequest",
+    "Obstacle",
     "MoveItScene",
     "read_request",
     "read_scene",
     "write_request",
     "write_scene",
 ]
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A named obstacle made of primitives (as :class:`safeplan.scene.Obstacle`, which
+    ``Scene`` takes as it takes this one: ``(name, shapes)``)."""
+
+    name: str
+    shapes: tuple
 
 
 @dataclass
@@ -321,9 +330,10 @@ def _primitives(shape) -> list[tuple[dict, dict]]:
     raise invalid(SceneError, "shape", shape, "expected a Sphere, Box, Capsule or Cylinder")
 
 
-def scene_yaml(obstacles: Sequence[Obstacle], allowed=None, name: str = "") -> str:
-    """The ``moveit_msgs/PlanningScene`` YAML text of ``obstacles`` (each an object whose
-    ``id`` is its name) and an allowed collision matrix."""
+def scene_yaml(obstacles: Sequence, allowed=None, name: str = "") -> str:
+    """The ``moveit_msgs/PlanningScene`` YAML text of ``obstacles`` (each with a ``name`` and
+    ``shapes``, written as an object whose ``id`` is its name) and an allowed collision
+    matrix."""
     objects = []
     for o in obstacles:
         pairs = [p for s in o.shapes for p in _primitives(s)]
@@ -344,7 +354,7 @@ def scene_yaml(obstacles: Sequence[Obstacle], allowed=None, name: str = "") -> s
     return yaml.safe_dump(data, sort_keys=False, default_flow_style=None)
 
 
-def write_scene(path: str | Path, obstacles: Sequence[Obstacle], allowed=None, name="") -> None:
+def write_scene(path: str | Path, obstacles: Sequence, allowed=None, name="") -> None:
     """Writes ``scene_yaml(obstacles, allowed, name)`` to ``path`` atomically."""
     write_text(Path(path), scene_yaml(obstacles, allowed, name))
 

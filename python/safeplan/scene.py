@@ -31,9 +31,12 @@ from ._core import (
     PlannerSettings,
     PotentialFieldSettings,
     Robot,
+    SamplingSettings,
     Stages,
 )
 from .errors import SafeplanError, SceneError, invalid
+from .moveit import Obstacle as MoveItObstacle
+from .moveit import read_request, read_scene
 from .shapes import Box, Capsule, Cylinder, Primitive, Sphere, rpy_matrix
 from .things import PersonPlaces, Place, Support, Thing, check_things
 
@@ -88,6 +91,8 @@ def _named(objs, kind: str) -> list[Obstacle]:
     for i, o in enumerate(objs):
         if isinstance(o, Obstacle):
             out.append(o)
+        elif isinstance(o, MoveItObstacle):
+            out.append(Obstacle(o.name, tuple(o.shapes)))
         elif isinstance(o, Sphere | Capsule | Box | Cylinder):
             out.append(Obstacle(f"{kind}{i}", (o,)))
         elif isinstance(o, tuple) and len(o) == 2:
@@ -436,6 +441,7 @@ NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 # description is the engine's, read here, and the ranges are the engine's validate.
 _PLANNER, _STAGES = PlannerSettings(), Stages()
 _COST, _PF = CostSettings(), PotentialFieldSettings()
+_SAMPLING = SamplingSettings()
 
 
 def _doc(cls, name: str) -> str:
@@ -518,6 +524,36 @@ class PotentialFieldModel(_Model):
     output_step: PositiveReal = _engine(PotentialFieldSettings, _PF, "output_step")
 
 
+class SamplingModel(_Model):
+    """The ``[sampling]`` table: the engine's ``SamplingSettings`` fields, for
+    ``safeplan plan --planner rrt_connect``."""
+
+    seed: Annotated[int, Field(ge=0, lt=2**64)] = _engine(SamplingSettings, _SAMPLING, "seed")
+    max_iterations: Annotated[int, Field(gt=0, le=MAX_BUDGET)] = _engine(
+        SamplingSettings, _SAMPLING, "max_iterations"
+    )
+    time_limit: PositiveReal = _engine(SamplingSettings, _SAMPLING, "time_limit")
+    step: PositiveReal = _engine(SamplingSettings, _SAMPLING, "step")
+    shortcut_attempts: Annotated[int, Field(ge=0)] = _engine(
+        SamplingSettings, _SAMPLING, "shortcut_attempts"
+    )
+    edge_depth: Annotated[int, Field(ge=1, le=20)] = _engine(
+        SamplingSettings, _SAMPLING, "edge_depth"
+    )
+
+
+class MoveItModel(_Model):
+    """The ``[moveit]`` table: a MoveIt planning scene whose collision objects join the
+    obstacles, and a motion plan request whose start is the start and whose joint goal is the
+    task (paths relative to the scene file; see ``safeplan.moveit``)."""
+
+    scene: str | None = Field(None, description="moveit_msgs/PlanningScene YAML file")
+    request: str | None = Field(None, description="moveit_msgs/MotionPlanRequest YAML file")
+    ignore_joints: list[str] = Field(
+        [], description="joint names of the request the robot lacks (e.g. fixed fingers)"
+    )
+
+
 #: Ours: the floor is a slab this thick [m]. Its finest balls (1024 for the default 4 m slab,
 #: radius 0.10 m) reach up to 5 cm above its top: a conservative floor, as every obstacle is.
 FLOOR_THICKNESS = 0.1
@@ -583,6 +619,8 @@ class SceneModel(_Model):
     planner: PlannerModel = PlannerModel()
     cost: CostModel = CostModel()
     potential_field: PotentialFieldModel = PotentialFieldModel()
+    sampling: SamplingModel = SamplingModel()
+    moveit: MoveItModel | None = None
     task: TaskModel | None = None
     objects: list[ObjectModel] = []
 
@@ -608,6 +646,7 @@ class SceneFile:
     stages: Stages = field(default_factory=Stages)
     cost: CostSettings = field(default_factory=CostSettings)
     potential_field: PotentialFieldSettings = field(default_factory=PotentialFieldSettings)
+    sampling: SamplingSettings = field(default_factory=SamplingSettings)
 
     @property
     def task(self) -> TaskModel | None:
@@ -622,6 +661,7 @@ class SceneFile:
             ("planner", self.stages, self.model.planner),
             ("cost", self.cost, self.model.cost),
             ("potential_field", self.potential_field, self.model.potential_field),
+            ("sampling", self.sampling, self.model.sampling),
         )
         for table, values, model in tables:
             given = model.model_fields_set
@@ -889,14 +929,35 @@ def _goal(sf_scene: Scene, k: int, seg: SegmentModel) -> dict:
     return out
 
 
+def _moveit(path: Path, model: SceneModel, robot) -> list:
+    """The ``[moveit]`` table's obstacles; its request becomes the start and the task."""
+    m = model.moveit
+    if m is None:
+        return []
+    if m.scene is None and m.request is None:
+        raise _Fail("moveit", {}, "give scene, request or both")
+    obstacles = [] if m.scene is None else read_scene(path.parent / m.scene).obstacles
+    if m.request is not None:
+        for key in ("start", "task"):
+            if key in model.model_fields_set:
+                raise _Fail(key, getattr(model, key), "given twice: here and by moveit.request")
+        req = read_request(path.parent / m.request, robot, ignore=m.ignore_joints)
+        model.start = [float(v) for v in req.start]
+        goal = ConfigurationGoal(configuration=[float(v) for v in req.goal])
+        model.task = TaskModel(segments=[SegmentModel(goal=goal)])
+    return [Obstacle(o.name, tuple(o.shapes)) for o in obstacles]
+
+
 def _build(path: Path, model: SceneModel) -> SceneFile:
     robot = _robot(path, model.robot)
+    moveit_obstacles = _moveit(path, model, robot)
     humans = [_human(i, h) for i, h in enumerate(model.humans)]
     names = [o.name for o in model.obstacles] + [h.name for h in model.humans]
+    names += [o.name for o in moveit_obstacles]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise _Fail("obstacles/humans.name", dup, "names must be unique")
-    obstacles = [_obstacle(o) for o in model.obstacles]
+    obstacles = [_obstacle(o) for o in model.obstacles] + moveit_obstacles
     if model.floor is not None:
         if "floor" in names:
             raise _Fail("obstacles/humans.name", "floor", "the name 'floor' is the [floor]'s")
@@ -969,7 +1030,7 @@ def _settings_key(engine_field: str) -> str:
     """The scene-file key of a field the engine names ("stages.threshold" ->
     "planner.threshold", "min_distance" -> "cost.min_distance")."""
     name = engine_field.removeprefix("stages.")
-    if name.startswith("potential_field."):
+    if name.startswith(("potential_field.", "sampling.")):
         return name
     return f"{_TABLE_OF.get(name.split('.')[0], 'planner')}.{name}"
 
@@ -1000,4 +1061,11 @@ def _settings(model: SceneModel):
         table, name = key.split(".", 1)
         value = getattr(getattr(model, table), name.split(".")[0], e.value)
         raise _Fail(key, value, _reason(e)) from None
-    return settings, stages, cost, pf
+    try:
+        sampling = SamplingSettings(**given(model.sampling, SamplingSettings.fields))
+    except SafeplanError as e:
+        name = e.field or "sampling"
+        raise _Fail(
+            f"sampling.{name}", getattr(model.sampling, name, e.value), _reason(e)
+        ) from None
+    return settings, stages, cost, pf, sampling

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .planner import PotentialFieldPlanner, SafePlanner
+from .planner import PotentialFieldPlanner, RRTConnectPlanner, SafePlanner
 from .result import PlanResult, Status
 
 __all__ = ["Segment", "TaskPlan", "plan_task", "with_departures"]
@@ -161,9 +161,12 @@ def _not_planned(q0: np.ndarray, seg: Segment) -> PlanResult:
 
 def planner_for(sf, kind: str = "safe"):
     """The planner a loaded scene file describes: ``kind`` "safe" (the [planner] and [cost]
-    tables) or "potential_field" (the [potential_field] table, with [planner]'s goal
+    tables), "rrt_connect" (the [sampling] table, with [planner] and [cost]) or
+    "potential_field" (the [potential_field] table, with [planner]'s goal
     tolerance and [cost]'s influence distance). Every value not in the file is the
     engine's default."""
+    if kind == "rrt_connect":
+        return RRTConnectPlanner(sf.settings, sf.cost, sampling=sf.sampling)
     if kind == "potential_field":
         # The experiments' descent is not shortcut, unless the file asks for smoothing.
         smooth = "smoothing" in sf.model.planner.model_fields_set and sf.settings.smoothing

@@ -45,6 +45,8 @@ def check_plannable(sf: SceneFile, planner: str = "safe") -> None:
     p.settings = p.settings.replace(max_expansions=1)
     if planner == "potential_field":
         p.potential_field = p.potential_field.replace(max_iterations=1)
+    if planner == "rrt_connect":
+        p.sampling = p.sampling.replace(max_iterations=1, shortcut_attempts=0)
     for k, seg in enumerate(with_departures(segments_for(sf))):
         try:
             goal, target = _resolve(sf.scene, seg)
@@ -164,10 +166,11 @@ def add_output_options(parser: argparse.ArgumentParser, out_required: bool = Tru
     )
     parser.add_argument(
         "--planner",
-        choices=["safe", "potential_field"],
+        choices=["safe", "potential_field", "rrt_connect"],
         default="safe",
         help="safe: the [planner] and [cost] tables; potential_field: the [potential_field] "
-        "table, with its own iteration budget max_iterations (default: safe)",
+        "table, with its own iteration budget max_iterations; rrt_connect: RRT-Connect over all "
+        "joints with the [sampling] table, for configuration goals (default: safe)",
     )
     parser.add_argument(
         "--speed",
