@@ -378,7 +378,11 @@ fn shortcut(
     deadline: Instant,
 ) {
     let danger_matters = !checker.problem.environment.humans.is_empty();
+    let mut clear: Vec<f64> = Vec::new();
     for _ in 0..settings.shortcut_attempts {
+        if clear.is_empty() && path.len() >= 3 {
+            clear = path.iter().map(|q| checker.clearance(q)).collect();
+        }
         if path.len() < 3 || Instant::now() >= deadline {
             return;
         }
@@ -389,8 +393,7 @@ fn shortcut(
         if j < i + 2 {
             continue;
         }
-        let (ci, cj) = (checker.clearance(&path[i]), checker.clearance(&path[j]));
-        if !checker.edge_free(&path[i].clone(), &path[j].clone(), ci, cj) {
+        if !checker.edge_free(&path[i].clone(), &path[j].clone(), clear[i], clear[j]) {
             continue;
         }
         if danger_matters {
@@ -402,5 +405,6 @@ fn shortcut(
             }
         }
         path.drain(i + 1..j);
+        clear.drain(i + 1..j);
     }
 }

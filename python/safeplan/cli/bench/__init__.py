@@ -11,7 +11,7 @@ import sys
 
 from .. import EXIT_USAGE, error
 
-BENCHMARKS = ("kinematics", "distance", "planner", "trajectory", "dynamics", "calls")
+BENCHMARKS = ("kinematics", "distance", "planner", "trajectory", "dynamics", "calls", "mbm")
 
 
 def machine() -> str:
