@@ -21,12 +21,14 @@ def dense(path, step=0.01):
 
 def test_rrt_connect_settings_are_checked_and_bound_field_for_field():
     s = sp.SamplingSettings()
-    assert s.fields == ["seed", "max_iterations", "time_limit", "step", "shortcut_attempts",
-                        "edge_depth"]  # fmt: skip
+    names = ["seed", "max_iterations", "time_limit", "step", "shortcut_attempts", "edge_depth"]
+    assert s.fields == [*names, "improve_time"]
     with pytest.raises(InputError, match="time_limit"):
         sp.SamplingSettings(time_limit=-1.0)
     with pytest.raises(InputError, match="step"):
         sp.SamplingSettings(step="far")
+    with pytest.raises(InputError, match="improve_time"):
+        sp.SamplingSettings(improve_time=-0.5)
 
 
 @pytest.mark.skipif(not MBM.is_dir(), reason="MotionBenchMaker problems not present")

@@ -540,6 +540,7 @@ class SamplingModel(_Model):
     edge_depth: Annotated[int, Field(ge=1, le=20)] = _engine(
         SamplingSettings, _SAMPLING, "edge_depth"
     )
+    improve_time: NonNegative = _engine(SamplingSettings, _SAMPLING, "improve_time")
 
 
 class MoveItModel(_Model):

@@ -198,7 +198,8 @@ fn plan_with(
             plan_potential_field(problem, start, cost, pf, smoothing.as_ref()).map(|r| (r, None))
         }
         "rrt_connect" => {
-            plan_rrt_connect(problem, start, cost, sampling, settings.check_step).map(|r| (r, None))
+            plan_rrt_connect(problem, start, cost, sampling, settings.check_step, &settings.stages.stage1)
+                .map(|r| (r, None))
         }
         other => Err(Error::input(
             "method",

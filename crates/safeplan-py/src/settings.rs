@@ -809,7 +809,7 @@ pub struct PySamplingSettings {
 }
 
 const SAMPLING_FIELDS: &[&str] =
-    &["seed", "max_iterations", "time_limit", "step", "shortcut_attempts", "edge_depth"];
+    &["seed", "max_iterations", "time_limit", "step", "shortcut_attempts", "edge_depth", "improve_time"];
 
 #[pymethods]
 impl PySamplingSettings {
@@ -911,6 +911,19 @@ impl PySamplingSettings {
     fn set_edge_depth(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
         self.inner.edge_depth =
             u32::try_from(count("edge_depth", v)?).map_err(|_| refused("edge_depth", v, "too large"))?;
+        Ok(())
+    }
+
+    /// Time for the anytime optimisation of the path's cost after the shortcuts, within what
+    /// `time_limit` leaves [s] (the integral of W_G + W_O f_O + W_D K DC over the path, stage-1
+    /// weights). Ours: 0, off.
+    #[getter]
+    fn improve_time(&self) -> f64 {
+        self.inner.improve_time
+    }
+    #[setter]
+    fn set_improve_time(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.improve_time = real("improve_time", v)?;
         Ok(())
     }
 }

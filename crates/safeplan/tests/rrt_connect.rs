@@ -4,16 +4,20 @@
 
 use std::sync::Arc;
 
-use safeplan::cost::{Cost, DangerCriterion, DangerSettings};
+use safeplan::cost::{Cost, DangerCriterion, DangerSettings, Weights};
 use safeplan::geometry::{
     robot_distance_brute_force, DistanceScratch, Environment, Excluded, Human, HumanRegion, Obstacle,
     RobotGeometry, Shape, TreeSettings,
 };
 use safeplan::kinematics::forward_kinematics;
 use safeplan::math::{rpy, Pose};
-use safeplan::planning::{max_inertia, plan_rrt_connect, Goal, Problem, SamplingSettings, Status};
+use safeplan::planning::{
+    max_inertia, path_objective, plan_rrt_connect, Goal, Problem, SamplingSettings, Status,
+};
 use safeplan::robot::builtin::puma560;
 
+/// Stage-1 weights of Table 2 (W_G, W_O, W_D).
+const STAGE1: Weights = Weights::new(0.1, 0.2, 0.7);
 const START: [f64; 6] = [-1.2, -0.4, 0.3, 0.0, 0.4, 0.0];
 const GOAL: [f64; 6] = [1.3, -0.6, 0.6, 0.5, -0.3, 0.2];
 
@@ -90,8 +94,8 @@ fn the_same_seed_gives_the_same_free_path() {
     let p = problem(false);
     let c = cost(&p);
     let settings = SamplingSettings { seed: 11, ..Default::default() };
-    let a = plan_rrt_connect(&p, &START, &c, &settings, 0.025).unwrap();
-    let b = plan_rrt_connect(&p, &START, &c, &settings, 0.025).unwrap();
+    let a = plan_rrt_connect(&p, &START, &c, &settings, 0.025, &STAGE1).unwrap();
+    let b = plan_rrt_connect(&p, &START, &c, &settings, 0.025, &STAGE1).unwrap();
     assert_eq!(a.status, Status::Solved);
     assert_eq!(a.path, b.path);
     assert_eq!(a.path.first().unwrap().as_slice(), START);
@@ -99,8 +103,15 @@ fn the_same_seed_gives_the_same_free_path() {
     assert_eq!(a.waypoints.len(), a.path.len());
     let mut scratch = DistanceScratch::new(&p.geometry);
     for seed in [11, 12, 13] {
-        let r = plan_rrt_connect(&p, &START, &c, &SamplingSettings { seed, ..Default::default() }, 0.025)
-            .unwrap();
+        let r = plan_rrt_connect(
+            &p,
+            &START,
+            &c,
+            &SamplingSettings { seed, ..Default::default() },
+            0.025,
+            &STAGE1,
+        )
+        .unwrap();
         assert_eq!(r.status, Status::Solved, "seed {seed}");
         for q in dense(&r.path, 0.01) {
             let frames = forward_kinematics(&p.robot, &q).unwrap();
@@ -127,8 +138,8 @@ fn shortcuts_never_raise_the_peak_danger() {
     for seed in [1, 2, 3] {
         let raw = SamplingSettings { seed, shortcut_attempts: 0, ..Default::default() };
         let cut = SamplingSettings { seed, ..Default::default() };
-        let a = plan_rrt_connect(&p, &START, &c, &raw, 0.025).unwrap();
-        let b = plan_rrt_connect(&p, &START, &c, &cut, 0.025).unwrap();
+        let a = plan_rrt_connect(&p, &START, &c, &raw, 0.025, &STAGE1).unwrap();
+        let b = plan_rrt_connect(&p, &START, &c, &cut, 0.025, &STAGE1).unwrap();
         assert_eq!((a.status, b.status), (Status::Solved, Status::Solved));
         assert!(b.path.len() <= a.path.len());
         assert!(peak(&b.path) <= peak(&a.path) + 1e-9, "seed {seed}");
@@ -140,7 +151,43 @@ fn bad_settings_and_a_position_goal_are_errors() {
     let mut p = problem(false);
     let c = cost(&p);
     let bad = SamplingSettings { step: -1.0, ..Default::default() };
-    assert!(plan_rrt_connect(&p, &START, &c, &bad, 0.025).is_err());
+    assert!(plan_rrt_connect(&p, &START, &c, &bad, 0.025, &STAGE1).is_err());
     p.goal = Goal::Position([0.4, 0.2, 0.3]);
-    assert!(plan_rrt_connect(&p, &START, &c, &SamplingSettings::default(), 0.025).is_err());
+    assert!(plan_rrt_connect(&p, &START, &c, &SamplingSettings::default(), 0.025, &STAGE1).is_err());
+}
+
+#[test]
+fn the_anytime_optimisation_lowers_the_cost_and_keeps_the_path_free_and_no_more_dangerous() {
+    let p = problem(true);
+    let c = cost(&p);
+    let peak = |path: &[Vec<f64>]| {
+        let qs: Vec<f64> = dense(path, 0.025).into_iter().flatten().collect();
+        safeplan::planning::evaluate(&p, &qs, &c).unwrap().iter().map(|w| w.terms.danger).fold(0.0, f64::max)
+    };
+    let mut scratch = DistanceScratch::new(&p.geometry);
+    for seed in [5, 6] {
+        let plain = SamplingSettings { seed, ..Default::default() };
+        let better = SamplingSettings { seed, improve_time: 0.2, ..Default::default() };
+        let a = plan_rrt_connect(&p, &START, &c, &plain, 0.025, &STAGE1).unwrap();
+        let b = plan_rrt_connect(&p, &START, &c, &better, 0.025, &STAGE1).unwrap();
+        assert_eq!(b.status, Status::Solved);
+        let (ja, jb) = (
+            path_objective(&p, &c, &STAGE1, &a.path, 0.025),
+            path_objective(&p, &c, &STAGE1, &b.path, 0.025),
+        );
+        assert!(jb < ja, "seed {seed}: {jb} vs {ja}");
+        assert!(peak(&b.path) <= peak(&a.path) + 1e-9, "seed {seed}");
+        assert_eq!(b.path.last().unwrap().as_slice(), GOAL);
+        for q in dense(&b.path, 0.01) {
+            let frames = forward_kinematics(&p.robot, &q).unwrap();
+            let d = robot_distance_brute_force(
+                &p.geometry,
+                &frames.links[1..],
+                &p.environment,
+                &p.excluded,
+                &mut scratch,
+            );
+            assert!(!d.collision, "seed {seed}: {q:?}");
+        }
+    }
 }

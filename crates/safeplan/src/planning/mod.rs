@@ -23,7 +23,7 @@ pub use orientation::hold_orientation;
 pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use result::{PlanResult, Status, Waypoint};
-pub use rrt_connect::{plan_rrt_connect, SamplingSettings};
+pub use rrt_connect::{path_objective, plan_rrt_connect, SamplingSettings};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
     Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_MAX_EXPANSIONS, DEFAULT_THRESHOLD,

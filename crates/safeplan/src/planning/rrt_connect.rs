@@ -40,6 +40,9 @@ pub struct SamplingSettings {
     /// Deepest bisection of an edge before it is refused as uncertified (ours: 10, 2^-10 of
     /// an edge).
     pub edge_depth: u32,
+    /// Time [s] for the anytime optimisation of the path's cost after the shortcuts, within
+    /// what `time_limit` leaves (ours: 0, off); see `path_objective`.
+    pub improve_time: f64,
 }
 
 impl Default for SamplingSettings {
@@ -51,6 +54,7 @@ impl Default for SamplingSettings {
             step: 0.5,
             shortcut_attempts: 100,
             edge_depth: 10,
+            improve_time: 0.0,
         }
     }
 }
@@ -73,6 +77,9 @@ impl SamplingSettings {
         }
         if self.shortcut_attempts > 1_000_000 {
             return Err(Error::input("shortcut_attempts", self.shortcut_attempts, "must be <= 1000000"));
+        }
+        if !(self.improve_time.is_finite() && (0.0..=86_400.0).contains(&self.improve_time)) {
+            return Err(Error::input("improve_time", self.improve_time, "must be in [0, 86400] [s]"));
         }
         if !(1..=20).contains(&self.edge_depth) {
             return Err(Error::input("edge_depth", self.edge_depth, "must be in [1, 20]"));
@@ -266,6 +273,7 @@ pub fn plan_rrt_connect(
     cost: &Cost,
     settings: &SamplingSettings,
     check_step: f64,
+    weights: &Weights,
 ) -> Result<PlanResult> {
     settings.validate()?;
     problem.validate()?;
@@ -324,13 +332,13 @@ pub fn plan_rrt_connect(
         }
     }
     let mut land = SceneLandscape::new(problem);
-    let weights = Weights::new(1.0, 1.0, 1.0);
+    let unit = Weights::new(1.0, 1.0, 1.0);
     let Some(mut path) = found else {
         let s = land.sample(start);
         return Ok(PlanResult {
             status: Status::BudgetExhausted,
             path: vec![start.to_vec()],
-            waypoints: vec![Waypoint::new(cost, &weights, s)],
+            waypoints: vec![Waypoint::new(cost, &unit, s)],
             stage2_index: None,
             expansions: iterations,
             evaluations: checker.checks + land.samples,
@@ -338,7 +346,12 @@ pub fn plan_rrt_connect(
         });
     };
     shortcut(&mut path, &mut checker, &mut land, cost, settings, check_step, &mut rng, deadline);
-    let waypoints = path.iter().map(|q| Waypoint::new(cost, &weights, land.sample(q))).collect();
+    if settings.improve_time > 0.0 {
+        let until = deadline.min(Instant::now() + Duration::from_secs_f64(settings.improve_time));
+        let mut local = Local { checker: &mut checker, land: &mut land, cost, weights, step: check_step };
+        local.improve(&mut path, settings.step, &bounds, &mut rng, until);
+    }
+    let waypoints = path.iter().map(|q| Waypoint::new(cost, &unit, land.sample(q))).collect();
     Ok(PlanResult {
         status: Status::Solved,
         path,
@@ -348,6 +361,122 @@ pub fn plan_rrt_connect(
         evaluations: checker.checks + land.samples,
         nanoseconds: clock.elapsed().as_nanos() as u64,
     })
+}
+
+/// The cost of a path that the anytime optimisation lowers: the integral over joint-space arc
+/// length of the safe planner's J (eq. 11) less its goal term, plus W_G per unit length, i.e.
+/// the integral of W_G + W_O f_O + W_D K DC, sampled every `step` [rad] (at the middle of each
+/// piece). With the stage-1 weights (danger minimisation, Sec. 3) it trades length against
+/// obstacle proximity and danger as the grid search's first stage does (ours).
+pub fn path_objective(
+    problem: &Problem,
+    cost: &Cost,
+    weights: &Weights,
+    path: &[Vec<f64>],
+    step: f64,
+) -> f64 {
+    let mut land = SceneLandscape::new(problem);
+    path.windows(2).map(|w| edge_objective(&mut land, cost, weights, &w[0], &w[1], step)).sum()
+}
+
+fn edge_objective(
+    land: &mut SceneLandscape,
+    cost: &Cost,
+    weights: &Weights,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+) -> f64 {
+    let span = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
+    let length = a.iter().zip(b).map(|(x, y)| (y - x) * (y - x)).sum::<f64>().sqrt();
+    let n = ((span / step).ceil() as usize).max(1);
+    let off_goal = Weights::new(0.0, weights.obstacle, weights.danger);
+    let mut q = vec![0.0; a.len()];
+    let mut total = 0.0;
+    for k in 0..n {
+        let t = (k as f64 + 0.5) / n as f64;
+        for (i, v) in q.iter_mut().enumerate() {
+            *v = a[i] + t * (b[i] - a[i]);
+        }
+        let terms = cost.terms(&land.sample(&q).measures);
+        total += weights.goal + cost.total(&off_goal, &terms);
+    }
+    total * length / n as f64
+}
+
+/// The anytime optimisation: seeded random moves of one interior waypoint (and shortcuts),
+/// each kept only when both new edges are certified free, the peak danger does not rise and
+/// `path_objective` falls, so the path only improves and stays certified. A path-local
+/// stochastic descent rather than RRT* or BIT*: it needs no rewiring of a 7-D tree (each
+/// rewire an edge check) and is monotone, so it can stop at any time (ours).
+struct Local<'l, 'a> {
+    checker: &'l mut Checker<'a>,
+    land: &'l mut SceneLandscape<'a>,
+    cost: &'l Cost,
+    weights: &'l Weights,
+    step: f64,
+}
+
+impl Local<'_, '_> {
+    fn edge(&mut self, a: &[f64], b: &[f64]) -> (f64, f64) {
+        let j = edge_objective(self.land, self.cost, self.weights, a, b, self.step);
+        (j, peak_danger(self.land, self.cost, a, b, self.step))
+    }
+
+    fn improve(
+        &mut self,
+        path: &mut Vec<Vec<f64>>,
+        step: f64,
+        bounds: &[(f64, f64)],
+        rng: &mut Rng,
+        until: Instant,
+    ) {
+        // Waypoints at most `step` apart, so that there is something to move: the pieces of a
+        // certified free edge are free.
+        let mut fine = vec![path[0].clone()];
+        for w in path.windows(2) {
+            let span = w[0].iter().zip(&w[1]).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
+            let n = ((span / step).ceil() as usize).max(1);
+            for k in 1..n {
+                let t = k as f64 / n as f64;
+                fine.push(w[0].iter().zip(&w[1]).map(|(x, y)| x + t * (y - x)).collect());
+            }
+            fine.push(w[1].clone());
+        }
+        *path = fine;
+        let mut edges: Vec<(f64, f64)> = path.windows(2).map(|w| self.edge(&w[0], &w[1])).collect();
+        let mut clear: Vec<f64> = path.iter().map(|q| self.checker.clearance(q)).collect();
+        let mut sigma = 0.5 * step;
+        let mut tries = 0usize;
+        while Instant::now() < until && path.len() >= 3 {
+            tries += 1;
+            let peak = edges.iter().map(|e| e.1).fold(0.0, f64::max);
+            let k = 1 + (rng.next() % (path.len() as u64 - 2)) as usize;
+            let moved: Vec<f64> = path[k]
+                .iter()
+                .zip(bounds)
+                .map(|(v, (lo, hi))| (v + sigma * (2.0 * rng.unit() - 1.0)).clamp(*lo, *hi))
+                .collect();
+            let c = self.checker.clearance(&moved);
+            if c >= 0.0
+                && self.checker.edge_free(&path[k - 1].clone(), &moved, clear[k - 1], c)
+                && self.checker.edge_free(&moved, &path[k + 1].clone(), c, clear[k + 1])
+            {
+                let e0 = self.edge(&path[k - 1].clone(), &moved);
+                let e1 = self.edge(&moved, &path[k + 1].clone());
+                if e0.1.max(e1.1) <= peak && e0.0 + e1.0 < edges[k - 1].0 + edges[k].0 {
+                    path[k] = moved;
+                    clear[k] = c;
+                    (edges[k - 1], edges[k]) = (e0, e1);
+                    continue;
+                }
+            }
+            // Fewer accepted moves as the path settles: smaller ones.
+            if tries % 50 == 0 {
+                sigma = (0.7 * sigma).max(0.01 * step);
+            }
+        }
+    }
 }
 
 /// Peak danger term along the straight motion a -> b, sampled every `step` [rad].
