@@ -14,6 +14,7 @@ pub mod plan;
 pub mod potential_field;
 pub mod reach;
 pub mod result;
+pub mod rrt_connect;
 pub mod scene;
 pub mod settings;
 pub mod smoothing;
@@ -28,6 +29,7 @@ pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use reach::Reach;
 pub use result::{PathMetrics, PlanResult, Status, Waypoint};
+pub use rrt_connect::{path_objective, plan_rrt_connect, SamplingSettings};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
     Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_IMPROVE_ITERATIONS,

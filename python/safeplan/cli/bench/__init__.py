@@ -20,6 +20,7 @@ BENCHMARKS = (
     "calls",
     "safety",
     "online",
+    "mbm",
 )
 
 
