@@ -15,9 +15,10 @@ use std::time::{Duration, Instant};
 
 use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
-use crate::geometry::{robot_distance_among, self_distance, DistanceScratch, ObjectRoots};
+use crate::geometry::{plane_distance, robot_distance_among, self_distance, DistanceScratch, ObjectRoots};
 use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::planning::landscape::Landscape;
+use crate::planning::path_metrics::{measure_path, DENSE_STEP};
 use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{reach_bounds, Goal, Problem, SceneLandscape};
 
@@ -136,7 +137,14 @@ impl<'a> Checker<'a> {
         let p = self.problem;
         forward_kinematics_into(&p.robot, q, &mut self.frames);
         let poses = &self.frames.links[1..];
-        let d = robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        let mut d =
+            robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        // The support plane, as `SceneLandscape::sample` counts it.
+        if let Some(floor) = &p.floor {
+            let (h, _) = plane_distance(&p.geometry, poses, floor);
+            d.collision |= h < 0.0;
+            d.distance = d.distance.min(h.max(0.0));
+        }
         if d.collision || d.distance < p.clearance_margin {
             return -1.0;
         }
@@ -335,9 +343,11 @@ pub fn plan_rrt_connect(
     let unit = Weights::new(1.0, 1.0, 1.0);
     let Some(mut path) = found else {
         let s = land.sample(start);
+        let path = vec![start.to_vec()];
         return Ok(PlanResult {
             status: Status::BudgetExhausted,
-            path: vec![start.to_vec()],
+            along_path: measure_path(&mut land, cost, &path, DENSE_STEP),
+            path,
             waypoints: vec![Waypoint::new(cost, &unit, s)],
             stage2_index: None,
             expansions: iterations,
@@ -352,13 +362,15 @@ pub fn plan_rrt_connect(
         local.improve(&mut path, settings.step, &bounds, &mut rng, until);
     }
     let waypoints = path.iter().map(|q| Waypoint::new(cost, &unit, land.sample(q))).collect();
+    let evaluations = checker.checks + land.samples;
     Ok(PlanResult {
         status: Status::Solved,
+        along_path: measure_path(&mut land, cost, &path, DENSE_STEP),
         path,
         waypoints,
         stage2_index: None,
         expansions: iterations,
-        evaluations: checker.checks + land.samples,
+        evaluations,
         nanoseconds: clock.elapsed().as_nanos() as u64,
     })
 }
