@@ -61,6 +61,7 @@ fn problem(with_person: bool) -> Problem {
         posture: None,
         self_collision: false,
         clearance_margin: 0.0,
+        floor: None,
     }
 }
 
