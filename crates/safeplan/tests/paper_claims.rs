@@ -1,5 +1,6 @@
 //! The paper's simulation claims (Sec. 5) on a PUMA560 scene built in the engine: a seated
 //! person in front of the arm, a box beside them, and a hand-over at the person's right hand.
+//! The claims are the published algorithm's: every plan here uses `PlannerSettings::paper()`.
 
 use std::sync::Arc;
 
@@ -94,7 +95,7 @@ fn no_danger() -> PlannerSettings {
     PlannerSettings {
         two_stage: false,
         single_stage: Some(Weights::new(0.7, 0.2, 0.0)),
-        ..Default::default()
+        ..PlannerSettings::paper()
     }
 }
 
@@ -115,7 +116,7 @@ fn safe_path_keeps_the_com_farther_and_the_inertia_lower_than_best_first_without
     let p = problem();
     let c = cost(&p);
     let sm = SmoothingSettings::default();
-    let safe = plan_best_first(&p, &START, &c, &PlannerSettings::default(), Some(&sm)).unwrap();
+    let safe = plan_best_first(&p, &START, &c, &PlannerSettings::paper(), Some(&sm)).unwrap();
     let plain = plan_best_first(&p, &START, &c, &no_danger(), Some(&sm)).unwrap();
     assert_eq!(safe.status, Status::Solved);
     assert_eq!(plain.status, Status::Solved);
@@ -135,10 +136,15 @@ fn safe_path_keeps_the_com_farther_and_the_inertia_lower_than_best_first_without
 fn two_stage_search_expands_fewer_nodes_than_one_stage_with_the_same_terms() {
     let p = problem();
     let c = cost(&p);
-    let two = plan_best_first(&p, &START, &c, &PlannerSettings::default(), None).unwrap();
-    let one =
-        plan_best_first(&p, &START, &c, &PlannerSettings { two_stage: false, ..Default::default() }, None)
-            .unwrap();
+    let two = plan_best_first(&p, &START, &c, &PlannerSettings::paper(), None).unwrap();
+    let one = plan_best_first(
+        &p,
+        &START,
+        &c,
+        &PlannerSettings { two_stage: false, ..PlannerSettings::paper() },
+        None,
+    )
+    .unwrap();
     assert_eq!(two.status, Status::Solved);
     assert!(two.expansions * 2 < one.expansions, "{} vs {}", two.expansions, one.expansions);
 }
@@ -148,7 +154,7 @@ fn no_planner_returns_a_path_that_collides_between_waypoints() {
     let p = problem();
     let c = cost(&p);
     let mut land = safeplan::planning::SceneLandscape::new(&p);
-    for settings in [PlannerSettings::default(), no_danger()] {
+    for settings in [PlannerSettings::paper(), no_danger()] {
         let r = plan_best_first(&p, &START, &c, &settings, Some(&SmoothingSettings::default())).unwrap();
         for pair in r.path.windows(2) {
             for k in 0..=20 {
@@ -176,7 +182,7 @@ fn backwards_search_expands_fewer_nodes_and_joins_a_continuous_free_path() {
     use safeplan::planning::plan_with_backwards;
     let p = enclosed_goal_problem();
     let c = cost(&p);
-    let settings = PlannerSettings { max_expansions: 300_000, max_time: 60.0, ..Default::default() };
+    let settings = PlannerSettings { max_expansions: 300_000, max_time: 60.0, ..PlannerSettings::paper() };
     let (back, report) =
         plan_with_backwards(&p, &REVERSED_START, &c, &settings, None, &IkSettings::default()).unwrap();
     assert!(report.used, "{}", report.reason);

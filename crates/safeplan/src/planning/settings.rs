@@ -321,10 +321,16 @@ mod tests {
     }
 
     #[test]
-    fn the_paper_preset_turns_off_the_improvement_and_the_relative_threshold_only() {
+    fn the_paper_preset_turns_off_the_improvement_the_relative_threshold_and_self_collision_only() {
         let paper = PlannerSettings::paper();
         assert_eq!((paper.improve_iterations, paper.relative_threshold), (0, 0.0));
-        let same = PlannerSettings { improve_iterations: 0, relative_threshold: 0.0, ..Default::default() };
+        assert!(!paper.self_collision && PlannerSettings::default().self_collision);
+        let same = PlannerSettings {
+            improve_iterations: 0,
+            relative_threshold: 0.0,
+            self_collision: false,
+            ..Default::default()
+        };
         assert_eq!(paper, same);
         assert_eq!(paper.stage1_target(0.02), paper.stages.threshold);
         assert_eq!(paper.stage1_expansions(), usize::MAX);
