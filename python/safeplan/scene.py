@@ -590,7 +590,8 @@ MOUNTING_PLANE = {"puma560": -0.66}
 
 
 class FloorModel(_Model):
-    """The support plane the robot's base stands on (a floor or a table top), on by default:
+    """The support plane the robot's base stands on (a floor or a table top), on by default
+    (but for a file whose ``[moveit] scene`` is its world: there only when ``[floor]`` is given):
     the half-space below height ``z`` of the base frame is an obstacle to the planners, exact
     (a ball's distance to it is its centre's height less its radius). Links whose height no
     joint changes (a first link turning about the vertical, standing on the plane by
@@ -1000,7 +1001,11 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     obstacles = [_obstacle(o) for o in model.obstacles] + moveit_obstacles
     settings = _settings(model)
     spheres = model.robot.link_spheres
-    floor = _floor_height(model) if model.floor.enabled else None
+    # A MoveIt planning scene is a world of its own (its robot often stands on a pedestal
+    # that the scene models, or not at all): it gets a support plane only when [floor] asks.
+    moveit_world = model.moveit is not None and model.moveit.scene is not None
+    wanted = "floor" in model.model_fields_set or not moveit_world
+    floor = _floor_height(model) if model.floor.enabled and wanted else None
     scene = _guard(
         "robot", model.robot.builtin, Scene, robot, humans, obstacles,
         levels=model.robot.levels, link_radius=model.robot.link_radius, link_spheres=spheres,
