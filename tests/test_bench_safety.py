@@ -180,6 +180,39 @@ def test_the_dense_measure_agrees_with_a_brute_force_loop_and_the_planner(index)
     assert dense.max_danger >= float(np.max(res.metrics["danger"])) - 1e-12
 
 
+def test_the_iso_criterion_of_a_path_is_iso_danger_at_its_samples_one_at_a_time():
+    from safeplan.iso import iso_danger
+
+    bench = scenes.generate(SEED, 1)
+    res = sp.SafePlanner().plan(
+        bench.scene, bench.start, bench.goal, interactive=bench.interactive, target=bench.target
+    )
+    qs, _ = measure.densify(res.path)
+    danger = measure.danger_product(
+        measure.inertia(bench.scene.robot, qs),
+        np.linalg.norm(
+            bench.scene.robot.center_of_mass(qs).reshape(-1, 3) - bench.scene.humans[0].com, axis=1
+        ),
+        measure.max_inertia(bench.scene.robot),
+        sp.CostSettings(),
+    )
+    high, mean, r = measure.iso_along(bench, qs, danger)
+    rows = np.unique(
+        np.append(
+            np.linspace(0, len(qs) - 1, min(len(qs), measure.ISO_SAMPLES)).round().astype(int),
+            int(np.argmax(danger)),
+        )
+    )
+    alone = np.array([float(iso_danger(bench.scene, qs[k]).value[0]) for k in rows])
+    assert high == pytest.approx(alone.max(), rel=1e-12)
+    assert mean == pytest.approx(alone.mean(), rel=1e-12)
+    assert r is None or (
+        -1.0 <= r <= 1.0 and r == pytest.approx(np.corrcoef(alone, danger[rows])[0, 1])
+    )
+    dense = measure.dense_measure(bench, res.path)
+    assert (dense.iso_max_danger, dense.iso_mean_danger) == (high, mean)
+
+
 # ----- the runners ---------------------------------------------------------------------------
 
 

@@ -17,6 +17,12 @@ sample is measured in a few batched engine calls (no Python loop over samples):
 
 The measure at the waypoints is also compared with the planner's own reported danger
 (``danger_waypoint_error``): where the samples coincide the two must agree.
+
+Beside the product criterion, the quasi-static ISO/TS 15066 criterion (``safeplan.iso``,
+``iso_danger``: the effective mass toward each body region with that region's limits and the
+distance to it; issue 14) is computed at ``ISO_SAMPLES`` evenly spaced samples and at the
+sample of the highest product danger: its maximum, mean, and its correlation with the product
+criterion along the path, so a run compares the two criteria on every planner's paths.
 """
 
 from __future__ import annotations
@@ -26,12 +32,17 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .. import _core
+from ..iso import iso_danger
 from ..planner import CostSettings
 
 #: Largest joint step between measured samples [rad] (max-norm across joints).
 STEP = 0.01
 #: Frame (in ``Robot.forward_kinematics``) whose z axis is the sagittal plane's normal.
 SAGITTAL_FRAME = 1
+
+#: Most samples of a path the ISO criterion is computed at (ours: it costs ~0.2 ms per
+#: configuration, the product criterion ~1 us).
+ISO_SAMPLES = 100
 
 #: A joint this far past its limit is outside it [rad] (rounding in the planners' steps).
 LIMIT_SLACK = 1e-9
@@ -109,9 +120,28 @@ class Dense:
     danger_waypoint_error: float | None
     #: |branch-and-bound - brute-force| clearance at the sample of least clearance [m].
     clearance_check_error: float
+    #: The quasi-static ISO criterion (``iso_danger``) at the ISO samples: maximum, mean.
+    iso_max_danger: float
+    iso_mean_danger: float
+    #: Pearson's r of the ISO and product criteria over the ISO samples (None: either is
+    #: constant there).
+    iso_product_correlation: float | None
 
     def as_dict(self) -> dict:
         return asdict(self)
+
+
+def iso_along(bench, qs: np.ndarray, danger: np.ndarray) -> tuple[float, float, float | None]:
+    """(max, mean, correlation with ``danger``) of the ISO criterion at up to ``ISO_SAMPLES``
+    evenly spaced rows of ``qs`` and at the row of the highest ``danger``."""
+    spread = np.linspace(0, len(qs) - 1, min(len(qs), ISO_SAMPLES)).round().astype(int)
+    rows = np.unique(np.append(spread, int(np.argmax(danger))))
+    value = np.asarray(iso_danger(bench.scene, qs[rows]).value, dtype=float)
+    product = danger[rows]
+    r = None
+    if len(rows) > 1 and np.ptp(value) > 0 and np.ptp(product) > 0:
+        r = float(np.corrcoef(value, product)[0, 1])
+    return float(value.max()), float(value.mean()), r
 
 
 def dense_measure(
@@ -135,6 +165,7 @@ def dense_measure(
     outside = np.any((qs < lo - LIMIT_SLACK) | (qs > hi + LIMIT_SLACK))
     steps = np.linalg.norm(np.diff(qs, axis=0), axis=1)
     mid = 0.5 * (danger[1:] + danger[:-1])
+    iso_max, iso_mean, iso_r = iso_along(bench, qs, danger)
     error = None
     if reported is not None and len(reported) == len(where):
         error = float(np.max(np.abs(danger[where] - np.asarray(reported, dtype=float))))
@@ -153,4 +184,7 @@ def dense_measure(
         length=float(np.sum(np.linalg.norm(np.diff(np.asarray(path, float), axis=0), axis=1))),
         danger_waypoint_error=error,
         clearance_check_error=abs(brute - float(env.distance[nearest])),
+        iso_max_danger=iso_max,
+        iso_mean_danger=iso_mean,
+        iso_product_correlation=iso_r,
     )

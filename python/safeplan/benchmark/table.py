@@ -34,6 +34,9 @@ DENSE_COLUMNS = (
     "samples",
     "danger_waypoint_error",
     "clearance_check_error",
+    "iso_max_danger",
+    "iso_mean_danger",
+    "iso_product_correlation",
 )
 SCENE_COLUMNS = ("index", "robot", "pose", "interactive", "obstacles", "person_distance")
 
@@ -179,6 +182,32 @@ def robot_rows(results: Sequence[dict], names: Sequence[str]) -> list[dict]:
     ]
 
 
+def iso_rows(results: Sequence[dict], names: Sequence[str]) -> list[dict]:
+    """The ISO criterion beside the product criterion: per planner against the no-danger
+    planner, the per-scene ratios of the ISO criterion's maximum and mean (median, share
+    lower) on the scenes both solved, and per planner the median over its solved paths of the
+    correlation of the two criteria along the path."""
+    rows = []
+    for name in names:
+        solved = [r["runs"][name]["dense"] for r in _ran(results) if _solved(r["runs"][name])]
+        solved = [d for d in solved if "iso_max_danger" in d]  # results that measured it
+        rs = [d["iso_product_correlation"] for d in solved]
+        rs = [r for r in rs if r is not None]
+        row: dict = {"planner": name, "paths": len(solved), "correlation_median": _q(rs, 50)}
+        pairs = _both(results, name, "no_danger") if "no_danger" in names else []
+        pairs = [(a, b) for a, b in pairs if "iso_max_danger" in a and "iso_max_danger" in b]
+        row["scenes"] = len(pairs)
+        for key, label in (("iso_max_danger", "max"), ("iso_mean_danger", "mean")):
+            ratios = [_ratio(a[key], b[key]) for a, b in pairs]
+            row[f"{label}_median"] = _q(ratios, 50)
+            row[f"{label}_lower"] = (
+                sum(a[key] < b[key] - TIE for a, b in pairs) / len(pairs) if pairs else None
+            )
+        if solved:
+            rows.append(row)
+    return rows
+
+
 def summary(results: Sequence[dict], names: Sequence[str]) -> dict:
     """The tables and the skipped scenes, as data."""
     skipped = Counter(r["skipped"] for r in results if "skipped" in r)
@@ -187,6 +216,7 @@ def summary(results: Sequence[dict], names: Sequence[str]) -> dict:
         "pairs": pair_rows(results, names),
         "by_robot": robot_rows(results, names),
         "targets": targets(results, names),
+        "iso": iso_rows(results, names),
         "skipped": dict(skipped),
     }
 
@@ -221,6 +251,22 @@ def format_tables(s: dict) -> str:
             f"{s['by_robot'][0]['planner']}, per robot",
             *_pair_lines(s["by_robot"], "robot"),
         ]
+    if s.get("iso"):
+        lines += [
+            "",
+            "the quasi-static ISO/TS 15066 criterion (safeplan.iso.iso_danger) beside the product "
+            "criterion: ratios to no_danger on the scenes both solved, and the median correlation "
+            "of the two criteria along each planner's paths",
+            f"{'planner':<16} {'paths':>6} {'r median':>8} {'scenes':>6} {'ISO max med':>11} "
+            f"{'lower':>6} {'ISO mean med':>12} {'lower':>6}",
+        ]
+        for r in s["iso"]:
+            lines.append(
+                f"{r['planner']:<16} {r['paths']:>6} {_f(r['correlation_median'], '.2f'):>8} "
+                f"{r['scenes']:>6} {_f(r['max_median'], '.3f'):>11} "
+                f"{_f(r['max_lower'], '.0%'):>6} {_f(r['mean_median'], '.3f'):>12} "
+                f"{_f(r['mean_lower'], '.0%'):>6}"
+            )
     if s["targets"]:
         lines += ["", "issue 12's targets for safe"]
     for t in s["targets"]:
