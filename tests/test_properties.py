@@ -172,8 +172,8 @@ def test_planned_paths_are_collision_free_when_checked_densely(shapes, goal, sta
     robot = ROBOTS["planar3"]
     scene = sp.Scene(robot, obstacles=shapes)
     q0 = _within_limits(robot, start)[0]
-    if scene.distance_brute_force(q0).collision:
-        return  # a start in collision is refused; nothing to check
+    if scene.distance_brute_force(q0).collision or scene.self_distance(q0).collision:
+        return  # a start in collision (self-collision is checked by default) is refused
     result = sp.BestFirstPlanner().plan(scene, q0, [goal[0], goal[1], 0.0])
     hit = _first_dense_collision(scene, np.asarray(result.path))
     assert hit is None, f"{result.status}: the path collides at {hit}"
