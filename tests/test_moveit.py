@@ -156,3 +156,13 @@ def test_a_scene_file_naming_a_moveit_scene_plans_with_rrt_connect(tmp_path, cap
     (tmp_path / "twice.toml").write_text("start = [0, 0, 0, -1, 0, 1, 0]\n" + text)
     with pytest.raises(SceneError, match=r"twice\.toml.*start.*moveit\.request"):
         load_scene(tmp_path / "twice.toml")
+
+
+@pytest.mark.skipif(not MBM.is_dir(), reason="MotionBenchMaker problems not present")
+def test_bench_mbm_without_the_peer_runs_our_planners_only(capsys):
+    from safeplan.cli import main
+
+    argv = ["bench", "mbm", "--data", str(MBM), "--families", "box", "--problems", "1"]
+    assert main([*argv, "--no-peer"]) == 0
+    out = capsys.readouterr().out
+    assert "safeplan RRT-Connect" in out and "no shortcuts" in out and "OMPL" not in out

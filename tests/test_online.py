@@ -392,3 +392,38 @@ def test_joint_state_has_the_ros_shape():
     msg = joint_state(1.25, ["a", "b"], [0.1, 0.2], [0.0, 1.0])
     assert msg["header"]["stamp"] == {"sec": 1, "nanosec": 250_000_000}
     assert set(msg) == {"header", "name", "position", "velocity", "effort"}
+
+
+def test_run_into_its_own_earlier_output_replaces_it(tmp_path):
+    out = tmp_path / "run"
+    sp.run(scene_path("planar_handover"), "reach", seed=0, out=out)
+    (out / "log.csv").write_text("old\n")
+    sp.run(scene_path("planar_handover"), "reach", seed=0, out=out)
+    assert (out / "log.csv").read_text().startswith("t,q_")
+    (out / "notes.txt").write_text("somebody's own file\n")
+    with pytest.raises(FileExistsError):
+        sp.run(scene_path("planar_handover"), "reach", seed=0, out=out)
+
+
+def test_a_person_with_no_boxes_or_no_capsules_steps_without_a_panic():
+    from safeplan._core import SafetyStepper
+
+    scene = sp.Scene(sp.robots.planar3(), [], [])
+    stepper = SafetyStepper(scene.core, 2)
+    capsules = np.tile([0.8, 0.0, 0.0, 0.8, 0.0, 0.5, 0.1], (3, 1, 1))
+    for caps, boxes in (
+        (capsules, np.zeros((3, 0, 15))),
+        (np.zeros((3, 0, 7)), np.zeros((3, 0, 15))),
+    ):
+        stepper.set_motion(caps, boxes)
+        d = stepper.step([0.0, 0.0, 0.0], 1, 0.01)[0]
+        assert (d < 1.0) if caps.shape[1] else d == float("inf")
+
+
+def test_the_loops_scenes_keep_the_floor_and_the_hierarchies():
+    sf = sp.load_scene(scene_path("crs_pp"))
+    moved = sf.scene.with_humans([])
+    assert moved.floor == sf.scene.floor is not None
+    assert moved.core.max_level == sf.scene.core.max_level and not moved.humans
+    q = sf.start
+    assert moved.core.floor_distance(q.tolist()) == sf.scene.core.floor_distance(q.tolist())

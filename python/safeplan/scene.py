@@ -136,6 +136,12 @@ class Scene:
     ):
         self.robot = robot
         self.floor = None if floor is None else float(floor)
+        # What builds the hierarchies, kept so that ``with_humans`` builds the same ones.
+        self._geometry = {
+            "levels": levels,
+            "link_radius": link_radius,
+            "link_spheres": link_spheres,
+        }
         self.humans = list(humans)
         self.obstacles = _named(obstacles, "obstacle")
         names = [o.name for o in self.obstacles]
@@ -167,6 +173,11 @@ class Scene:
         self.people: dict[str, PersonPlaces] = {
             h.name: people.get(h.name, PersonPlaces()) for h in self.humans
         }
+
+    def with_humans(self, humans: Sequence[Human]) -> Scene:
+        """The same robot, obstacles, hierarchies and support plane with ``humans`` instead
+        (a person who moved, or none): what the online loop replans and checks in."""
+        return Scene(self.robot, humans, self.obstacles, floor=self.floor, **self._geometry)
 
     def human(self, name: str) -> tuple[int, Human]:
         """Index and model of the person called ``name``."""

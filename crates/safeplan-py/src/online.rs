@@ -49,6 +49,10 @@ fn frames<T>(
     if values.iter().any(|v| !v.is_finite()) {
         return Err(crate::convert::to_py_err(Error::input(name, "NaN or inf", "expected finite values")));
     }
+    if shape[1] == 0 {
+        // No primitive of this kind: every frame is empty (chunks of 0 would panic).
+        return Ok((0..shape[0]).map(|_| Vec::new()).collect());
+    }
     Ok(values.chunks(shape[1] * width).map(|f| f.chunks(width).map(&make).collect()).collect())
 }
 
@@ -126,8 +130,8 @@ impl PySafetyStepper {
                 format!("expected < {n} frames"),
             )));
         };
-        let s =
-            self.workspace.step(&self.robot, &self.geometry, &q, caps, &m.capsule_on, boxes, &m.box_on, dt);
+        let (robot, geometry, workspace) = (&self.robot, &self.geometry, &mut self.workspace);
+        let s = guard(|| Ok(workspace.step(robot, geometry, &q, caps, &m.capsule_on, boxes, &m.box_on, dt)))?;
         let index = |i: usize| if i == usize::MAX { -1 } else { i as i64 };
         Ok((
             s.nearest.distance,

@@ -21,7 +21,7 @@ import numpy as np
 from .. import atomic
 from ..errors import InputError, invalid
 from ..planner import SafePlanner
-from ..scene import Scene, load_scene
+from ..scene import load_scene
 from ..task import plan_task, planner_for, segments_for, with_departures
 from ..trajectory_files import Samples, joint_trajectory
 from .approval import ApprovalModel
@@ -118,7 +118,7 @@ def _plan_fn(plan: GlobalPlan, stream: KeypointStream):
     def plan_fn(start, context):
         segment, inp = context
         person = stream.human_at(inp.t, name=scene.humans[0].name if scene.humans else "person")
-        now = Scene(scene.robot, [person], scene.obstacles)
+        now = scene.with_humans([person])
         goal = {"configuration": plan.paths[segment][-1]}
         ex = plan.excluded[segment]
         r = planner.plan(now, start, goal, interactive=bool(ex), target=ex[0] if ex else None)
@@ -277,11 +277,15 @@ def _stream(sf, plan, motion, seed) -> KeypointStream:
     return read_motion(motion)
 
 
+#: What an episode folder holds (a re-run into it replaces these, and only these).
+OUTPUTS = ("log.csv", "summary.json", "motion.csv", "trajectory_*.json")
+
+
 def write_episode(ep: Episode, plan: GlobalPlan, stream: KeypointStream, out) -> Path:
     names = plan.scene_file.scene.robot.joint_names or [
         f"joint{i + 1}" for i in range(plan.scene_file.scene.robot.dof)
     ]
-    with atomic.folder(out) as tmp:
+    with atomic.folder(out, owns=OUTPUTS) as tmp:
         (tmp / "log.csv").write_text(ep.csv_text(names))
         atomic.write_json(tmp / "summary.json", ep.summary)
         (tmp / "motion.csv").write_text(stream.to_csv_text())

@@ -73,11 +73,10 @@ class SafetyModule:
     person comes in each step), with the scene file's D_min and D_max."""
 
     def __init__(self, scene, cost, settings: SafetySettings | None = None):
-        from ..scene import Scene
 
         self.settings = settings or SafetySettings()
         self.robot = scene.robot
-        self.static = Scene(scene.robot, [], scene.obstacles)
+        self.static = scene.with_humans([])
         self.level = min(self.settings.level, self.static.core.max_level)
         self.d_min, self.d_max = cost.min_distance, cost.max_distance
         self.k = (self.d_min * self.d_max / (self.d_min - self.d_max)) ** 2  # eq. 7

@@ -585,13 +585,14 @@ pub fn improve_plan(
         output_step: settings.resolution,
         active: problem.active_joints,
         free_end: matches!(problem.goal, Goal::Position(_)),
-        max_time: settings.max_time,
+        max_time: left(settings.max_time, result.nanoseconds, &clock),
     };
     let mut out = improve(&mut land, cost, &result.path, &samples, result.stage2_index, &im)?;
     // A second candidate, as cheap as one edge: the straight motion from the start to the
     // searched end, when it is free; the safer of the two improved paths is kept.
     let ends = (result.path[0].clone(), result.path[result.path.len() - 1].clone());
     if let Some((line, line_samples)) = straight(&mut land, &ends.0, &ends.1, settings.resolution) {
+        let im = ImproveSettings { max_time: left(settings.max_time, result.nanoseconds, &clock), ..im };
         let alt = improve(&mut land, cost, &line, &line_samples, None, &im)?;
         if alt.safer_than(&out) {
             out = alt;
@@ -616,6 +617,12 @@ pub fn improve_plan(
     );
     result.nanoseconds += clock.elapsed().as_nanos() as u64;
     Ok(Some(ImproveReport { iterations: out.iterations, accepted: out.accepted, objective: out.objective }))
+}
+
+/// What `max_time` [s] leaves after the search (`spent_ns`) and this pass so far: the plan's
+/// whole wall time stays within it (a positive floor: the improvement then stops at once).
+fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
+    (max_time - spent_ns as f64 * 1e-9 - clock.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
 }
 
 /// The directions of the goal-set descent over `active` joints, in a fixed order: every

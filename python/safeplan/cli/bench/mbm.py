@@ -118,18 +118,22 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
         for family in families:
             folder = Path(tmp) / "problems" / f"{family}_panda"
             stats = {name: ([], 0, 0) for name in NAMES}
+            planned = list(NAMES) if peer else [n for n in NAMES if n != "ompl"]
             valid = skipped = 0
             for k in range(1, count + 1):
                 ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
                 req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
                 scene = Scene(robot, obstacles=ms.obstacles, levels=levels)
-                if bool(scene.distance(req.start).collision) or bool(
-                    scene.distance(req.goal).collision
+                # Our planner checks self-collision by default: an end touching itself is not
+                # a problem we can plan, as one touching the scene.
+                ends = np.stack([req.start, req.goal])
+                if bool(np.any(scene.distance(ends).collision)) or bool(
+                    np.any(scene.self_distance(ends).collision)
                 ):
                     skipped += 1
                     continue
                 valid += 1
-                for name in NAMES if peer else NAMES[:2]:
+                for name in planned:
                     if name != "ompl":
                         sampling = SamplingSettings(seed=seed + k, time_limit=seconds)
                         if name == "bare":
@@ -148,7 +152,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                         hit = np.asarray(scene.distance_brute_force(dense(path)).collision)
                         colliding += int(hit.any())
                     stats[name] = (times, solved + int(ok), colliding)
-            for name in NAMES if peer else NAMES[:2]:
+            for name in planned:
                 print(_row(NAMES[name], family, valid, *stats[name]))
             if skipped:
                 print(
