@@ -166,3 +166,15 @@ def test_bench_mbm_without_the_peer_runs_our_planners_only(capsys):
     assert main([*argv, "--no-peer"]) == 0
     out = capsys.readouterr().out
     assert "safeplan RRT-Connect" in out and "no shortcuts" in out and "OMPL" not in out
+
+
+def test_an_object_in_another_frame_is_read_in_the_base_frame_with_a_warning(tmp_path):
+    text = (
+        "world:\n  collision_objects:\n    - id: crate\n      header: {frame_id: world}\n"
+        "      primitives: [{type: 2, dimensions: [0.1]}]\n"
+        "      primitive_poses: [{position: [0.5, 0, 0.2]}]\n"
+    )
+    (tmp_path / "w.yaml").write_text(text)
+    with pytest.warns(UserWarning, match=r"w\.yaml.*frame_id = 'world'.*crate"):
+        scene = moveit.read_scene(tmp_path / "w.yaml")
+    assert [o.name for o in scene.obstacles] == ["crate"]

@@ -15,6 +15,7 @@ cylinder and two end spheres: the same points). Every frame is the robot's base 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -204,6 +205,15 @@ def read_scene(path: str | Path) -> MoveItScene:
                 )
         if str(o.get("operation", "add")).lower() in ("1", "remove"):
             continue
+        header = o.get("header")
+        frame = header.get("frame_id", "") if isinstance(header, dict) else ""
+        if frame:
+            # No transform tree is read: every pose is taken in the robot's base frame.
+            warnings.warn(
+                f"{Path(path).name}: {key}.header.frame_id = {frame!r}: object '{oid}' is read "
+                "in the robot's base frame (frame transforms are not applied)",
+                stacklevel=2,
+            )
         r0, p0 = _pose(path, f"{key}.pose", o.get("pose"))
         prims, poses = o.get("primitives") or [], o.get("primitive_poses") or []
         if not isinstance(prims, list) or not isinstance(poses, list) or len(prims) != len(poses):
