@@ -26,14 +26,13 @@ function and one line in ``PLANNERS``.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..planner import BestFirstPlanner, CostSettings, PotentialFieldPlanner, SafePlanner
-from . import measure
+from . import measure, ompl_peer
 
 #: RRT*'s time, as a multiple of the safe planner's on the scene (ours: the same time).
 RRT_FACTOR = 1.0
@@ -149,22 +148,13 @@ def rrtstar(bench, budget: float | None, max_time=None) -> Run:
 
     si.setStateValidityChecker(lambda s: not bool(scene.distance(q_of(s), bench.target).collision))
     si.setup()
-    pdef = ob.ProblemDefinition(si)
-    s0, s1 = space.allocState(), space.allocState()
-    for i in range(n):
-        s0[i], s1[i] = float(bench.start[i]), float(bench.goal_configuration[i])
-    pdef.setStartAndGoalStates(s0, s1)
-    pdef.setOptimizationObjective(DangerIntegral(si))
-    planner = og.RRTstar(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    t0 = time.perf_counter()
-    solved = planner.solve(seconds)
-    elapsed = time.perf_counter() - t0
-    if not solved or not pdef.hasExactSolution():
+    goal = bench.goal_configuration[:n]
+    objective = DangerIntegral(si)
+    path, elapsed = ompl_peer.solve(
+        space, si, bench.start[:n], goal, og.RRTstar, seconds, q_of, objective
+    )
+    if path is None:
         return Run("no_path", elapsed, None)
-    sol = pdef.getSolutionPath()
-    path = np.array([q_of(sol.getState(i)) for i in range(sol.getStateCount())])
     return Run("solved", elapsed, path)
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import moveit, robots
+from ...benchmark import measure, ompl_peer
 from ...planner import RRTConnectPlanner, SamplingSettings
 from ...scene import Scene
 from .. import plain
@@ -38,15 +39,6 @@ NAMES = {
 }
 #: The dense check's joint step [rad] (the issue's: every 0.01 rad).
 CHECK_STEP = 0.01
-
-
-def dense(path: np.ndarray, step: float = CHECK_STEP) -> np.ndarray:
-    """The path with every edge cut so that no joint moves more than ``step``."""
-    out = [path[0]]
-    for a, b in zip(path[:-1], path[1:], strict=True):
-        n = max(1, int(np.ceil(np.abs(b - a).max() / step)))
-        out.extend(a + (b - a) * (k / n) for k in range(1, n + 1))
-    return np.asarray(out)
 
 
 def _ompl(scene: Scene, start, goal, seconds: float, seed: int):
@@ -79,22 +71,8 @@ def _ompl(scene: Scene, start, goal, seconds: float, seed: int):
 
     si.setStateValidityChecker(valid)
     si.setup()
-    pdef = ob.ProblemDefinition(si)
-    s0, s1 = space.allocState(), space.allocState()
-    for i in range(dof):
-        s0[i], s1[i] = float(start[i]), float(goal[i])
-    pdef.setStartAndGoalStates(s0, s1)
-    planner = og.RRTConnect(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    t0 = time.perf_counter()
-    solved = planner.solve(seconds)
-    elapsed = time.perf_counter() - t0
-    if not solved or not pdef.hasExactSolution():
-        return None, elapsed
-    path = pdef.getSolutionPath()
-    qs = np.array([[path.getState(k)[i] for i in range(dof)] for k in range(path.getStateCount())])
-    return qs, elapsed
+    q_of = lambda state: [state[i] for i in range(dof)]  # noqa: E731
+    return ompl_peer.solve(space, si, start, goal, og.RRTConnect, seconds, q_of)
 
 
 def _row(name: str, family: str, n: int, times: list, solved: int, colliding: int) -> str:
@@ -149,7 +127,11 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                     ok = path is not None and elapsed <= seconds
                     times.append(elapsed if ok else seconds)
                     if path is not None:
-                        hit = np.asarray(scene.distance_brute_force(dense(path)).collision)
+                        hit = np.asarray(
+                            scene.distance_brute_force(
+                                measure.densify(path, CHECK_STEP)[0]
+                            ).collision
+                        )
                         colliding += int(hit.any())
                     stats[name] = (times, solved + int(ok), colliding)
             for name in planned:

@@ -11,12 +11,12 @@ OMPL's Python bindings (the ``ompl`` package) do not expose T-RRT, and a Python 
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 
 import safeplan as sp
 from safeplan import _core
+from safeplan.benchmark import ompl_peer
 from safeplan.cli.bench import machine
 
 START = np.array([0.0, 0.2, -0.4, 0.0, 0.0, 0.0])
@@ -93,23 +93,8 @@ def _ompl(scene, planner, start, goal_q, goal, seconds):
 
     si.setStateValidityChecker(valid)
     si.setup()
-    pdef = ob.ProblemDefinition(si)
-    s0, s1 = space.allocState(), space.allocState()
-    for i in range(3):
-        s0[i], s1[i] = float(start[i]), float(goal_q[i])
-    pdef.setStartAndGoalStates(s0, s1)
-    pdef.setOptimizationObjective(DangerObjective(si))
-    rrt = og.RRTstar(si)
-    rrt.setProblemDefinition(pdef)
-    rrt.setup()
-    t0 = time.perf_counter()
-    solved = rrt.solve(seconds)
-    elapsed = time.perf_counter() - t0
-    if not solved or not pdef.hasExactSolution():
-        return None, elapsed
-    path = pdef.getSolutionPath()
-    qs = np.array([q_of(path.getState(i)) for i in range(path.getStateCount())])
-    return qs, elapsed
+    objective = DangerObjective(si)
+    return ompl_peer.solve(space, si, start[:3], goal_q[:3], og.RRTstar, seconds, q_of, objective)
 
 
 def _goal_configuration(planner, scene, start, goal):
