@@ -69,9 +69,9 @@ def test_permissible_speed_falls_as_the_robot_mass_grows():
     assert np.all(np.diff(v) < 0)
 
 
-def test_the_face_allows_no_transient_contact_unless_asked():
+def test_the_face_allows_no_transient_contact_when_read_as_the_standard():
     face = iso.load_body_model().region("face")
-    assert float(iso.permissible_speed(face, 10.0)) == 0.0
+    assert float(iso.permissible_speed(face, 10.0, allow_head_contact=False)) == 0.0
     mu = 1 / (1 / 4.4 + 1 / 10.0)
     assert float(iso.permissible_speed(face, 10.0, allow_head_contact=True)) == pytest.approx(
         65 / math.sqrt(mu * 75_000)

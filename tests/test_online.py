@@ -209,12 +209,16 @@ def test_engine_safety_step_agrees_with_numpy_and_the_danger_criterion(handover)
     lo, hi = (np.array(sf.scene.robot.limits[k]) for k in ("lower", "upper"))
     for i in range(0, 200, 7):
         q = rng.uniform(lo, hi)
-        d, _, p, _, _, com, i_s = safety.stepper.step(list(q), i, 0.01)
+        d, _, p, _, _, com, i_s, danger, _ = safety.stepper.step(list(q), i, 0.01)
         ref = person_distance(safety.balls(q), prims.capsules[i], prims.boxes[i])
         assert d == pytest.approx(ref[0], abs=1e-9) and p == ref[2]
-        assert safety._danger_of(i_s, com, prims.com[i]) == pytest.approx(
-            safety.danger(q, prims.com[i])
-        )
+        d_cm = float(np.linalg.norm(sf.scene.robot.center_of_mass(q) - prims.com[i]))
+        k = (safety.d_min * safety.d_max / (safety.d_min - safety.d_max)) ** 2  # eq. 7
+        f_cm = k * (1 / d_cm - 1 / safety.d_max) ** 2 if d_cm <= safety.d_max else 0.0
+        eq8 = float(sf.scene.robot.scalar_inertia(q)) / safety.i_max * f_cm
+        assert danger == pytest.approx(eq8, rel=1e-9, abs=1e-12)
+        assert safety.danger(q, prims.com[i]) == pytest.approx(danger, rel=1e-12)
+        assert i_s == pytest.approx(float(sf.scene.robot.scalar_inertia(q)), rel=1e-9)
 
 
 def test_engine_distance_never_exceeds_the_finest_balls_distance(handover):

@@ -15,10 +15,17 @@ from .body_model import BodyModel, IsoRegion, load_body_model
 from .criterion import IsoDanger, distance_factor, iso_danger
 from .margins import ROBOT_MASS_MODES, IsoMargins, RegionMargin, margins
 from .nearest import Nearest, nearest_ball, nearest_per_sample
-from .speed import iso_robot_mass, permissible_speed, reduced_mass, transient_force
+from .speed import (
+    ALLOW_HEAD_CONTACT,
+    iso_robot_mass,
+    permissible_speed,
+    reduced_mass,
+    transient_force,
+)
 from .timing import SPEED_LIMITS, IsoTiming, iso_time
 
 __all__ = [
+    "ALLOW_HEAD_CONTACT",
     "ROBOT_MASS_MODES",
     "SPEED_LIMITS",
     "BodyModel",

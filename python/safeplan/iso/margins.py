@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import InputError, SceneError, invalid
 from .body_model import BodyModel, IsoRegion, load_body_model
 from .nearest import nearest_per_sample, robot_balls, world_points
-from .speed import iso_robot_mass, permissible_speed
+from .speed import ALLOW_HEAD_CONTACT, iso_robot_mass, permissible_speed
 
 #: How m_R is found: the reflected mass at the nearest point along the direction to the
 #: region, or the standard's M/2 + m_L (A.3.2).
@@ -164,7 +164,7 @@ def margins(
     dt: float | None = None,
     robot_mass: str = "effective",
     payload: float = 0.0,
-    allow_head_contact: bool = False,
+    allow_head_contact: bool = ALLOW_HEAD_CONTACT,
     body_model: BodyModel | None = None,
     level: int | None = None,
 ) -> IsoMargins:
@@ -174,7 +174,8 @@ def margins(
     robot_mass: "effective" (m_R the reflected mass at the nearest point along the direction
     to the region, the default) or "iso" (the standard's M/2 + m_L, m_L = ``payload`` [kg]).
     allow_head_contact: hold the skull and face, where the standard allows no transient
-    contact (v_max = 0), to their quasi-static force instead (ours). body_model: the shipped
+    contact (v_max = 0), to their quasi-static force instead (ours; the default,
+    ``speed.ALLOW_HEAD_CONTACT``; False: the standard's v_max = 0). body_model: the shipped
     ISO/TS 15066 table when None. level: robot hierarchy level (the finest when None).
     """
     t, qs, qds = _samples(trajectory, dt)

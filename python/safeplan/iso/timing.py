@@ -19,8 +19,8 @@ the limit at its worst sample, more elsewhere in the step).
 The limit holds on the samples checked (every ``check_period`` [s]); between them the
 headroom covers the change of the approach speed (tests check it on samples 10x denser).
 The skull and face, where ISO/TS 15066 allows no transient contact (v_max = 0), are held to
-their quasi-static force by default here (``allow_head_contact=True``, ours): with v_max = 0
-no path that moves toward the head at all could be timed.
+their quasi-static force by default, as everywhere (``speed.ALLOW_HEAD_CONTACT``, ours): with
+v_max = 0 no path that moves toward the head at all could be timed.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ import numpy as np
 from ..errors import InputError, SceneError, invalid
 from .body_model import BodyModel
 from .margins import IsoMargins, margins
+from .speed import ALLOW_HEAD_CONTACT
 
 #: The speed limits ``Trajectory.from_path`` knows (None: only the joint limits).
 SPEED_LIMITS = ("iso_ts_15066",)
@@ -52,7 +53,11 @@ MIN_FACTOR = 1e-3
 #: The margin options of ISO timing (and of ``Trajectory.metrics(scene=...)`` on a trajectory
 #: timed without the limit, so the two compare): m_R the effective mass, no payload, the skull
 #: and face held to their quasi-static force (ours, module docstring).
-DEFAULT_OPTIONS = {"robot_mass": "effective", "payload": 0.0, "allow_head_contact": True}
+DEFAULT_OPTIONS = {
+    "robot_mass": "effective",
+    "payload": 0.0,
+    "allow_head_contact": ALLOW_HEAD_CONTACT,
+}
 #: Time between the samples checked [s] (ours: 5 ms, twice the default 100 Hz control rate).
 CHECK_PERIOD = 0.005
 
@@ -150,7 +155,7 @@ def iso_time(
     *,
     robot_mass: str = "effective",
     payload: float = 0.0,
-    allow_head_contact: bool = True,
+    allow_head_contact: bool = ALLOW_HEAD_CONTACT,
     body_model: BodyModel | None = None,
     check_period: float = CHECK_PERIOD,
 ):
