@@ -6,12 +6,20 @@ Ray with the answers of the local processes."""
 
 from __future__ import annotations
 
+import base64
+import html as html_lib
 import inspect
+import io
+import json
+import re
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
 
 from safeplan import iso
+from safeplan.data import scene_path
 from safeplan.online.compare import _plan
 from safeplan.online.motion import scripted_motion
 from safeplan.online.safety import SafetyModule, SafetySettings
@@ -110,3 +118,118 @@ def test_step_danger_is_the_engines_and_the_distance_numpys(handover):
         assert a.danger == pytest.approx(safety.danger(q, prims.com[i]), rel=1e-12)
         ref = person_distance(safety.balls(q), prims.capsules[i], prims.boxes[i])
         assert a.distance == pytest.approx(ref[0], abs=1e-9)
+
+
+# ----- the episode's report and animation ------------------------------------------------------
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def _doc_of(page: str) -> dict:
+    m = re.search(r'<script type="application/json" id="safeplan-data">(.*?)</script>', page, re.S)
+    assert m is not None
+    return json.loads(m[1])
+
+
+@pytest.fixture(scope="module")
+def run_folder(tmp_path_factory):
+    from safeplan.cli import main
+
+    out = tmp_path_factory.mktemp("run") / "walk"
+    scene = str(scene_path("planar_handover"))
+    assert main(["run", scene, "--motion", "walk_past", "--seed", "2", "--out", str(out)]) == 0
+    return out
+
+
+def test_run_writes_the_log_the_animation_and_the_report(run_folder):
+    from safeplan.cli.run import OUTPUTS
+
+    names = {p.name for p in run_folder.iterdir()}
+    assert {"log.csv", "summary.json", "motion.csv", "report.html", "episode.png",
+            "animation.html"} <= names  # fmt: skip
+    assert all(any(p.match(g) for g in OUTPUTS) for p in run_folder.iterdir())
+    report = (run_folder / "report.html").read_text()
+    summary = json.loads((run_folder / "summary.json").read_text())
+    assert 'id="episode-summary"' in report and 'id="episode-actions"' in report
+    assert 'src="episode.png"' in report and 'src="animation.html"' in report
+    assert f"<td>{summary['protective_stops']}</td>" in report
+    assert (run_folder / "episode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_animation_holds_the_executed_poses_and_the_moving_person(run_folder):
+    from safeplan.online.motion import read_motion
+    from safeplan.viewer.document import _poses
+    from safeplan.viewer.episode import sample_indices
+
+    sf = _plan("planar_handover").scene_file
+    doc = _doc_of((run_folder / "animation.html").read_text())
+    log = np.loadtxt(run_folder / "log.csv", delimiter=",", skiprows=1, usecols=range(4))
+    t, q = log[:, 0], log[:, 1:4]
+    pick = sample_indices(t)
+    (entry,) = doc["plans"]
+    assert entry["t"] == pytest.approx(t[pick] - t[0], abs=1e-3)
+    np.testing.assert_allclose(entry["poses"], _poses(sf.scene.robot, q[pick]), atol=2e-4)
+    assert not any(o["kind"] == "person" for o in doc["objects"])  # the static person is out
+    prims, _ = read_motion(run_folder / "motion.csv").at(t[pick])
+    n_c, n_b = doc["moving"]["capsules"], doc["moving"]["boxes"]
+    people = np.array(entry["people"])
+    assert people.shape == (len(pick), 7 * n_c + 15 * n_b)
+    np.testing.assert_allclose(people[:, : 7 * n_c], prims.capsules.reshape(len(pick), -1),
+                               atol=2e-4)  # fmt: skip
+    assert np.ptp(people[:, 0]) > 0.1  # the person walks
+    assert len(entry["actions"]) == len(pick) and entry["actions"][0] in ("follow", "stop")
+
+
+def test_a_failing_report_leaves_the_earlier_folder_as_it_was(run_folder, tmp_path, monkeypatch):
+    import safeplan.report.episode as report
+    from safeplan.cli import main
+
+    out = tmp_path / "copy"
+    shutil.copytree(run_folder, out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def broken(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(report, "episode_plot", broken)
+    scene = str(scene_path("planar_handover"))
+    assert main(["run", scene, "--motion", "reach", "--out", str(out)]) == 3
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert [p.name for p in tmp_path.iterdir()] == ["copy"]  # no temporary left
+
+
+def test_action_spells_cover_the_steps_in_runs():
+    from safeplan.report.episode import action_rows, action_spells
+
+    t = np.arange(6) * 0.01
+    acts = ["follow", "follow", "stop", "stop", "follow", "deviate"]
+    spells = action_spells(t, acts)
+    assert [a for a, _, _ in spells] == ["follow", "stop", "follow", "deviate"]
+    assert spells[1][1:] == pytest.approx((0.02, 0.04))
+    rows = {r["action"]: r for r in action_rows(t, acts)}
+    assert rows["follow"]["spells"] == 2 and rows["follow"]["time [s]"] == pytest.approx(0.03)
+    assert sum(r["time [s]"] for r in rows.values()) == pytest.approx(0.06)
+
+
+def _png(url: str) -> np.ndarray:
+    from PIL import Image
+
+    data = base64.b64decode(url.split(",", 1)[1])
+    return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"), dtype=int)
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs chromium (headless) to run the page")
+def test_in_headless_chromium_the_person_moves_with_the_slider(run_folder):
+    page = run_folder / "animation.html"
+    cmd = [
+        CHROMIUM, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader", "--disable-extensions", "--window-size=900,600",
+        "--dump-dom", f"{page.as_uri()}#probe=1",
+    ]  # fmt: skip
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=120).stdout
+    status = re.search(r'<p id="status"[^>]*>(.*?)</p>', dom, re.S)
+    assert status is not None and status[1] == "ready", html_lib.unescape(dom[-2000:])
+    probe = re.search(r'<pre id="probe"[^>]*>(.*?)</pre>', dom, re.S)[1]
+    shots = json.loads(html_lib.unescape(probe))
+    end, start = _png(shots["hidden"]), _png(shots["hiddenStart"])  # the robot hidden
+    assert (np.abs(end - start).sum(-1) > 30).mean() > 0.01  # the person moved

@@ -74,12 +74,15 @@ def global_plan(sf) -> GlobalPlan:
 class Episode:
     """One run: ``log`` (column name -> (steps,) or (steps, dof) array), ``actions`` (one per
     step), ``summary`` (min distance, contacts, stops, completion, time ...), and the
-    replanned segments as ``Samples``."""
+    replanned segments as ``Samples``; ``plan`` and ``stream``, what ``run`` ran it on (None
+    from ``run_episode``), so that the commands can draw it."""
 
     log: dict
     actions: list[str]
     summary: dict
     replanned: list = field(default_factory=list)
+    plan: GlobalPlan | None = field(default=None, repr=False, compare=False)
+    stream: KeypointStream | None = field(default=None, repr=False, compare=False)
 
     def csv_text(self, joint_names) -> str:
         buf = io.StringIO()
@@ -261,6 +264,7 @@ def run(
     plan = plan or global_plan(sf)
     stream = _stream(sf, plan, motion, seed)
     ep = run_episode(plan, stream, executive, approval=approval)
+    ep.plan, ep.stream = plan, stream
     if out is not None:
         write_episode(ep, plan, stream, out)
     return ep
@@ -282,16 +286,24 @@ OUTPUTS = ("log.csv", "summary.json", "motion.csv", "trajectory_*.json")
 
 
 def write_episode(ep: Episode, plan: GlobalPlan, stream: KeypointStream, out) -> Path:
+    """Writes the folder ``out`` whole (``OUTPUTS``): the log, summary, motion, trajectories."""
+    with atomic.folder(out, owns=OUTPUTS) as tmp:
+        write_episode_files(ep, plan, stream, tmp)
+    return Path(out)
+
+
+def write_episode_files(ep: Episode, plan: GlobalPlan, stream: KeypointStream, folder) -> None:
+    """Writes ``OUTPUTS`` into ``folder``, a folder being written whole (``atomic.folder``), so
+    that a command can add its own files to the same folder before it is put in place."""
+    tmp = Path(folder)
     names = plan.scene_file.scene.robot.joint_names or [
         f"joint{i + 1}" for i in range(plan.scene_file.scene.robot.dof)
     ]
-    with atomic.folder(out, owns=OUTPUTS) as tmp:
-        (tmp / "log.csv").write_text(ep.csv_text(names))
-        atomic.write_json(tmp / "summary.json", ep.summary)
-        (tmp / "motion.csv").write_text(stream.to_csv_text())
-        for k, s in enumerate(ep.replanned):
-            atomic.write_json(tmp / f"trajectory_{k}.json", joint_trajectory(s))
-    return Path(out)
+    (tmp / "log.csv").write_text(ep.csv_text(names))
+    atomic.write_json(tmp / "summary.json", ep.summary)
+    (tmp / "motion.csv").write_text(stream.to_csv_text())
+    for k, s in enumerate(ep.replanned):
+        atomic.write_json(tmp / f"trajectory_{k}.json", joint_trajectory(s))
 
 
 def samples_of(follower: PathFollower, names) -> Samples:

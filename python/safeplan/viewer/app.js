@@ -166,6 +166,34 @@
     }
     scene.add(new T.AxesHelper(0.2));
 
+    // ---- a person who moves (an episode, doc.moving): per sample, capsules [a, b, r] then
+    // boxes [centre, half extents, world_from_box row-major], placed at t by applyPeople. A
+    // capsule keeps the shape of the first sample, scaled to each sample's length and radius
+    // (a body segment's length barely changes) ----
+    const moving = doc.moving || null;
+    const movingParts = { capsules: [], boxes: [] };
+    if (moving && doc.plans.length && doc.plans[0].people) {
+      const mat = material(COLORS.person, 0.7);
+      const first = doc.plans[0].people[0];
+      const cube = new T.BoxGeometry(1, 1, 1);
+      for (let k = 0; k < moving.capsules; k++) {
+        const o = 7 * k, r = first[o + 6];
+        const length = Math.hypot(first[o + 3] - first[o], first[o + 4] - first[o + 1],
+          first[o + 5] - first[o + 2]);
+        const m = new T.Mesh(new T.CapsuleGeometry(r, length, 6, 16), mat);
+        scene.add(m);
+        layers.objects.push(m);
+        movingParts.capsules.push({ mesh: m, r, length });
+      }
+      for (let k = 0; k < moving.boxes; k++) {
+        const m = new T.Mesh(cube, mat);
+        m.matrixAutoUpdate = false;
+        scene.add(m);
+        layers.objects.push(m);
+        movingParts.boxes.push(m);
+      }
+    }
+
     // ---- controls ----
     const state = { plan: 0, t: 0, level: doc.level, playing: false };
     const planSelect = el('plan');
@@ -210,11 +238,36 @@
       return [lo, hi, (t - ts[lo]) / (ts[hi] - ts[lo])];
     }
 
+    const yAxis = new T.Vector3(0, 1, 0), va = new T.Vector3(), vb = new T.Vector3();
+    function applyPeople(p, i, j, u) {
+      if (!moving || !p.people) return;
+      const A = p.people[i], B = p.people[j];
+      const v = (k) => A[k] + u * (B[k] - A[k]);
+      movingParts.capsules.forEach((c, k) => {
+        const o = 7 * k, r = v(o + 6);
+        va.set(v(o), v(o + 1), v(o + 2));
+        vb.set(v(o + 3), v(o + 4), v(o + 5));
+        const axis = vb.clone().sub(va), length = axis.length();
+        c.mesh.position.copy(va).add(vb).multiplyScalar(0.5);
+        if (length > 1e-9) c.mesh.quaternion.setFromUnitVectors(yAxis, axis.normalize());
+        const across = c.r > 0 ? r / c.r : 1;
+        c.mesh.scale.set(across, (length + 2 * r) / Math.max(c.length + 2 * c.r, 1e-9), across);
+      });
+      movingParts.boxes.forEach((m, k) => {
+        const o = 7 * moving.capsules + 15 * k;
+        const c = [v(o), v(o + 1), v(o + 2)], size = [2 * v(o + 3), 2 * v(o + 4), 2 * v(o + 5)];
+        const r = (row, col) => v(o + 6 + 3 * row + col) * size[col];
+        m.matrix.set(r(0, 0), r(0, 1), r(0, 2), c[0], r(1, 0), r(1, 1), r(1, 2), c[1],
+          r(2, 0), r(2, 1), r(2, 2), c[2], 0, 0, 0, 1);
+      });
+    }
+
     const qa = new T.Quaternion(), qb = new T.Quaternion();
     function applyPose() {
       const p = plan();
       if (!p) return;
       const [i, j, u] = locate(p, state.t);
+      applyPeople(p, i, j, u);
       const A = p.poses[i], B = p.poses[j];
       for (let f = 1; f <= dof; f++) {
         const k = 7 * (f - 1);
@@ -260,7 +313,10 @@
       const p = plan();
       if (!p) { el('readout').textContent = 'no plan'; return; }
       const d = value(p.danger, p), c = value(p.clearance, p);
+      const [i, j, u] = locate(p, state.t);
+      const action = p.actions ? `  ${p.actions[u < 0.5 ? i : j]}` : '';
       el('readout').textContent = `t = ${state.t.toFixed(2)} / ${p.duration.toFixed(2)} s` +
+        action +
         `  danger ${d === null ? '-' : d.toFixed(4)}` +
         `  clearance ${c === null ? '-' : c.toFixed(3) + ' m'}` +
         (p.excluded.length ? `  (not obstacles: ${p.excluded.join(', ')})` : '');
@@ -378,7 +434,8 @@
     }
 
     // For the tests (#probe=1): the canvas at the slider's start and end, moved as a user
-    // moves it (an input event), and with the robot hidden, as PNG data URLs in #probe.
+    // moves it (an input event), and with the robot hidden (at the end, then at the start), as
+    // PNG data URLs in #probe.
     function probe() {
       const snap = () => { render(); return canvas.toDataURL('image/png'); };
       const slide = (v) => { slider.value = String(v); slider.dispatchEvent(new Event('input')); };
@@ -389,6 +446,8 @@
       shots.end = snap();
       frames.forEach((g) => { g.visible = false; });
       shots.hidden = snap();
+      slide(0);
+      shots.hiddenStart = snap(); // a person who moves (doc.moving) differs from shots.hidden
       frames.forEach((g) => { g.visible = true; });
       render();
       const out = document.createElement('pre');
