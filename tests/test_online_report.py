@@ -233,3 +233,70 @@ def test_in_headless_chromium_the_person_moves_with_the_slider(run_folder):
     shots = json.loads(html_lib.unescape(probe))
     end, start = _png(shots["hidden"]), _png(shots["hiddenStart"])  # the robot hidden
     assert (np.abs(end - start).sum(-1) > 30).mean() > 0.01  # the person moved
+
+
+# ----- the benchmark: the step in the engine, the comparison as a report section --------------
+
+
+def test_engine_loop_times_every_step_and_leaves_the_stepper_usable(handover):
+    safety, prims = _module(handover)
+    path = np.vstack(handover.paths)
+    ns = safety.stepper.time_steps(path, 300, 0.01)
+    assert len(ns) == 300 and min(ns) > 0
+    safety.stepper.reset()
+    d = safety.stepper.step(list(path[0]), 0, 0.01)[0]
+    ref = person_distance(safety.balls(path[0]), prims.capsules[0], prims.boxes[0])[0]
+    assert d == pytest.approx(ref, abs=1e-9)
+    with pytest.raises(Exception, match="qs"):
+        safety.stepper.time_steps(np.zeros((2, 5)), 10, 0.01)
+
+
+def test_bench_online_step_prints_the_engine_beside_python_and_numpy(tmp_path, capsys):
+    from safeplan.cli import main
+
+    out = tmp_path / "bench"
+    argv = ["bench", "online", "--step", "--scenes", "planar_handover", "--report", str(out)]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    head = next(line for line in text.splitlines() if line.startswith("scene"))
+    assert "engine loop" in head and "Python call" in head and "numpy" in head
+    row = next(line for line in text.splitlines() if line.startswith("planar_handover"))
+    loop, _, call, _, peer, _ = map(float, row.split()[1:])
+    assert 0 < loop and 0 < call and 0 < peer
+    results = json.loads((out / "results.json").read_text())
+    assert results["steps"][0]["scene"] == "planar_handover" and results["comparison"] == []
+    assert 'id="online-step"' in (out / "report.html").read_text()
+
+
+@pytest.fixture(scope="module")
+def small_comparison():
+    from safeplan.online.compare import compare
+
+    return compare(1, workers=2, backend="process", scenes=("planar_handover",),
+                   motions=("reach",))  # fmt: skip
+
+
+def test_the_comparison_is_a_report_section_with_a_row_per_executive(small_comparison):
+    from safeplan.online.compare import table
+    from safeplan.online.executive import EXECUTIVES
+    from safeplan.report.episode import comparison_section
+
+    rows = table(small_comparison)
+    section = comparison_section(rows, "3 episodes")
+    assert section.count("<tr>") == 1 + len(EXECUTIVES)
+    for r in rows:
+        assert f'<td class="l">{r["executive"]}</td>' in section
+        assert f'<td class="l">{r["completed"]:.0%}</td>' in section
+
+
+def test_a_local_ray_runs_the_episodes_with_the_answers_of_local_processes(small_comparison):
+    ray = pytest.importorskip("ray")
+    from safeplan.online.compare import compare
+
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+    try:
+        got = compare(1, workers=2, backend="ray", scenes=("planar_handover",),
+                      motions=("reach",))  # fmt: skip
+    finally:
+        ray.shutdown()
+    assert got == small_comparison
