@@ -110,6 +110,14 @@ def test_iso_mode_and_missing_effective_mass_use_half_the_robot_mass(handover):
     assert effective.v_max("right_hand", 123.0) != pytest.approx(want)
 
 
+def test_an_unknown_robot_mass_mode_is_refused_naming_it(handover):
+    from safeplan.errors import InputError
+
+    with pytest.raises(InputError, match="robot_mass") as info:
+        _module(handover, SafetySettings(robot_mass="half"))
+    assert info.value.field == "robot_mass"
+
+
 def test_step_danger_is_the_engines_and_the_distance_numpys(handover):
     safety, prims = _module(handover)
     path = np.vstack(handover.paths)

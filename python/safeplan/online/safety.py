@@ -87,7 +87,6 @@ class SafetyModule:
     person comes in each step), with the scene file's D_min and D_max."""
 
     def __init__(self, scene, cost, settings: SafetySettings | None = None):
-
         self.settings = settings or SafetySettings()
         self.robot = scene.robot
         self.static = scene.with_humans([])
