@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from safeplan import moveit, robots
 from safeplan.errors import SceneError
@@ -178,3 +179,131 @@ def test_an_object_in_another_frame_is_read_in_the_base_frame_with_a_warning(tmp
     with pytest.warns(UserWarning, match=r"w\.yaml.*frame_id = 'world'.*crate"):
         scene = moveit.read_scene(tmp_path / "w.yaml")
     assert [o.name for o in scene.obstacles] == ["crate"]
+
+
+#: A configuration of the spherized Panda where link 1 and link 7 (with the hand merged into
+#: it) overlap and no other pair does (found by seeded sampling; clearance 0.054 m without it).
+SELF_TOUCHING = [-2.91, 1.04, -0.69, -2.8, 0.28, 1.36, 0.63]
+
+ACM_SCENE = """
+world:
+  collision_objects:
+    - id: crate
+      primitives: [{type: box, dimensions: [0.1, 0.1, 0.1]}]
+      primitive_poses: [{position: [2.0, 0.0, 0.5]}]
+allowed_collision_matrix:
+  entry_names: [panda_link1, panda_hand, crate]
+  entry_values:
+    - [false, true, false]
+    - [true, false, true]
+    - [false, true, false]
+"""
+
+
+@pytest.mark.skipif(not MBM.is_dir(), reason="the spherized Panda is not present")
+def test_the_allowed_collision_matrix_lets_its_link_pairs_touch(tmp_path):
+    from safeplan.scene import load_scene
+
+    (tmp_path / "acm.yaml").write_text(ACM_SCENE)
+    with pytest.warns(
+        UserWarning, match=r"acm\.yaml.*object 'crate' with 'panda_hand'.*not applied"
+    ):
+        ms = moveit.read_scene(tmp_path / "acm.yaml")
+    assert ms.link_pairs == [("panda_hand", "panda_link1")]
+    plain, allowed = panda(), robots.from_urdf(
+        MBM / "panda_spherized.urdf", "panda_link0", "panda_grasptarget",
+        allow_massless=True, allowed_pairs=ms.link_pairs,
+    )  # fmt: skip
+    assert bool(Scene(plain).self_distance(SELF_TOUCHING).collision)
+    assert not bool(Scene(allowed).self_distance(SELF_TOUCHING).collision)
+    # A scene file naming the MoveIt scene applies the matrix the same way.
+    text = f'start = {SELF_TOUCHING}\n[robot]\nurdf = "{MBM / "panda_spherized.urdf"}"\n'
+    text += 'base = "panda_link0"\ntip = "panda_grasptarget"\n[moveit]\nscene = "acm.yaml"\n'
+    (tmp_path / "s.toml").write_text(text)
+    with pytest.warns(UserWarning, match="crate"):
+        sf = load_scene(tmp_path / "s.toml")
+    assert not bool(sf.scene.self_distance(SELF_TOUCHING).collision)
+    # One order allowing is not enough (the matrix must be symmetric to allow).
+    (tmp_path / "half.yaml").write_text(
+        ACM_SCENE.replace(
+            "- [false, true, false]\n    - [true", "- [false, false, false]\n    - [true", 1
+        )
+    )
+    with pytest.warns(UserWarning):
+        assert moveit.read_scene(tmp_path / "half.yaml").link_pairs == []
+    # An entry that is neither an object nor a link of the URDF names the file and the entry.
+    (tmp_path / "ghost.yaml").write_text(ACM_SCENE.replace("panda_link1,", "ghost_link,"))
+    (tmp_path / "g.toml").write_text(text.replace("acm.yaml", "ghost.yaml"))
+    with (
+        pytest.warns(UserWarning),
+        pytest.raises(SceneError, match=r"g\.toml.*moveit\.scene.*ghost\.yaml.*ghost_link"),
+    ):
+        load_scene(tmp_path / "g.toml")
+
+
+def test_a_default_entry_that_allows_is_not_applied_and_warned(tmp_path):
+    text = "allowed_collision_matrix:\n  entry_names: [a]\n  entry_values: [[false]]\n"
+    text += "  default_entry_names: [a]\n  default_entry_values: [true]\n"
+    (tmp_path / "d.yaml").write_text(text)
+    with pytest.warns(UserWarning, match=r"d\.yaml.*default_entry_values.*'a'.*not applied"):
+        assert moveit.read_scene(tmp_path / "d.yaml").link_pairs == []
+
+
+def _world(*objects) -> dict:
+    return {"world": {"collision_objects": list(objects)}}
+
+
+_BOX = {"type": "box", "dimensions": [0.1, 0.1, 0.1]}
+_AT = {"position": [0, 0, 0]}
+#: (file stem, scene, where the error points: the key and the object).
+BAD_SCENES = [
+    ("plane", _world({"id": "ground", "planes": [{"coef": [0, 0, 1, 0]}]}),
+     r"collision_objects\[0\]\.planes.*ground"),
+    ("mesh_key", _world({"id": "mug", "meshes": [{"vertices": []}]}),
+     r"collision_objects\[0\]\.meshes.*mug"),
+    ("no_pose", _world({"id": "slab", "primitives": [_BOX]}),
+     r"collision_objects\[0\]\.primitive_poses.*slab"),
+    ("twice", _world(*[{"id": "a", "primitives": [_BOX], "primitive_poses": [_AT]}] * 2),
+     r"collision_objects\[1\]\.id.*'a'"),
+    ("quaternion", _world({"id": "q", "primitives": [_BOX],
+                           "primitive_poses": [{"orientation": [0, 0, 0, 0]}]}),
+     r"collision_objects\[0\]\.primitive_poses\[0\]\.orientation"),
+    ("cylinder", _world({"id": "can", "primitives": [{"type": "cylinder", "dimensions": [0.1]}],
+                         "primitive_poses": [_AT]}),
+     r"collision_objects\[0\]\.primitives\[0\]\.dimensions"),
+    ("top", ["just a list"], r"file.*expected a YAML mapping"),
+    ("acm_rows", {"allowed_collision_matrix": {"entry_names": ["a", "b"],
+                                               "entry_values": [[True, True]]}},
+     r"allowed_collision_matrix\.entry_values"),
+    ("acm_value", {"allowed_collision_matrix": {"entry_names": ["a"], "entry_values": [[1]]}},
+     r"allowed_collision_matrix\.entry_values\[0\]\[0\]"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("name", "text", "where"), BAD_SCENES, ids=[b[0] for b in BAD_SCENES])
+def test_a_bad_planning_scene_names_the_file_and_the_key(tmp_path, name, text, where):
+    (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(text))
+    with pytest.raises(SceneError, match=rf"{name}\.yaml: .*{where}"):
+        moveit.read_scene(tmp_path / f"{name}.yaml")
+
+
+def test_a_bad_motion_plan_request_names_the_file_and_the_key(tmp_path):
+    robot = robots.builtin("puma560")
+    moveit.write_request(tmp_path / "r.yaml", robot, np.zeros(6), np.zeros(6))
+    good = (tmp_path / "r.yaml").read_text()
+    last = robot.joint_names[-1]
+    cases = {
+        # An unknown joint among the goal constraints (the start's is tested above).
+        "goal_joint": ("wrist_roll".join(good.rsplit(last, 1)),
+                       r"goal_constraints\[0\]\.joint_constraints\.joint_name.*wrist_roll"),
+        "broken": ("start_state: {joint_state: [\n", r"file.*malformed YAML at line"),
+        "two_goals": (good.replace("goal_constraints:\n", "goal_constraints:\n- {}\n", 1),
+                      r"goal_constraints.*exactly one"),
+        "no_start": ("goal_constraints: []\n", r"start_state\.joint_state\.name.*no value"),
+        "not_a_number": (good.replace("position: 0.0", "position: zero", 1),
+                         r"joint_constraints\[0\]\.position"),
+    }  # fmt: skip
+    for name, (text, where) in cases.items():
+        (tmp_path / f"{name}.yaml").write_text(text)
+        with pytest.raises(SceneError, match=rf"{name}\.yaml: .*{where}"):
+            moveit.read_request(tmp_path / f"{name}.yaml", robot)

@@ -3,6 +3,9 @@ in contact at home or in nearly every seeded sample, or an SRDF's <disable_colli
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -16,6 +19,9 @@ SCENES = ["planar_handover", "puma_person", "crs_pp", "crs_rr"]
 def panda_srdf() -> str:
     srdf = sp.robots.panda_urdf_path().parents[1] / "srdf" / "panda.srdf"
     return str(srdf)
+
+
+HOME = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
 
 
 def panda(srdf=None):
@@ -71,6 +77,22 @@ def test_an_srdf_allows_its_pairs_naming_merged_links_by_their_moving_link():
     assert with_srdf < plain
     # panda_link3 / panda_hand is "Never" in the SRDF: the hand is merged into panda_link7.
     assert (2, 6) in plain and (2, 6) not in with_srdf
+
+
+def test_allowed_pairs_given_by_name_act_as_the_same_srdf_pairs():
+    text = Path(panda_srdf()).read_text()
+    pairs = re.findall(r'<disable_collisions link1="([^"]+)" link2="([^"]+)"', text)
+    assert len(pairs) > 10
+    by_name = sp.robots.from_urdf(
+        sp.robots.panda_urdf_path(), "panda_link0", "panda_hand_tcp", allowed_pairs=pairs,
+        inertia_measure="max_eigenvalue", gross_joints=4, allow_massless=True, home=HOME,
+    )  # fmt: skip
+    assert sp.Scene(by_name).core.self_pairs == sp.Scene(panda(panda_srdf())).core.self_pairs
+    with pytest.raises(sp.ModelError, match=r"allowed_pairs.*nope"):
+        sp.robots.from_urdf(
+            sp.robots.panda_urdf_path(), "panda_link0", "panda_hand_tcp",
+            allowed_pairs=[("panda_link1", "nope")], allow_massless=True, home=HOME,
+        )  # fmt: skip
 
 
 def test_an_srdf_naming_an_unknown_link_or_with_a_dtd_is_refused(tmp_path):

@@ -28,6 +28,7 @@ class Robot:
         max_jerk: float,
         max_velocity: float,
         srdf: str | None = None,
+        allowed_pairs: list[tuple[str, str]] = ...,
     ) -> Robot: ...
     @property
     def name(self) -> str: ...

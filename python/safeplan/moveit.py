@@ -3,8 +3,14 @@
 ``read_scene`` reads a ``moveit_msgs/PlanningScene``: ``world.collision_objects`` (box,
 sphere and cylinder primitives, each at its ``primitive_poses`` entry within the object's
 optional ``pose``; quaternions ``[x, y, z, w]`` or ``{x, y, z, w}``) and the
-``allowed_collision_matrix``. A cylinder's ``dimensions`` are ``[height, radius]`` along its
-local z axis and it becomes an exact :class:`~safeplan.shapes.Cylinder`. Meshes, planes and
+``allowed_collision_matrix``. Of the matrix, the pairs of robot links it allows
+(``MoveItScene.link_pairs``: entries that are no collision object, allowed in both orders)
+are applied as an SRDF's ``<disable_collisions>`` are (``robots.from_urdf(allowed_pairs=...)``:
+never checked for self-collision); a link allowed to touch an object, and a default entry
+that allows, are not applied (the engine's environment query has no per-link exceptions:
+every object stays an obstacle to every link) and read with a warning naming them. A
+cylinder's ``dimensions`` are ``[height, radius]`` along its local z axis and it becomes an
+exact :class:`~safeplan.shapes.Cylinder`. Meshes, planes and
 cones are refused with an error naming the file and the object. ``read_request`` reads a
 ``moveit_msgs/MotionPlanRequest``: ``start_state.joint_state``, the joint
 ``goal_constraints`` and ``group_name``, mapped onto a robot's joints by name. ``write_scene``
@@ -52,11 +58,25 @@ class Obstacle:
 class MoveItScene:
     """A planning scene's obstacles (one per collision object, named by its ``id``) and its
     allowed collision matrix: ``allowed[(a, b)]`` for each pair of entry names (both orders).
-    The matrix is kept and written back; the engine's own self-collision pairs are used."""
+    The matrix is kept and written back; ``link_pairs`` is what of it the engine applies."""
 
     obstacles: list[Obstacle]
     allowed: dict[tuple[str, str], bool] = field(default_factory=dict)
     name: str = ""
+    #: Every collision object id of the file (removed ones included).
+    object_ids: tuple[str, ...] = ()
+
+    @property
+    def link_pairs(self) -> list[tuple[str, str]]:
+        """The pairs of distinct entries that are no collision object and that the matrix
+        allows in both orders (robot links, to be checked by ``robots.from_urdf``), each
+        once, sorted."""
+        objects = set(self.object_ids) | {o.name for o in self.obstacles}
+        return sorted(
+            (a, b)
+            for (a, b), v in self.allowed.items()
+            if v and a < b and self.allowed.get((b, a), False) and not {a, b} & objects
+        )
 
 
 @dataclass
@@ -231,7 +251,36 @@ def read_scene(path: str | Path) -> MoveItScene:
             )
         if shapes:
             obstacles.append(Obstacle(oid, tuple(shapes)))
-    return MoveItScene(obstacles, _matrix(path, data.get("allowed_collision_matrix")), _name(data))
+    acm = data.get("allowed_collision_matrix")
+    allowed = _matrix(path, acm)
+    _warn_not_applied(path, allowed, seen, acm)
+    return MoveItScene(obstacles, allowed, _name(data), tuple(sorted(seen)))
+
+
+def _warn_not_applied(path, allowed: dict, objects: set, acm) -> None:
+    """One warning naming each (object, link) pair the matrix allows and each default entry
+    that allows: neither is applied (every object stays an obstacle to every link)."""
+    pairs = sorted(
+        (a, b) for (a, b), v in allowed.items() if v and a in objects and b not in objects
+    )
+    defaults = []
+    if isinstance(acm, dict):
+        names, values = acm.get("default_entry_names") or [], acm.get("default_entry_values")
+        if isinstance(names, list) and isinstance(values, list) and len(values) == len(names):
+            defaults = [str(n) for n, v in zip(names, values, strict=True) if v is True]
+    if pairs:
+        listed = ", ".join(f"object '{o}' with '{link}'" for o, link in pairs)
+        warnings.warn(
+            f"{Path(path).name}: allowed_collision_matrix allows {listed}: not applied (every "
+            "collision object stays an obstacle to every robot link)",
+            stacklevel=3,
+        )
+    if defaults:
+        warnings.warn(
+            f"{Path(path).name}: allowed_collision_matrix.default_entry_values allow "
+            f"{defaults}: not applied (only the matrix's pairs of robot links are)",
+            stacklevel=3,
+        )
 
 
 def _name(data: dict) -> str:

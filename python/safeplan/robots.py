@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import site
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -218,6 +219,7 @@ def from_urdf(
     max_jerk: float = 50.0,
     max_velocity: float = 1.0,
     srdf: str | Path | None = None,
+    allowed_pairs: Iterable[tuple[str, str]] = (),
     **option_overrides,
 ) -> Robot:
     """A robot from a URDF file (or URDF text): the chain from link ``base`` to link ``tip``.
@@ -233,6 +235,9 @@ def from_urdf(
     moving link stands for it, pairs with the static base are dropped, a name that is no
     link of the URDF is refused. Without it the pairs come from the model alone (adjacent,
     in contact at home or in nearly every sample: ``RobotGeometry::self_pairs``).
+    allowed_pairs: more (link1, link2) URDF link names allowed to touch, read as an SRDF's
+    pairs are (e.g. a MoveIt allowed collision matrix's, ``MoveItScene.link_pairs``); a name
+    that is no link of the URDF is a ModelError on field ``allowed_pairs``.
     """
     text = _xml_text(source, "urdf")
     srdf_text = None if srdf is None else _xml_text(srdf, "srdf")
@@ -245,6 +250,7 @@ def from_urdf(
         max_jerk,
         max_velocity,
         srdf_text,
+        [(str(a), str(b)) for a, b in allowed_pairs],
     )
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import re
 import tomllib
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -871,8 +872,18 @@ def _guard(key: str, value: Any, fn, *args, **kwargs):
         raise _Fail(_inner_key(key, e.field), e.value, _reason(e), quoted=True) from None
 
 
-def _robot(path: Path, m: RobotModel) -> Robot:
+def _robot(path: Path, m: RobotModel, moveit_scene=None, moveit_file: str = "") -> Robot:
+    """The robot; a URDF robot with the link pairs a MoveIt scene's allowed collision matrix
+    allows (``MoveItScene.link_pairs``) never checked for self-collision."""
     from . import robots
+
+    pairs = [] if moveit_scene is None else moveit_scene.link_pairs
+    if pairs and m.urdf is None:
+        warnings.warn(
+            f"moveit.scene: the allowed collision matrix's link pairs {pairs} are not applied: "
+            "they are read as URDF link names and the robot is not from a URDF",
+            stacklevel=2,
+        )
 
     if m.builtin is not None:
         return _guard("robot.builtin", m.builtin, robots.builtin, m.builtin)
@@ -887,7 +898,16 @@ def _robot(path: Path, m: RobotModel) -> Robot:
             if not srdf_path.is_file():
                 raise _Fail("robot.srdf", m.srdf, f"no such file ({srdf_path})")
             srdf = _read_text(srdf_path, "robot.srdf")
-        return _guard("robot.urdf", m.urdf, robots.from_urdf, text, m.base, m.tip, srdf=srdf)
+        try:
+            return robots.from_urdf(text, m.base, m.tip, srdf=srdf, allowed_pairs=pairs)
+        except SafeplanError as e:
+            if e.field == "allowed_pairs":
+                reason = (
+                    f"allowed_collision_matrix entry '{e.value}' is neither a collision object "
+                    "of the scene nor a link of the robot's URDF"
+                )
+                raise _Fail("moveit.scene", moveit_file, reason) from None
+            return _guard("robot.urdf", m.urdf, robots.from_urdf, text, m.base, m.tip, srdf=srdf)
     rows = [row.model_dump(exclude_unset=True) for row in m.dh or []]
     return _guard("robot.dh", rows, robots.from_dh, rows, convention=m.convention)
 
@@ -981,14 +1001,22 @@ def _goal(sf_scene: Scene, k: int, seg: SegmentModel) -> dict:
     return out
 
 
-def _moveit(path: Path, model: SceneModel, robot) -> list:
+def _moveit_scene(path: Path, model: SceneModel):
+    """The ``[moveit]`` table's planning scene (``MoveItScene``), or None."""
+    m = model.moveit
+    if m is None:
+        return None
+    if m.scene is None and m.request is None:
+        raise _Fail("moveit", {}, "give scene, request or both")
+    return None if m.scene is None else read_scene(path.parent / m.scene)
+
+
+def _moveit(path: Path, model: SceneModel, robot, moveit_scene) -> list:
     """The ``[moveit]`` table's obstacles; its request becomes the start and the task."""
     m = model.moveit
     if m is None:
         return []
-    if m.scene is None and m.request is None:
-        raise _Fail("moveit", {}, "give scene, request or both")
-    obstacles = [] if m.scene is None else read_scene(path.parent / m.scene).obstacles
+    obstacles = [] if moveit_scene is None else moveit_scene.obstacles
     if m.request is not None:
         for key in ("start", "task"):
             if key in model.model_fields_set:
@@ -1001,8 +1029,10 @@ def _moveit(path: Path, model: SceneModel, robot) -> list:
 
 
 def _build(path: Path, model: SceneModel) -> SceneFile:
-    robot = _robot(path, model.robot)
-    moveit_obstacles = _moveit(path, model, robot)
+    moveit_scene = _moveit_scene(path, model)
+    moveit_file = model.moveit.scene if moveit_scene is not None else ""
+    robot = _robot(path, model.robot, moveit_scene, moveit_file)
+    moveit_obstacles = _moveit(path, model, robot, moveit_scene)
     humans = [_human(i, h) for i, h in enumerate(model.humans)]
     names = [o.name for o in model.obstacles] + [h.name for h in model.humans]
     names += [o.name for o in moveit_obstacles]

@@ -11,7 +11,8 @@ use safeplan::inertia::{max_eigenvalue, sagittal_inertia, sagittal_normal};
 use safeplan::kinematics::{forward_kinematics_into, jacobian, Frames};
 use safeplan::math::{Mat3, Pose};
 use safeplan::robot::dh::{from_dh, DhConvention, DhRow};
-use safeplan::robot::urdf::{from_urdf_with_srdf, UrdfDefaults};
+use safeplan::robot::srdf::disabled_pairs;
+use safeplan::robot::urdf::{from_urdf_allowing, AllowedPairs, UrdfDefaults};
 use safeplan::robot::{builtin, InertiaMeasure, JointKind, JointLimits, Robot, RobotOptions};
 use safeplan::Error;
 
@@ -156,9 +157,10 @@ impl PyRobot {
     }
 
     /// A robot from URDF text: the chain from link `base` to link `tip`; `srdf` (SRDF text)
-    /// allows the link pairs its `<disable_collisions>` names to touch.
+    /// allows the link pairs its `<disable_collisions>` names to touch, and `allowed_pairs`
+    /// (URDF link names, e.g. a MoveIt allowed collision matrix's) the pairs it lists.
     #[staticmethod]
-    #[pyo3(name = "_from_urdf", signature = (xml, base, tip, options, max_acceleration, max_jerk, max_velocity, srdf = None))]
+    #[pyo3(name = "_from_urdf", signature = (xml, base, tip, options, max_acceleration, max_jerk, max_velocity, srdf = None, allowed_pairs = Vec::new()))]
     #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
     fn from_urdf(
         xml: &str,
@@ -169,10 +171,17 @@ impl PyRobot {
         max_jerk: f64,
         max_velocity: f64,
         srdf: Option<&str>,
+        allowed_pairs: Vec<(String, String)>,
     ) -> PyResult<Self> {
         guard(|| {
             let defaults = UrdfDefaults { max_acceleration, max_jerk, max_velocity };
-            from_urdf_with_srdf(xml, srdf, base, tip, defaults, options.build()?)
+            let mut allowed = Vec::new();
+            if let Some(srdf) = srdf {
+                allowed
+                    .push(AllowedPairs { source: "srdf.disable_collisions", pairs: disabled_pairs(srdf)? });
+            }
+            allowed.push(AllowedPairs { source: "allowed_pairs", pairs: allowed_pairs });
+            from_urdf_allowing(xml, &allowed, base, tip, defaults, options.build()?)
         })
         .map(|r| PyRobot { inner: Arc::new(r) })
     }

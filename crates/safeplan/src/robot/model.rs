@@ -34,7 +34,8 @@ pub struct Robot {
     /// Per joint, which parts of its transform FK may skip (derived from `joints`).
     pub joint_shapes: Vec<JointShape>,
     /// Link pairs (i < j) allowed to touch whatever the configuration, beyond adjacent ones:
-    /// an SRDF's `<disable_collisions>` (`urdf::from_urdf_with_srdf`); empty otherwise.
+    /// an SRDF's `<disable_collisions>` or a MoveIt allowed collision matrix
+    /// (`urdf::from_urdf_allowing`); empty otherwise.
     pub allowed_self_pairs: Vec<(usize, usize)>,
 }
 

@@ -73,13 +73,43 @@ pub fn from_urdf(
 }
 
 /// As [`from_urdf`], with the link pairs an SRDF's `<disable_collisions>` names allowed to
-/// touch (`Robot::allowed_self_pairs`). A name of a link merged into a moving link stands for
-/// that link; a pair with a link that does not move (the base and what is fixed to it) or is
-/// off the chain is dropped, as the robot's self-distance never checks it; a name that is no
-/// `<link>` of the URDF is refused.
+/// touch (`Robot::allowed_self_pairs`): [`from_urdf_allowing`] with the SRDF's pairs alone.
 pub fn from_urdf_with_srdf(
     xml: &str,
     srdf: Option<&str>,
+    base: &str,
+    tip: &str,
+    defaults: UrdfDefaults,
+    options: RobotOptions,
+) -> Result<Robot> {
+    let pairs = match srdf {
+        Some(srdf) => vec![AllowedPairs {
+            source: "srdf.disable_collisions",
+            pairs: super::srdf::disabled_pairs(srdf)?,
+        }],
+        None => Vec::new(),
+    };
+    from_urdf_allowing(xml, &pairs, base, tip, defaults, options)
+}
+
+/// Link pairs, named by URDF link, allowed to touch, and where they come from (the field an
+/// error names): an SRDF's `<disable_collisions>`, a MoveIt allowed collision matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AllowedPairs<'a> {
+    /// The field an unknown link name is reported under.
+    pub source: &'a str,
+    /// (link1, link2) URDF link names.
+    pub pairs: Vec<(String, String)>,
+}
+
+/// As [`from_urdf`], with every pair of `allowed` allowed to touch (`Robot::allowed_self_pairs`).
+/// A name of a link merged into a moving link stands for that link; a pair with a link that
+/// does not move (the base and what is fixed to it) or is off the chain is dropped, as the
+/// robot's self-distance never checks it; a name that is no `<link>` of the URDF is refused
+/// under its source's field.
+pub fn from_urdf_allowing(
+    xml: &str,
+    allowed: &[AllowedPairs],
     base: &str,
     tip: &str,
     defaults: UrdfDefaults,
@@ -100,13 +130,13 @@ pub fn from_urdf_with_srdf(
     let chain = tree.chain_between(base, tip)?;
     let urdf = Urdf { links: &links, joints: &joints, tree: &tree };
     let (mut robot, members) = build(&name, &urdf, &chain, defaults, options)?;
-    if let Some(srdf) = srdf {
-        let owner: HashMap<&str, usize> =
-            members.iter().enumerate().flat_map(|(i, m)| m.iter().map(move |n| (n.as_str(), i))).collect();
-        for (a, b) in super::srdf::disabled_pairs(srdf)? {
-            for n in [&a, &b] {
+    let owner: HashMap<&str, usize> =
+        members.iter().enumerate().flat_map(|(i, m)| m.iter().map(move |n| (n.as_str(), i))).collect();
+    for source in allowed {
+        for (a, b) in &source.pairs {
+            for n in [a, b] {
                 if !links.contains_key(n.as_str()) {
-                    return Err(Error::model("srdf.disable_collisions", n, "no such <link> in the URDF"));
+                    return Err(Error::model(source.source, n, "no such <link> in the URDF"));
                 }
             }
             if let (Some(&i), Some(&j)) = (owner.get(a.as_str()), owner.get(b.as_str())) {
@@ -115,9 +145,9 @@ pub fn from_urdf_with_srdf(
                 }
             }
         }
-        robot.allowed_self_pairs.sort_unstable();
-        robot.allowed_self_pairs.dedup();
     }
+    robot.allowed_self_pairs.sort_unstable();
+    robot.allowed_self_pairs.dedup();
     Ok(robot)
 }
 
