@@ -14,6 +14,7 @@ planned. The spherized Panda (``panda_spherized.urdf`` beside the archive) is th
 from __future__ import annotations
 
 import argparse
+import math
 import tarfile
 import tempfile
 import time
@@ -22,13 +23,14 @@ from pathlib import Path
 import numpy as np
 
 from ... import moveit, robots
-from ...benchmark import measure, ompl_peer
+from ...benchmark import mbm_person, measure, ompl_peer
 from ...planner import RRTConnectPlanner, SamplingSettings
 from ...scene import Scene
 from .. import plain
 from . import machine
 
 ARCHIVE = "panda-table_pick-box-bookshelf_small.tar.bz2"
+TIP = "panda_grasptarget"
 FAMILIES = ("table_pick", "box", "bookshelf_small")
 FINGERS = ("panda_finger_joint1", "panda_finger_joint2")
 #: The planners of the table: ours with its default shortcuts, ours without, OMPL's.
@@ -83,9 +85,27 @@ def _row(name: str, family: str, n: int, times: list, solved: int, colliding: in
     )
 
 
+def _robots(build):
+    """``robot_for(scene)``: the robot with the scene's allowed link pairs
+    (``MoveItScene.link_pairs``, applied as an SRDF's), built once per distinct matrix."""
+    cache: dict = {}
+
+    def robot_for(ms: moveit.MoveItScene):
+        key = tuple(ms.link_pairs)
+        if key not in cache:
+            cache[key] = build(key)
+        return cache[key]
+
+    return robot_for
+
+
 def run(data: Path, families, count: int, seconds: float, seed: int, levels: int, peer: bool):
     urdf = data / "panda_spherized.urdf"
-    robot = robots.from_urdf(urdf, "panda_link0", "panda_grasptarget", allow_massless=True)
+    robot_for = _robots(
+        lambda pairs: robots.from_urdf(
+            urdf, "panda_link0", TIP, allowed_pairs=pairs, allow_massless=True
+        )
+    )
     print(f"MotionBenchMaker, {count} problems per family, {seconds:g} s each; {machine()}")
     print(
         f"{'family':16s} {'planner':28s} {'valid':>5s} {'solved':>6s} {'':>7s} "
@@ -100,6 +120,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
             valid = skipped = 0
             for k in range(1, count + 1):
                 ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
+                robot = robot_for(ms)
                 req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
                 scene = Scene(robot, obstacles=ms.obstacles, levels=levels)
                 # Our planner checks self-collision by default: an end touching itself is not
@@ -146,6 +167,182 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
     )
 
 
+# ----- --person: the danger-aware planner against the danger-blind one ------------------------
+
+#: Time the danger-aware planner's anytime optimisation gets within the limit [s] (ours).
+IMPROVE_TIME = 0.25
+#: Relative margin under which a danger counts as lower (rounding) (ours).
+LOWER = 1e-9
+
+
+def _aware(seed: int, seconds: float) -> SamplingSettings:
+    """RRT-Connect with its danger-aware shortcuts (on where the scene has people) and the
+    anytime optimisation of the safe planner's objective (``improve_time``) on."""
+    return SamplingSettings(seed=seed, time_limit=seconds, improve_time=min(IMPROVE_TIME, seconds))
+
+
+def _blind(seed: int, seconds: float) -> SamplingSettings:
+    """The same search and shortcuts in a scene where the person is a plain obstacle."""
+    return SamplingSettings(seed=seed, time_limit=seconds)
+
+
+def _timed(scene: Scene, sampling: SamplingSettings, start, goal, seconds: float):
+    """(path or None, wall time [s], solved within ``seconds``)."""
+    t0 = time.perf_counter()
+    r = RRTConnectPlanner(sampling=sampling).plan(scene, start, {"configuration": goal})
+    elapsed = time.perf_counter() - t0
+    path = np.asarray(r.path) if r.status == "solved" else None
+    return path, elapsed, path is not None and elapsed <= seconds
+
+
+def _ratio(aware: float, blind: float) -> float | None:
+    """aware / blind; None when neither path meets any danger, inf when only aware's does."""
+    if blind > 0.0:
+        return aware / blind
+    return None if aware <= 0.0 else math.inf
+
+
+def _spread(values) -> str:
+    v = np.asarray([x for x in values if x is not None], dtype=float)
+    if not v.size:
+        return f"{'-':>8s} {'-':>8s} {'-':>7s}"
+    lower = 100.0 * float(np.mean(v < 1.0 - LOWER))
+    p90 = np.percentile(v, 90, method="higher")
+    return f"{np.median(v):8.3f} {p90:8.3f} {lower:6.1f}%"
+
+
+class _Family:
+    """One family's counts, times and per-problem danger ratios."""
+
+    def __init__(self):
+        self.valid = self.placed = self.seated = 0
+        self.times = {"aware": [], "blind": []}
+        self.solved = {"aware": 0, "blind": 0}
+        self.colliding = {"aware": 0, "blind": 0}
+        self.max_ratio: list = []
+        self.mean_ratio: list = []
+        self.no_danger = 0
+
+    def rows(self, family: str) -> list[str]:
+        out = []
+        for name, label in (("aware", "danger-aware"), ("blind", "danger-blind")):
+            t = np.asarray(self.times[name] or [np.nan]) * 1e3
+            out.append(
+                f"{family:16s} {label:13s} {self.valid:5d} {self.placed:6d} {self.seated:6d} "
+                f"{self.solved[name]:6d} "
+                f"{np.median(t):9.2f} {np.percentile(t, 95):9.2f} {self.colliding[name]:9d}"
+            )
+        return out
+
+    def ratio_row(self, family: str) -> str:
+        both = len(self.max_ratio)
+        return (
+            f"{family:16s} {both:5d} {_spread(self.max_ratio)} {_spread(self.mean_ratio)} "
+            f"{self.no_danger:9d}"
+        )
+
+
+def person_run(
+    data: Path, families, count: int, seconds: float, seed: int, levels: int, per_problem: bool
+):
+    """``--person``: per problem a person (``benchmark.mbm_person``), the danger-aware and the
+    danger-blind planner on the same problem, both paths re-measured every 0.01 rad
+    (``benchmark.measure.dense_measure``: the product criterion, eq. 8, with the default
+    ``CostSettings``)."""
+    urdf = data / "panda_spherized.urdf"
+    robot_for = _robots(lambda pairs: mbm_person.panda_with_mass(urdf, TIP, pairs))
+    print(
+        f"MotionBenchMaker with a person, {count} problems per family, {seconds:g} s each, "
+        f"seed {seed}; {machine()}"
+    )
+    print(f"person placement (ours): {mbm_person.parameters()}")
+    print(
+        f"danger-aware: RRT-Connect, danger-aware shortcuts, improve_time {IMPROVE_TIME:g} s; "
+        "danger-blind: the same search and shortcuts, the person a plain obstacle"
+    )
+    header = f"{'family':16s} {'planner':13s} {'valid':>5s} {'placed':>6s} {'seated':>6s} "
+    header += f"{'solved':>6s} "
+    print(header + f"{'median ms':>9s} {'p95 ms':>9s} {'colliding':>9s}")
+    stats = {}
+    with tempfile.TemporaryDirectory() as tmp, tarfile.open(data / ARCHIVE) as tar:
+        tar.extractall(tmp, filter="data")
+        for family in families:
+            folder = Path(tmp) / "problems" / f"{family}_panda"
+            fam = stats[family] = _Family()
+            for k in range(1, count + 1):
+                line = _person_problem(folder, FAMILIES.index(family), k, robot_for, fam,
+                                       seed, seconds, levels)  # fmt: skip
+                if per_problem and line:
+                    print(f"  {family} {k}: {line}")
+            for row in fam.rows(family):
+                print(row)
+    print(
+        "valid: start and goal free; placed: of those, with a person placed (seated: how "
+        "many sit); solved: within the limit; times: wall per problem (unsolved at the "
+        "limit); colliding: paths in collision by the dense re-measure"
+    )
+    print("\nper-problem ratio danger-aware / danger-blind (both solved), every 0.01 rad:")
+    print(
+        f"{'family':16s} {'both':>5s} {'max med':>8s} {'max p90':>8s} {'lower':>7s} "
+        f"{'mean med':>8s} {'mean p90':>8s} {'lower':>7s} {'no danger':>9s}"
+    )
+    for family, fam in stats.items():
+        print(fam.ratio_row(family))
+    print(
+        "max/mean: of the product danger along the path; lower: share of problems where the "
+        "danger-aware path's is lower; no danger: neither path within D_max of the person"
+    )
+
+
+def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, seconds, levels):
+    """Plans problem ``k`` with a person both ways into ``fam``; a line describing it."""
+    ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
+    robot = robot_for(ms)
+    req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
+    plain = Scene(robot, obstacles=ms.obstacles, levels=levels)
+    ends = np.stack([req.start, req.goal])
+    if bool(np.any(plain.distance(ends).collision)) or bool(
+        np.any(plain.self_distance(ends).collision)
+    ):
+        return "not planned: start or goal touches our geometry"
+    fam.valid += 1
+    placed = mbm_person.place_person(seed, family, k, robot, ms.obstacles, req.start, req.goal)
+    if placed is None:
+        return "not planned: no person placed"
+    fam.placed += 1
+    fam.seated += int(placed.seated)
+    person = placed.person
+    aware_scene = Scene(robot, humans=[person], obstacles=ms.obstacles, levels=levels)
+    blind_scene = Scene(
+        robot, obstacles=[*ms.obstacles, mbm_person.person_obstacle(person)], levels=levels
+    )
+    bench = mbm_person.PersonScene(aware_scene)
+    dense = {}
+    for name, scene, settings in (
+        ("aware", aware_scene, _aware(seed + k, seconds)),
+        ("blind", blind_scene, _blind(seed + k, seconds)),
+    ):
+        path, elapsed, ok = _timed(scene, settings, req.start, req.goal, seconds)
+        fam.times[name].append(elapsed if ok else seconds)
+        fam.solved[name] += int(ok)
+        if path is not None:
+            dense[name] = measure.dense_measure(bench, path)
+            fam.colliding[name] += int(dense[name].collision or dense[name].self_collision)
+    if len(dense) < 2:
+        return f"{placed.describe()}; solved: {sorted(dense)}"
+    a, b = dense["aware"], dense["blind"]
+    rmax = _ratio(a.max_danger, b.max_danger)
+    if rmax is None:
+        fam.no_danger += 1
+        return f"{placed.describe()}; no danger on either path"
+    fam.max_ratio.append(rmax)
+    fam.mean_ratio.append(_ratio(a.mean_danger, b.mean_danger))
+    return (
+        f"{placed.describe()}; max danger {a.max_danger:.4g} / {b.max_danger:.4g}, "
+        f"mean {a.mean_danger:.4g} / {b.mean_danger:.4g}"
+    )
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="safeplan bench mbm", description=plain(__doc__))
     parser.add_argument(
@@ -161,11 +358,26 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--seed", type=int, default=0, help="seed of both planners (0)")
     parser.add_argument("--levels", type=int, default=4, help="obstacle hierarchy levels (4)")
     parser.add_argument("--no-peer", action="store_true", help="skip OMPL")
+    parser.add_argument(
+        "--person",
+        action="store_true",
+        help="a person near each goal: the danger-aware planner against the danger-blind one "
+        "(no OMPL)",
+    )
+    parser.add_argument(
+        "--per-problem", action="store_true", help="with --person: one line per problem"
+    )
     args = parser.parse_args(argv)
     families = [f for f in args.families.split(",") if f]
     unknown = [f for f in families if f not in FAMILIES]
     if unknown or not 1 <= args.problems <= 100:
         parser.error(f"families must be among {FAMILIES}; problems in [1, 100]")
+    if args.person:
+        person_run(
+            args.data, families, args.problems, args.time_limit, args.seed, args.levels,
+            args.per_problem,
+        )  # fmt: skip
+        return 0
     peer = not args.no_peer
     if peer:
         try:
