@@ -86,7 +86,10 @@ def test_bench_mbm_person_prints_both_planners_and_the_danger_ratios(capsys):
     argv = ["bench", "mbm", "--data", str(MBM), "--families", "box", "--problems", "2"]
     assert main([*argv, "--person", "--time-limit", "0.3"]) == 0
     out = capsys.readouterr().out
-    assert "danger-aware" in out and "danger-blind" in out and "person placement (ours)" in out
-    rows = [line.split() for line in out.splitlines() if line.startswith("box ")]
-    assert len(rows) == 3  # two planners, one ratio row
-    assert int(rows[2][1]) >= 1  # problems solved by both and measured
+    assert "person placement (ours)" in out
+    planners, ratios = out.split("per-problem ratio")
+    rows = [line for line in planners.splitlines() if line.startswith("box ")]
+    assert [r.split()[1] for r in rows] == ["danger-aware", "aware,", "danger-blind"]
+    measured = [line.split() for line in ratios.splitlines() if line.startswith("box ")]
+    assert len(measured) == 2  # the two danger-aware planners against the blind one
+    assert all(int(r[-9]) >= 1 for r in measured)  # "both": problems solved by both, measured

@@ -8,7 +8,19 @@ time per problem (one core, each call timed from Python), and paths that collide
 by brute force over the finest balls (``Scene.distance_brute_force``) every 0.01 rad. The
 archive is extracted to a temporary folder. Problems whose start or goal already touches our
 geometry (conservative: the finest balls stand out of a box's faces) are counted apart and not
-planned. The spherized Panda (``panda_spherized.urdf`` beside the archive) is the geometry.
+planned. The spherized Panda (``panda_spherized.urdf`` beside the archive) is the geometry;
+each scene's allowed collision matrix is applied (``MoveItScene.link_pairs``).
+
+``--person``: a seated or standing person near each goal (``benchmark.mbm_person``: drawn
+from (seed, family, problem) alone, clear of the objects, the start and the goal; the ranges,
+ours, are printed), the Panda with example-robot-data's mass properties, and on each problem
+our RRT-Connect danger-aware (its shortcuts never raise the peak danger, then the anytime
+optimisation of the safe planner's objective for ``IMPROVE_TIME``), danger-aware without the
+optimisation, and danger-blind (the person a plain obstacle: the same search and shortcuts).
+Per family: solved, times, and the median and 90th percentile of the per-problem ratios of
+the max and mean danger (product criterion, re-measured every 0.01 rad) to the danger-blind
+path's, with the share of problems where it is lower. The optimisation is bounded by time,
+so its results depend on the machine's speed; everything else is seeded and deterministic.
 """
 
 from __future__ import annotations
@@ -175,15 +187,21 @@ IMPROVE_TIME = 0.25
 LOWER = 1e-9
 
 
-def _aware(seed: int, seconds: float) -> SamplingSettings:
-    """RRT-Connect with its danger-aware shortcuts (on where the scene has people) and the
-    anytime optimisation of the safe planner's objective (``improve_time``) on."""
-    return SamplingSettings(seed=seed, time_limit=seconds, improve_time=min(IMPROVE_TIME, seconds))
+def _settings(name: str, seed: int, seconds: float) -> SamplingSettings:
+    """``aware``: RRT-Connect, its danger-aware shortcuts (on where the scene has a person) and
+    the anytime optimisation of the safe planner's objective (``improve_time``); ``shortcuts``:
+    without the optimisation; ``blind``: the same search and shortcuts in a scene where the
+    person is a plain obstacle."""
+    improve = min(IMPROVE_TIME, seconds) if name == "aware" else 0.0
+    return SamplingSettings(seed=seed, time_limit=seconds, improve_time=improve)
 
 
-def _blind(seed: int, seconds: float) -> SamplingSettings:
-    """The same search and shortcuts in a scene where the person is a plain obstacle."""
-    return SamplingSettings(seed=seed, time_limit=seconds)
+#: The planners of ``--person``: name -> label (``_settings`` says what each is).
+PERSON_PLANNERS = {
+    "aware": "danger-aware",
+    "shortcuts": "aware, no optim.",
+    "blind": "danger-blind",
+}
 
 
 def _timed(scene: Scene, sampling: SamplingSettings, start, goal, seconds: float):
@@ -203,7 +221,7 @@ def _ratio(aware: float, blind: float) -> float | None:
 
 
 def _spread(values) -> str:
-    v = np.asarray([x for x in values if x is not None], dtype=float)
+    v = np.asarray(values, dtype=float)
     if not v.size:
         return f"{'-':>8s} {'-':>8s} {'-':>7s}"
     lower = 100.0 * float(np.mean(v < 1.0 - LOWER))
@@ -212,43 +230,62 @@ def _spread(values) -> str:
 
 
 class _Family:
-    """One family's counts, times and per-problem danger ratios."""
+    """One family's counts, times and per-problem danger ratios against the blind planner."""
 
     def __init__(self):
         self.valid = self.placed = self.seated = 0
-        self.times = {"aware": [], "blind": []}
-        self.solved = {"aware": 0, "blind": 0}
-        self.colliding = {"aware": 0, "blind": 0}
-        self.max_ratio: list = []
-        self.mean_ratio: list = []
-        self.no_danger = 0
+        self.times: dict = {n: [] for n in PERSON_PLANNERS}
+        self.solved = dict.fromkeys(PERSON_PLANNERS, 0)
+        self.colliding = dict.fromkeys(PERSON_PLANNERS, 0)
+        #: Per planner but the blind one: (max ratios, mean ratios, problems with no danger).
+        self.ratios: dict = {n: ([], [], [0]) for n in PERSON_PLANNERS if n != "blind"}
+        #: Per problem with a danger-blind path that meets danger: whether its peak is at the
+        #: start or the goal (which no planner can lower).
+        self.end_peak: list[bool] = []
 
     def rows(self, family: str) -> list[str]:
         out = []
-        for name, label in (("aware", "danger-aware"), ("blind", "danger-blind")):
+        for name, label in PERSON_PLANNERS.items():
             t = np.asarray(self.times[name] or [np.nan]) * 1e3
             out.append(
-                f"{family:16s} {label:13s} {self.valid:5d} {self.placed:6d} {self.seated:6d} "
+                f"{family:16s} {label:16s} {self.valid:5d} {self.placed:6d} {self.seated:6d} "
                 f"{self.solved[name]:6d} "
                 f"{np.median(t):9.2f} {np.percentile(t, 95):9.2f} {self.colliding[name]:9d}"
             )
         return out
 
-    def ratio_row(self, family: str) -> str:
-        both = len(self.max_ratio)
+    def ratio_rows(self, family: str) -> list[str]:
+        out = []
+        ends = 100.0 * float(np.mean(self.end_peak)) if self.end_peak else float("nan")
+        for name, (rmax, rmean, none) in self.ratios.items():
+            out.append(
+                f"{family:16s} {PERSON_PLANNERS[name]:16s} {len(rmax):5d} {_spread(rmax)} "
+                f"{_spread(rmean)} {none[0]:9d} {ends:7.1f}%"
+            )
+        return out
+
+    def add(self, name: str, aware, blind) -> str:
+        """Records the ratios of planner ``name``'s dense measure ``aware`` to ``blind``'s."""
+        rmax, rmean, none = self.ratios[name]
+        r = _ratio(aware.max_danger, blind.max_danger)
+        if r is None:
+            none[0] += 1
+            return f"{name}: no danger on either path"
+        rmax.append(r)
+        rmean.append(_ratio(aware.mean_danger, blind.mean_danger))
         return (
-            f"{family:16s} {both:5d} {_spread(self.max_ratio)} {_spread(self.mean_ratio)} "
-            f"{self.no_danger:9d}"
+            f"{name}: max danger {aware.max_danger:.4g} / {blind.max_danger:.4g}, "
+            f"mean {aware.mean_danger:.4g} / {blind.mean_danger:.4g}"
         )
 
 
 def person_run(
     data: Path, families, count: int, seconds: float, seed: int, levels: int, per_problem: bool
 ):
-    """``--person``: per problem a person (``benchmark.mbm_person``), the danger-aware and the
-    danger-blind planner on the same problem, both paths re-measured every 0.01 rad
-    (``benchmark.measure.dense_measure``: the product criterion, eq. 8, with the default
-    ``CostSettings``)."""
+    """``--person``: per problem a person (``benchmark.mbm_person``), the danger-aware
+    planners and the danger-blind one on the same problem, every path re-measured every
+    0.01 rad (``benchmark.measure.dense_measure``: the product criterion, eq. 8, with the
+    default ``CostSettings``)."""
     urdf = data / "panda_spherized.urdf"
     robot_for = _robots(lambda pairs: mbm_person.panda_with_mass(urdf, TIP, pairs))
     print(
@@ -257,10 +294,11 @@ def person_run(
     )
     print(f"person placement (ours): {mbm_person.parameters()}")
     print(
-        f"danger-aware: RRT-Connect, danger-aware shortcuts, improve_time {IMPROVE_TIME:g} s; "
-        "danger-blind: the same search and shortcuts, the person a plain obstacle"
+        "danger-aware: RRT-Connect, danger-aware shortcuts, then the optimisation of the safe "
+        f"planner's objective for improve_time = {IMPROVE_TIME:g} s (ours); aware, no optim.: "
+        "without it; danger-blind: the same search and shortcuts, the person a plain obstacle"
     )
-    header = f"{'family':16s} {'planner':13s} {'valid':>5s} {'placed':>6s} {'seated':>6s} "
+    header = f"{'family':16s} {'planner':16s} {'valid':>5s} {'placed':>6s} {'seated':>6s} "
     header += f"{'solved':>6s} "
     print(header + f"{'median ms':>9s} {'p95 ms':>9s} {'colliding':>9s}")
     stats = {}
@@ -272,7 +310,7 @@ def person_run(
             for k in range(1, count + 1):
                 line = _person_problem(folder, FAMILIES.index(family), k, robot_for, fam,
                                        seed, seconds, levels)  # fmt: skip
-                if per_problem and line:
+                if per_problem:
                     print(f"  {family} {k}: {line}")
             for row in fam.rows(family):
                 print(row)
@@ -281,21 +319,25 @@ def person_run(
         "many sit); solved: within the limit; times: wall per problem (unsolved at the "
         "limit); colliding: paths in collision by the dense re-measure"
     )
-    print("\nper-problem ratio danger-aware / danger-blind (both solved), every 0.01 rad:")
+    print("\nper-problem ratio to the danger-blind path (both solved), every 0.01 rad:")
     print(
-        f"{'family':16s} {'both':>5s} {'max med':>8s} {'max p90':>8s} {'lower':>7s} "
-        f"{'mean med':>8s} {'mean p90':>8s} {'lower':>7s} {'no danger':>9s}"
+        f"{'family':16s} {'planner':16s} {'both':>5s} {'max med':>8s} {'max p90':>8s} "
+        f"{'lower':>7s} {'mean med':>8s} {'mean p90':>8s} {'lower':>7s} {'no danger':>9s} "
+        f"{'end peak':>8s}"
     )
     for family, fam in stats.items():
-        print(fam.ratio_row(family))
+        for row in fam.ratio_rows(family):
+            print(row)
     print(
         "max/mean: of the product danger along the path; lower: share of problems where the "
-        "danger-aware path's is lower; no danger: neither path within D_max of the person"
+        "planner's is lower than the danger-blind one's; no danger: neither path within "
+        "D_max of the person (no ratio); end peak: share of the danger-blind paths whose "
+        "peak is at the start or the goal configuration (no planner can lower it there)"
     )
 
 
 def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, seconds, levels):
-    """Plans problem ``k`` with a person both ways into ``fam``; a line describing it."""
+    """Plans problem ``k`` with a person by each planner into ``fam``; a line describing it."""
     ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
     robot = robot_for(ms)
     req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
@@ -318,29 +360,23 @@ def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, 
     )
     bench = mbm_person.PersonScene(aware_scene)
     dense = {}
-    for name, scene, settings in (
-        ("aware", aware_scene, _aware(seed + k, seconds)),
-        ("blind", blind_scene, _blind(seed + k, seconds)),
-    ):
-        path, elapsed, ok = _timed(scene, settings, req.start, req.goal, seconds)
+    for name in PERSON_PLANNERS:
+        scene = blind_scene if name == "blind" else aware_scene
+        sampling = _settings(name, seed + k, seconds)
+        path, elapsed, ok = _timed(scene, sampling, req.start, req.goal, seconds)
         fam.times[name].append(elapsed if ok else seconds)
         fam.solved[name] += int(ok)
         if path is not None:
             dense[name] = measure.dense_measure(bench, path)
             fam.colliding[name] += int(dense[name].collision or dense[name].self_collision)
-    if len(dense) < 2:
-        return f"{placed.describe()}; solved: {sorted(dense)}"
-    a, b = dense["aware"], dense["blind"]
-    rmax = _ratio(a.max_danger, b.max_danger)
-    if rmax is None:
-        fam.no_danger += 1
-        return f"{placed.describe()}; no danger on either path"
-    fam.max_ratio.append(rmax)
-    fam.mean_ratio.append(_ratio(a.mean_danger, b.mean_danger))
-    return (
-        f"{placed.describe()}; max danger {a.max_danger:.4g} / {b.max_danger:.4g}, "
-        f"mean {a.mean_danger:.4g} / {b.mean_danger:.4g}"
-    )
+    words = [str(placed.describe())]
+    if "blind" in dense and dense["blind"].max_danger > 0.0:
+        end = max(measure.dense_measure(bench, q[None]).max_danger for q in ends)
+        fam.end_peak.append(end >= dense["blind"].max_danger * (1.0 - LOWER))
+    for name in fam.ratios:
+        if name in dense and "blind" in dense:
+            words.append(fam.add(name, dense[name], dense["blind"]))
+    return "; ".join(words)
 
 
 def main(argv: list[str]) -> int:
