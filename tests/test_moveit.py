@@ -307,3 +307,15 @@ def test_a_bad_motion_plan_request_names_the_file_and_the_key(tmp_path):
         (tmp_path / f"{name}.yaml").write_text(text)
         with pytest.raises(SceneError, match=rf"{name}\.yaml: .*{where}"):
             moveit.read_request(tmp_path / f"{name}.yaml", robot)
+
+
+def test_link_pairs_for_a_robot_not_from_a_urdf_are_warned_not_applied(tmp_path):
+    from safeplan.scene import load_scene
+
+    acm = "allowed_collision_matrix:\n  entry_names: [link1, link3]\n"
+    acm += "  entry_values: [[false, true], [true, false]]\n"
+    (tmp_path / "acm.yaml").write_text(acm)
+    (tmp_path / "s.toml").write_text('[robot]\nbuiltin = "puma560"\n[moveit]\nscene = "acm.yaml"\n')
+    with pytest.warns(UserWarning, match=r"link pairs \[\('link1', 'link3'\)\] are not applied"):
+        sf = load_scene(tmp_path / "s.toml")
+    assert sf.scene.core.self_pairs == Scene(robots.builtin("puma560")).core.self_pairs
