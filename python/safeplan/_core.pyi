@@ -482,8 +482,9 @@ def ik_solutions(
     reference: list[float],
     joints: int,
     orientation: list[list[float]] | None = None,
-    starts: int = 600,
+    starts: int = 64,
     seed: int = 7,
+    method: str = "auto",
 ) -> list[list[float]]: ...
 def mass_matrix(robot: Robot, q: ArrayLike) -> NDArray[np.float64]: ...
 def effective_mass(

@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use safeplan::cost::Cost;
 use safeplan::geometry::Excluded;
-use safeplan::ik::{solve_all, IkGoal, IkSettings};
+use safeplan::ik::{solve_with, IkGoal, IkMethod, IkSettings};
 use safeplan::planning::{
     evaluate, hold_orientation, improve_plan, max_inertia, plan_best_first, plan_potential_field,
     plan_rrt_connect, plan_with_backwards, BackwardsReport, Goal, PlanResult, PlannerSettings, Posture,
@@ -249,9 +249,11 @@ fn report_dict<'py>(py: Python<'py>, b: &BackwardsReport) -> PyResult<Bound<'py,
 
 #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
 /// Every distinct IK solution for a tool position [m] (and orientation, a 3x3 rotation),
-/// moving the first `joints` joints from `reference`: a list of configurations.
+/// moving the first `joints` joints from `reference`: a list of configurations. `method`:
+/// "auto" (closed form where the model allows it, numeric otherwise), "closed_form" or
+/// "numeric"; `starts` and `seed` are the numeric solver's.
 #[pyfunction]
-#[pyo3(signature = (robot, position, reference, joints, orientation = None, starts = 600, seed = 7))]
+#[pyo3(signature = (robot, position, reference, joints, orientation = None, starts = 64, seed = 7, method = "auto"))]
 fn ik_solutions(
     py: Python<'_>,
     robot: PyRef<'_, PyRobot>,
@@ -261,10 +263,17 @@ fn ik_solutions(
     orientation: Option<[[f64; 3]; 3]>,
     starts: usize,
     seed: u64,
+    method: &str,
 ) -> PyResult<Vec<Vec<f64>>> {
     let r = robot.inner.clone();
     let settings = IkSettings { starts, seed, ..Default::default() };
-    detached(py, || solve_all(&r, &IkGoal { position, orientation }, &reference, joints, &settings))
+    let method = match method {
+        "auto" => Ok(IkMethod::Auto),
+        "closed_form" => Ok(IkMethod::ClosedForm),
+        "numeric" => Ok(IkMethod::Numeric),
+        other => Err(Error::input("method", other, "expected 'auto', 'closed_form' or 'numeric'")),
+    };
+    detached(py, || solve_with(&r, &IkGoal { position, orientation }, &reference, joints, &settings, method?))
 }
 
 /// Every measure and cost term at each configuration of q (N, dof): a dict like `metrics`.
