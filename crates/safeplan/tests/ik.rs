@@ -258,6 +258,38 @@ fn bad_goals_are_refused_by_name() {
 }
 
 #[test]
+fn skew_shoulder_axes_fall_back_to_the_numeric_solver() {
+    // A 0.1 m link length a1: axes 1 and 2 no longer meet (skew), not covered in closed form.
+    let robot = puma560().unwrap();
+    let mut joints = robot.joints.clone();
+    joints[0].post.translation[0] = 0.1;
+    let skew = Robot::new(
+        "skew_puma",
+        joints,
+        robot.links.clone(),
+        RobotOptions {
+            inertia_measure: robot.inertia_measure,
+            gross_joints: 3,
+            tool: robot.tool,
+            home: Some(robot.home.clone()),
+            allow_massless: true,
+            allow_lumped_inertia: true,
+        },
+    )
+    .unwrap();
+    assert!(spherical_wrist(&skew).is_some());
+    assert!(!closed_form_applies(&skew, true, 6) && !closed_form_applies(&skew, false, 3));
+    let q = [0.3, 0.4, -0.5, 0.8, 0.6, -0.3];
+    let goal = pose_goal(&skew, &q);
+    let sols = solve_all(&skew, &goal, &q, 6, &IkSettings::default()).unwrap();
+    // The reference is the first start: q itself is found.
+    assert!(sols.iter().any(|s| same(s, &q, 1e-9)));
+    for s in &sols {
+        assert_reaches(&skew, &goal, s);
+    }
+}
+
+#[test]
 fn the_numeric_solver_is_used_where_the_closed_form_does_not_apply() {
     // Orientation with the wrist alone moving: no closed form here, the numeric one answers.
     let robot = puma560().unwrap();

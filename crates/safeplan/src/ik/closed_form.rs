@@ -1,13 +1,13 @@
 //! Closed-form inverse kinematics, in two named steps:
 //!
-//! 1. `place_point`: three revolute joints that place a point fixed in link 3 (a spherical
-//!    wrist's centre, or the tool when the later joints hold still), when joint 2 lies so that
-//!    the distance from joint 1's axis origin and the height along joint 1's axis do not both
-//!    depend on joint 2 in independent ways (joint 1's and joint 2's axes meet or are
-//!    perpendicular with a common normal along axis 1: PUMA560, CRS A465 and most industrial
-//!    arms). Then eliminating joint 2 leaves `A cos q3 + B sin q3 + C = 0`: up to two elbows,
-//!    each with up to two shoulders, and joint 1 from the remaining bearing.
-//! 2. `turn_wrist`: a spherical wrist (joints 4-6) to the goal orientation: up to two wrist
+//! 1. `Arm::place_point`: three revolute joints that place a point fixed in link 3 (a spherical
+//!    wrist's centre, or the tool when the later joints hold still). Joint 1 keeps the point's
+//!    distance from its origin and its height along axis 1; both are linear in (cos, sin) of
+//!    joint 2. When axes 1 and 2 meet or are parallel (coplanar: the PUMA560's meet at the
+//!    shoulder, the CRS A465's 330 mm up axis 1; most industrial arms), one linear
+//!    combination of the two drops joint 2 and leaves `A cos q3 + B sin q3 + C = 0`: up to two
+//!    elbows, each with up to two shoulders, and joint 1 from the remaining bearing.
+//! 2. `Wrist::turn`: a spherical wrist (joints 4-6) to the goal orientation: up to two wrist
 //!    flips from the height of joint 6's axis along joint 4's, then joints 4 and 6 by bearing.
 //!
 //! Degenerate cases (a point on an axis, a wrist singularity) take the reference value for
@@ -162,7 +162,9 @@ impl Arm {
 
     /// With s = R1^T t1 and m = R1^T e_z, both equations below are linear in (cos, sin) of
     /// joint 2 with coefficient vectors from s_xy and m_xy; when these are parallel a
-    /// combination (mu, nu) cancels joint 2. None when they are not (not covered here).
+    /// combination (mu, nu) cancels joint 2. In joint 2's frame axis 1 passes through -s
+    /// along m, so s_x m_y - s_y m_x = 0 says axes 1 and 2 are coplanar. None when they are
+    /// skew (not covered here).
     fn elimination(&self) -> Option<(f64, f64)> {
         let (s, m) = self.s_m();
         let (sn, mn) = (s[0].hypot(s[1]), m[0].hypot(m[1]));

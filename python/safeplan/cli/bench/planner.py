@@ -1,7 +1,9 @@
 """``safeplan bench planner``: planning time and expansions of the safe planner on PUMA560
 segments, beside OMPL's RRT* on the same problem with the same danger cost (the motion cost
 is the danger integrated along each motion; validity is collision-freedom), given the same
-time, and the resulting paths' maximum and mean danger for both.
+time, and the resulting paths' maximum and mean danger for both. The safe planner is shown as
+it plans by default and with the paper preset (the search and its IK alone, no anytime
+improvement).
 
 OMPL's Python bindings (the ``ompl`` package) do not expose T-RRT, and a Python override of
 ``StateCostIntegralObjective.stateCost`` is never called, so the objective subclasses
@@ -126,6 +128,21 @@ def _ompl_row(name, scene, planner, start, goal_q, goal, budget) -> None:
     )
 
 
+def _our_row(name, label, planner, scene, start, goal, runs) -> float:
+    """Plans `runs` times, prints the row, returns the median time [ms]."""
+    times, res = [], None
+    for _ in range(runs):
+        res = planner.plan(scene, start, goal, interactive=True, target=TARGET)
+        times.append(res.nanoseconds * 1e-6)
+    med, p90 = float(np.median(times)), float(np.percentile(times, 90))
+    dmax, dmean, _ = _danger(planner, scene, res.path, goal)
+    print(
+        f"{name:<36} {label:<24} {res.status:<16} {med:>9.1f} {p90:>8.1f} "
+        f"{res.expansions:>10} {dmax:>8.4f} {dmean:>8.4f}"
+    )
+    return med
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="safeplan bench planner")
     parser.add_argument("--runs", type=int, default=7, help="repetitions of each safeplan plan")
@@ -142,6 +159,9 @@ def main(argv: list[str]) -> int:
         ("hand-over, reversed start (Fig. 10)", REVERSED, hand),
     ]
     planner = sp.SafePlanner()
+    # The paper preset is the search alone (with the backwards search and its IK), no
+    # anytime improvement: what the planner spends before the improvement starts.
+    ours = [("safeplan (safe)", planner), ("safeplan (paper preset)", sp.SafePlanner.paper())]
     print(f"PUMA560 segments, one thread. Machine: {machine()}")
     head = (
         "problem",
@@ -155,17 +175,8 @@ def main(argv: list[str]) -> int:
     )
     print("{:<36} {:<24} {:<16} {:>9} {:>8} {:>10} {:>8} {:>8}".format(*head))
     for name, start, goal in problems:
-        times, res = [], None
-        for _ in range(args.runs):
-            res = planner.plan(scene, start, goal, interactive=True, target="right_hand")
-            times.append(res.nanoseconds * 1e-6)
-        med, p90 = float(np.median(times)), float(np.percentile(times, 90))
-        dmax, dmean, _ = _danger(planner, scene, res.path, goal)
-        print(
-            f"{name:<36} {'safeplan (safe)':<24} {res.status:<16} {med:>9.1f} {p90:>8.1f} "
-            f"{res.expansions:>10} {dmax:>8.4f} {dmean:>8.4f}"
-        )
+        meds = [_our_row(name, label, p, scene, start, goal, args.runs) for label, p in ours]
         goal_q = _goal_configuration(planner, scene, start, goal)
         for factor in (float(f) for f in args.ompl_factors.split(",")):
-            _ompl_row(name, scene, planner, start, goal_q, goal, max(med * 1e-3 * factor, 0.02))
+            _ompl_row(name, scene, planner, start, goal_q, goal, max(meds[0] * 1e-3 * factor, 0.02))
     return 0
