@@ -39,6 +39,12 @@ struct Trig {
 }
 
 impl Trig {
+    fn constant(one: f64) -> Trig {
+        Trig { cos: 0.0, sin: 0.0, one }
+    }
+    fn at(self, x: f64) -> f64 {
+        self.cos * x.cos() + self.sin * x.sin() + self.one
+    }
     fn scaled(self, k: f64) -> Trig {
         Trig { cos: k * self.cos, sin: k * self.sin, one: k * self.one }
     }
@@ -94,36 +100,43 @@ pub fn solve_closed_form(
     let arm = Arm::of(robot)?;
     let mut frames = Frames::new(robot);
     forward_kinematics_into(robot, reference, &mut frames);
-    let r = [reference[0], reference[1], reference[2]];
     match goal.orientation {
         None => {
             // The tool, with the later joints at the reference, is a point of link 3.
             let point = frames.links[ARM_JOINTS].inverse().transform_point(frames.tool.translation);
-            let arms = arm.place_point(point, goal.position, r)?;
+            let arms = arm.place_point(point, goal.position, [reference[0], reference[1], reference[2]])?;
             Some(arms.into_iter().map(|a| with_arm(reference, &a)).collect())
         }
-        Some(rotation) => {
-            let w = spherical_wrist(robot)?;
-            let link6_from_tool = frames.links[WRIST_ARM_JOINTS].inverse().compose(&frames.tool);
-            let r06 = mat_mul(&rotation, &transpose(&link6_from_tool.rotation));
-            let base_from_link6 =
-                Pose::new(r06, sub(goal.position, mat_vec(&r06, link6_from_tool.translation)));
-            let center = base_from_link6.transform_point(w.center_in_link6);
-            let wrist = Wrist::of(robot)?;
-            let mut out = Vec::new();
-            for a in arm.place_point(w.center_in_link3, center, r)? {
-                let base_from_link3 = arm.pose(&a);
-                let rest = mat_mul(&transpose(&base_from_link3.rotation), &base_from_link6.rotation);
-                let rw = [reference[3], reference[4], reference[5]];
-                for t in wrist.turn(&rest, rw)? {
-                    let mut q = with_arm(reference, &a);
-                    q[3..WRIST_ARM_JOINTS].copy_from_slice(&t);
-                    out.push(q);
-                }
-            }
-            Some(out)
+        Some(rotation) => pose_solutions(robot, &arm, &frames, goal.position, &rotation, reference),
+    }
+}
+
+/// The wrist centre placed by the arm, then the wrist turned, for each arm solution.
+fn pose_solutions(
+    robot: &Robot,
+    arm: &Arm,
+    frames: &Frames,
+    position: Vec3,
+    rotation: &Mat3,
+    reference: &[f64],
+) -> Option<Vec<Vec<f64>>> {
+    let w = spherical_wrist(robot)?;
+    let wrist = Wrist::of(robot)?;
+    // Link 6 where the goal puts it; the joints past 6 hold their reference values.
+    let link6_from_tool = frames.links[WRIST_ARM_JOINTS].inverse().compose(&frames.tool);
+    let r06 = mat_mul(rotation, &transpose(&link6_from_tool.rotation));
+    let base_from_link6 = Pose::new(r06, sub(position, mat_vec(&r06, link6_from_tool.translation)));
+    let center = base_from_link6.transform_point(w.center_in_link6);
+    let mut out = Vec::new();
+    for a in arm.place_point(w.center_in_link3, center, [reference[0], reference[1], reference[2]])? {
+        let link3_from_link6 = mat_mul(&transpose(&arm.pose(&a).rotation), &r06);
+        for t in wrist.turn(&link3_from_link6, [reference[3], reference[4], reference[5]])? {
+            let mut q = with_arm(reference, &a);
+            q[ARM_JOINTS..WRIST_ARM_JOINTS].copy_from_slice(&t);
+            out.push(q);
         }
     }
+    Some(out)
 }
 
 fn with_arm(reference: &[f64], arm: &[f64; 3]) -> Vec<f64> {
@@ -200,35 +213,43 @@ impl Arm {
         let along = |n: Vec3| Trig { cos: dot(n, kc), sin: dot(n, ks), one: dot(n, k0) };
         let ez = [0.0, 0.0, 1.0];
         // |v|^2 = |c|^2 + |t2|^2 + 2 t2 . R2 Rz c.
-        let vv = along(t2).scaled(2.0).plus(Trig { cos: 0.0, sin: 0.0, one: dot(c, c) - dot(t2, t2) });
+        let vv = along(t2).scaled(2.0).plus(Trig::constant(dot(c, c) - dot(t2, t2)));
         // E1: s . Rz(q2) v = (|g|^2 - |v|^2 - |t1|^2) / 2 (the distance from joint 1's origin);
         // E2: m . Rz(q2) v = g_z - t1_z (the height along joint 1's axis). Right sides, less
         // their s_z v_z and m_z v_z parts, as Trig in theta3.
         let vz = along(ez);
-        let rhs1 = vv.scaled(-0.5).plus(vz.scaled(-s[2])).plus(Trig {
-            cos: 0.0,
-            sin: 0.0,
-            one: 0.5 * (dot(g, g) - dot(t1, t1)),
-        });
-        let rhs2 = vz.scaled(-m[2]).plus(Trig { cos: 0.0, sin: 0.0, one: g[2] - t1[2] });
+        let rhs1 =
+            vv.scaled(-0.5).plus(vz.scaled(-s[2])).plus(Trig::constant(0.5 * (dot(g, g) - dot(t1, t1))));
+        let rhs2 = vz.scaled(-m[2]).plus(Trig::constant(g[2] - t1[2]));
+        // Joint 2 from the better conditioned of E1 and E2 (its coefficients scale with s_xy, m_xy).
+        let (n, rhs) = if s[0].hypot(s[1]) >= m[0].hypot(m[1]) { (s, rhs1) } else { (m, rhs2) };
         let mut out = Vec::new();
         for th3 in rhs1.scaled(mu).plus(rhs2.scaled(nu)).roots()? {
             let v = add(add(scale(th3.cos(), kc), scale(th3.sin(), ks)), k0);
-            let eval = |t: Trig| t.cos * th3.cos() + t.sin * th3.sin() + t.one;
-            let (n, r) = if s[0].hypot(s[1]) >= m[0].hypot(m[1]) { (s, eval(rhs1)) } else { (m, eval(rhs2)) };
-            let shoulder = Trig { cos: n[0] * v[0] + n[1] * v[1], sin: n[1] * v[0] - n[0] * v[1], one: -r };
-            let th2s = shoulder.roots().unwrap_or_else(|| vec![reference[1] + self.j[1].offset]);
-            for th2 in th2s {
+            for [th1, th2] in self.shoulders(g, v, n, rhs.at(th3), reference) {
+                out.push([th1 - self.j[0].offset, th2 - self.j[1].offset, th3 - self.j[2].offset]);
+            }
+        }
+        Some(out)
+    }
+
+    /// Joint angles 1 and 2 that take `v` (joint 2's moved frame) to `g` (joint 1's frame),
+    /// from `n . Rz(theta2) v = r` and then the bearing about axis 1. On an axis the free
+    /// joint keeps its reference value.
+    fn shoulders(&self, g: Vec3, v: Vec3, n: Vec3, r: f64, reference: [f64; 3]) -> Vec<[f64; 2]> {
+        let shoulder = Trig { cos: n[0] * v[0] + n[1] * v[1], sin: n[1] * v[0] - n[0] * v[1], one: -r };
+        let th2s = shoulder.roots().unwrap_or_else(|| vec![reference[1] + self.j[1].offset]);
+        th2s.into_iter()
+            .map(|th2| {
                 let w = self.b1.transform_point(mat_vec(&rz(th2), v));
                 let th1 = if w[0].hypot(w[1]) < ZERO || g[0].hypot(g[1]) < ZERO {
                     reference[0] + self.j[0].offset
                 } else {
                     g[1].atan2(g[0]) - w[1].atan2(w[0])
                 };
-                out.push([th1 - self.j[0].offset, th2 - self.j[1].offset, th3 - self.j[2].offset]);
-            }
-        }
-        Some(out)
+                [th1, th2]
+            })
+            .collect()
     }
 }
 
