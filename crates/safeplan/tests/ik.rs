@@ -62,7 +62,21 @@ fn craig_puma() -> Robot {
         (0.0, FRAC_PI_2, 0.0),
         (0.0, -FRAC_PI_2, 0.0),
     ];
-    let rows: Vec<DhRow> = table
+    let rows = dh_rows(&table);
+    let options = RobotOptions {
+        inertia_measure: InertiaMeasure::Sagittal { frame: 1, axis: [0.0, 0.0, 1.0] },
+        gross_joints: 3,
+        tool: Pose::from_translation([0.0, 0.0, 0.1]),
+        home: None,
+        allow_massless: false,
+        allow_lumped_inertia: false,
+    };
+    from_dh("craig_puma", DhConvention::Modified, &rows, options).unwrap()
+}
+
+/// Revolute rows of (a, alpha, d), each link a 1 kg point-like body, limits +-pi.
+fn dh_rows(table: &[(f64, f64, f64)]) -> Vec<DhRow> {
+    table
         .iter()
         .map(|&(a, alpha, d)| DhRow {
             a,
@@ -82,16 +96,31 @@ fn craig_puma() -> Robot {
             },
             collision: Vec::new(),
         })
-        .collect();
+        .collect()
+}
+
+/// An arm with a shoulder offset (standard DH, roughly a KUKA KR 16's geometry, ours): axes
+/// 1 and 2 are skew, 0.26 m apart, so joint 2 is not eliminated in one step and the elbow
+/// comes from a degree-4 trigonometric polynomial.
+fn offset_shoulder() -> Robot {
+    let table = [
+        (0.26, -FRAC_PI_2, 0.675),
+        (0.68, 0.0, 0.0),
+        (0.035, -FRAC_PI_2, 0.0),
+        (0.0, FRAC_PI_2, 0.67),
+        (0.0, -FRAC_PI_2, 0.0),
+        (0.0, 0.0, 0.158),
+    ];
+    let rows = dh_rows(&table);
     let options = RobotOptions {
         inertia_measure: InertiaMeasure::Sagittal { frame: 1, axis: [0.0, 0.0, 1.0] },
         gross_joints: 3,
-        tool: Pose::from_translation([0.0, 0.0, 0.1]),
+        tool: Pose::IDENTITY,
         home: None,
         allow_massless: false,
         allow_lumped_inertia: false,
     };
-    from_dh("craig_puma", DhConvention::Modified, &rows, options).unwrap()
+    from_dh("offset_shoulder", DhConvention::Standard, &rows, options).unwrap()
 }
 
 /// The PUMA560 with each joint's frame turned so that its axis is not z (as a URDF may give
@@ -122,7 +151,14 @@ fn tilted_puma() -> Robot {
 }
 
 fn arms() -> Vec<Robot> {
-    vec![puma560().unwrap(), crs_a465().unwrap(), wide(puma560().unwrap()), craig_puma(), tilted_puma()]
+    vec![
+        puma560().unwrap(),
+        crs_a465().unwrap(),
+        wide(puma560().unwrap()),
+        craig_puma(),
+        tilted_puma(),
+        offset_shoulder(),
+    ]
 }
 
 #[test]
@@ -147,7 +183,9 @@ fn the_configuration_a_pose_came_from_is_among_its_solutions() {
             let goal = pose_goal(&robot, &q);
             let sols = solve_all(&robot, &goal, &robot.home, 6, &IkSettings::default()).unwrap();
             assert!(sols.len() <= 8, "{}: {} solutions", robot.name, sols.len());
-            assert!(sols.iter().any(|s| same(s, &q, 1e-6)), "{}: {q:?} not in {sols:?}", robot.name);
+            // 1e-5: near a singularity (q5 near 0 or pi, an elbow near straight) joint values are
+            // ill-conditioned while the pose is met to 1e-9.
+            assert!(sols.iter().any(|s| same(s, &q, 1e-5)), "{}: {q:?} not in {sols:?}", robot.name);
             for s in &sols {
                 assert_reaches(&robot, &goal, s);
             }
@@ -167,7 +205,9 @@ fn the_arm_configuration_a_position_came_from_is_among_its_solutions() {
             reference[..3].copy_from_slice(&robot.home[..3]);
             let sols = solve_all(&robot, &goal, &reference, 3, &IkSettings::default()).unwrap();
             assert!(sols.len() <= 4, "{}: {} solutions", robot.name, sols.len());
-            assert!(sols.iter().any(|s| same(s, &q, 1e-6)), "{}: {q:?} not in {sols:?}", robot.name);
+            // 1e-5: near a singularity (q5 near 0 or pi, an elbow near straight) joint values are
+            // ill-conditioned while the pose is met to 1e-9.
+            assert!(sols.iter().any(|s| same(s, &q, 1e-5)), "{}: {q:?} not in {sols:?}", robot.name);
             for s in &sols {
                 assert_reaches(&robot, &goal, s);
                 assert_eq!(&s[3..], &q[3..]);
@@ -255,38 +295,6 @@ fn bad_goals_are_refused_by_name() {
     let mirror = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
     let e = err(IkGoal { position: [0.3, 0.0, 0.3], orientation: Some(mirror) });
     assert!(e.contains("reflection"), "{e}");
-}
-
-#[test]
-fn skew_shoulder_axes_fall_back_to_the_numeric_solver() {
-    // A 0.1 m link length a1: axes 1 and 2 no longer meet (skew), not covered in closed form.
-    let robot = puma560().unwrap();
-    let mut joints = robot.joints.clone();
-    joints[0].post.translation[0] = 0.1;
-    let skew = Robot::new(
-        "skew_puma",
-        joints,
-        robot.links.clone(),
-        RobotOptions {
-            inertia_measure: robot.inertia_measure,
-            gross_joints: 3,
-            tool: robot.tool,
-            home: Some(robot.home.clone()),
-            allow_massless: true,
-            allow_lumped_inertia: true,
-        },
-    )
-    .unwrap();
-    assert!(spherical_wrist(&skew).is_some());
-    assert!(!closed_form_applies(&skew, true, 6) && !closed_form_applies(&skew, false, 3));
-    let q = [0.3, 0.4, -0.5, 0.8, 0.6, -0.3];
-    let goal = pose_goal(&skew, &q);
-    let sols = solve_all(&skew, &goal, &q, 6, &IkSettings::default()).unwrap();
-    // The reference is the first start: q itself is found.
-    assert!(sols.iter().any(|s| same(s, &q, 1e-9)));
-    for s in &sols {
-        assert_reaches(&skew, &goal, s);
-    }
 }
 
 #[test]

@@ -4,9 +4,12 @@
 //!    wrist's centre, or the tool when the later joints hold still). Joint 1 keeps the point's
 //!    distance from its origin and its height along axis 1; both are linear in (cos, sin) of
 //!    joint 2. When axes 1 and 2 meet or are parallel (coplanar: the PUMA560's meet at the
-//!    shoulder, the CRS A465's 330 mm up axis 1; most industrial arms), one linear
-//!    combination of the two drops joint 2 and leaves `A cos q3 + B sin q3 + C = 0`: up to two
-//!    elbows, each with up to two shoulders, and joint 1 from the remaining bearing.
+//!    shoulder, the CRS A465's 330 mm up axis 1), one linear combination of the two drops
+//!    joint 2 and leaves `A cos q3 + B sin q3 + C = 0`: up to two elbows, each with up to two
+//!    shoulders. When they are skew (a shoulder offset, as on many industrial arms), joint 2's
+//!    (cos, sin) solve both by Cramer's rule and the unit circle leaves a trigonometric
+//!    polynomial of degree 4 in q3 (`trig::quartic_roots`), Pieper's quartic. Joint 1 then
+//!    follows from the remaining bearing.
 //! 2. `Wrist::turn`: a spherical wrist (joints 4-6) to the goal orientation: up to two wrist
 //!    flips from the height of joint 6's axis along joint 4's, then joints 4 and 6 by bearing.
 //!
@@ -15,6 +18,7 @@
 //! the numeric solver.
 
 use super::chain::{rz, ZJoint};
+use super::trig::{quartic_roots, Trig, ZERO};
 use super::wrist::{spherical_wrist, WRIST_ARM_JOINTS};
 use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::math::{add, dot, mat_mul, mat_t_vec, mat_vec, scale, sub, transpose, Mat3, Pose, Vec3};
@@ -24,53 +28,10 @@ use super::solve::IkGoal;
 
 /// Joints that place the point.
 const ARM_JOINTS: usize = 3;
-/// Below this a length [m] or a coefficient counts as zero (ours: far below any link length,
-/// far above the rounding of products of metres).
-const ZERO: f64 = 1e-12;
-/// An arccosine argument this far past +-1 is rounding, clamped (ours); further, no solution.
-const ACOS_SLACK: f64 = 1e-9;
-
-/// `a cos x + b sin x + c`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Trig {
-    cos: f64,
-    sin: f64,
-    one: f64,
-}
-
-impl Trig {
-    fn constant(one: f64) -> Trig {
-        Trig { cos: 0.0, sin: 0.0, one }
-    }
-    fn at(self, x: f64) -> f64 {
-        self.cos * x.cos() + self.sin * x.sin() + self.one
-    }
-    fn scaled(self, k: f64) -> Trig {
-        Trig { cos: k * self.cos, sin: k * self.sin, one: k * self.one }
-    }
-    fn plus(self, o: Trig) -> Trig {
-        Trig { cos: self.cos + o.cos, sin: self.sin + o.sin, one: self.one + o.one }
-    }
-    /// Every x in (-pi, pi] with `a cos x + b sin x + c = 0`; None when a = b = 0 (x free or
-    /// no solution: not a closed form).
-    fn roots(self) -> Option<Vec<f64>> {
-        let rho = self.cos.hypot(self.sin);
-        if rho < ZERO {
-            return None;
-        }
-        let x = -self.one / rho;
-        if x.abs() > 1.0 + ACOS_SLACK {
-            return Some(Vec::new());
-        }
-        let (phi, half) = (self.sin.atan2(self.cos), x.clamp(-1.0, 1.0).acos());
-        Some(if half == 0.0 { vec![phi] } else { vec![phi + half, phi - half] })
-    }
-}
-
 /// Whether `solve_closed_form` answers this kind of goal for `robot` moving its first
 /// `joints` joints: a position with three revolute joints, or a pose with six and a
-/// spherical wrist, the first three joints of the covered geometry and not degenerate (as a
-/// planar arm is for a point in space), tried on the home configuration's own tool pose.
+/// spherical wrist, the first three not degenerate (as a planar arm's are for a point in
+/// space), tried on the home configuration's own tool pose.
 pub fn closed_form_applies(robot: &Robot, with_orientation: bool, joints: usize) -> bool {
     let mut frames = Frames::new(robot);
     forward_kinematics_into(robot, &robot.home, &mut frames);
@@ -160,8 +121,7 @@ impl Arm {
             return None;
         }
         let j = [ZJoint::of(&robot.joints[0])?, ZJoint::of(&robot.joints[1])?, ZJoint::of(&robot.joints[2])?];
-        let arm = Arm { b1: j[0].post.compose(&j[1].pre), b2: j[1].post.compose(&j[2].pre), j };
-        arm.elimination().map(|_| arm)
+        Some(Arm { b1: j[0].post.compose(&j[1].pre), b2: j[1].post.compose(&j[2].pre), j })
     }
 
     /// `base_from_link3` at joint values `q`.
@@ -177,7 +137,7 @@ impl Arm {
     /// joint 2 with coefficient vectors from s_xy and m_xy; when these are parallel a
     /// combination (mu, nu) cancels joint 2. In joint 2's frame axis 1 passes through -s
     /// along m, so s_x m_y - s_y m_x = 0 says axes 1 and 2 are coplanar. None when they are
-    /// skew (not covered here).
+    /// skew.
     fn elimination(&self) -> Option<(f64, f64)> {
         let (s, m) = self.s_m();
         let (sn, mn) = (s[0].hypot(s[1]), m[0].hypot(m[1]));
@@ -200,7 +160,6 @@ impl Arm {
 
     /// Every (q1, q2, q3) that puts `point` (link 3's frame) at `target` (base frame).
     fn place_point(&self, point: Vec3, target: Vec3, reference: [f64; 3]) -> Option<Vec<[f64; 3]>> {
-        let (mu, nu) = self.elimination()?;
         let (s, m) = self.s_m();
         let t1 = self.b1.translation;
         // g: the target in joint 1's frame; v(theta3) the point in joint 2's moved frame.
@@ -221,35 +180,85 @@ impl Arm {
         let rhs1 =
             vv.scaled(-0.5).plus(vz.scaled(-s[2])).plus(Trig::constant(0.5 * (dot(g, g) - dot(t1, t1))));
         let rhs2 = vz.scaled(-m[2]).plus(Trig::constant(g[2] - t1[2]));
-        // Joint 2 from the better conditioned of E1 and E2 (its coefficients scale with s_xy, m_xy).
-        let (n, rhs) = if s[0].hypot(s[1]) >= m[0].hypot(m[1]) { (s, rhs1) } else { (m, rhs2) };
+        let v_at = |x: f64| add(add(scale(x.cos(), kc), scale(x.sin(), ks)), k0);
+        let eqs = Equations { s, m, rhs1, rhs2 };
+        let coplanar = self.elimination();
+        let th3s = match coplanar {
+            Some((mu, nu)) => rhs1.scaled(mu).plus(rhs2.scaled(nu)).roots()?,
+            None => quartic_roots(|x| eqs.residual(v_at(x), x))?,
+        };
         let mut out = Vec::new();
-        for th3 in rhs1.scaled(mu).plus(rhs2.scaled(nu)).roots()? {
-            let v = add(add(scale(th3.cos(), kc), scale(th3.sin(), ks)), k0);
-            for [th1, th2] in self.shoulders(g, v, n, rhs.at(th3), reference) {
+        for th3 in th3s {
+            let v = v_at(th3);
+            let th2s = match coplanar {
+                Some(_) => eqs.shoulders(v, th3),
+                None => eqs.shoulders_skew(v, th3),
+            };
+            let th2s = th2s.unwrap_or_else(|| vec![reference[1] + self.j[1].offset]);
+            for th2 in th2s {
+                let th1 = self.bearing(g, v, th2).unwrap_or(reference[0] + self.j[0].offset);
                 out.push([th1 - self.j[0].offset, th2 - self.j[1].offset, th3 - self.j[2].offset]);
             }
         }
         Some(out)
     }
 
-    /// Joint angles 1 and 2 that take `v` (joint 2's moved frame) to `g` (joint 1's frame),
-    /// from `n . Rz(theta2) v = r` and then the bearing about axis 1. On an axis the free
-    /// joint keeps its reference value.
-    fn shoulders(&self, g: Vec3, v: Vec3, n: Vec3, r: f64, reference: [f64; 3]) -> Vec<[f64; 2]> {
-        let shoulder = Trig { cos: n[0] * v[0] + n[1] * v[1], sin: n[1] * v[0] - n[0] * v[1], one: -r };
-        let th2s = shoulder.roots().unwrap_or_else(|| vec![reference[1] + self.j[1].offset]);
-        th2s.into_iter()
-            .map(|th2| {
-                let w = self.b1.transform_point(mat_vec(&rz(th2), v));
-                let th1 = if w[0].hypot(w[1]) < ZERO || g[0].hypot(g[1]) < ZERO {
-                    reference[0] + self.j[0].offset
-                } else {
-                    g[1].atan2(g[0]) - w[1].atan2(w[0])
-                };
-                [th1, th2]
-            })
-            .collect()
+    /// Joint 1's angle that turns w = B1 Rz(theta2) v onto g about axis 1; None on the axis.
+    fn bearing(&self, g: Vec3, v: Vec3, th2: f64) -> Option<f64> {
+        let w = self.b1.transform_point(mat_vec(&rz(th2), v));
+        if w[0].hypot(w[1]) < ZERO || g[0].hypot(g[1]) < ZERO {
+            return None;
+        }
+        Some(g[1].atan2(g[0]) - w[1].atan2(w[0]))
+    }
+}
+
+/// E1: `s . Rz(theta2) v = rhs1(theta3)` and E2: `m . Rz(theta2) v = rhs2(theta3)`, each
+/// `a cos theta2 + b sin theta2` on the left with (a, b) from s_xy (or m_xy) and v_xy.
+struct Equations {
+    s: Vec3,
+    m: Vec3,
+    rhs1: Trig,
+    rhs2: Trig,
+}
+
+impl Equations {
+    fn ab(n: Vec3, v: Vec3) -> (f64, f64) {
+        (n[0] * v[0] + n[1] * v[1], n[1] * v[0] - n[0] * v[1])
+    }
+
+    /// Coplanar axes: joint 2 from the better conditioned of E1 and E2 (the other follows);
+    /// None when v lies on axis 2 (joint 2 free).
+    fn shoulders(&self, v: Vec3, th3: f64) -> Option<Vec<f64>> {
+        let (n, rhs) = if self.s[0].hypot(self.s[1]) >= self.m[0].hypot(self.m[1]) {
+            (self.s, self.rhs1)
+        } else {
+            (self.m, self.rhs2)
+        };
+        let (a, b) = Self::ab(n, v);
+        Trig { cos: a, sin: b, one: -rhs.at(th3) }.roots()
+    }
+
+    /// Skew axes: (cos, sin) of joint 2 from E1 and E2 together (Cramer's rule), or from one
+    /// of them where the two are parallel at this theta3.
+    fn shoulders_skew(&self, v: Vec3, th3: f64) -> Option<Vec<f64>> {
+        let ((a1, b1), (a2, b2)) = (Self::ab(self.s, v), Self::ab(self.m, v));
+        let (r1, r2) = (self.rhs1.at(th3), self.rhs2.at(th3));
+        let det = a1 * b2 - a2 * b1;
+        if det.abs() <= 1e-9 * a1.hypot(b1) * a2.hypot(b2) {
+            return self.shoulders(v, th3);
+        }
+        let sign = det.signum();
+        Some(vec![(sign * (a1 * r2 - a2 * r1)).atan2(sign * (r1 * b2 - r2 * b1))])
+    }
+
+    /// Zero exactly where E1 and E2 share a joint-2 solution: |Cramer numerators|^2 - det^2,
+    /// a trigonometric polynomial of degree 4 in theta3.
+    fn residual(&self, v: Vec3, th3: f64) -> f64 {
+        let ((a1, b1), (a2, b2)) = (Self::ab(self.s, v), Self::ab(self.m, v));
+        let (r1, r2) = (self.rhs1.at(th3), self.rhs2.at(th3));
+        let det = a1 * b2 - a2 * b1;
+        (r1 * b2 - r2 * b1).powi(2) + (a1 * r2 - a2 * r1).powi(2) - det * det
     }
 }
 

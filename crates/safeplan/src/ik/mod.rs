@@ -9,6 +9,7 @@ mod chain;
 pub mod closed_form;
 mod numeric;
 mod solve;
+mod trig;
 pub mod wrist;
 
 pub use closed_form::{closed_form_applies, solve_closed_form};
