@@ -3,7 +3,8 @@ then the anytime improvement of crates/safeplan/src/planning/improve.rs) on seed
 scenes of the safety benchmark's generator, and the paper preset against results recorded
 with the search alone (tests/data/paper_preset.json: recorded before the improvement existed,
 re-recorded once when goals became tested at generation and configuration goals exact, which
-changed expansion counts and the last edges, not the danger peaks of crs_pp and crs_rr)."""
+changed expansion counts and the last edges, not the danger peaks of crs_pp and crs_rr; and
+crs_pp's first segment when obstacles became exact)."""
 
 from __future__ import annotations
 

@@ -119,6 +119,19 @@ fn hierarchical_distance_equals_brute_force_on_random_scenes() {
         let slow =
             robot_distance_brute_force(&c.geometry, &frames.links[1..], &c.env, &c.excluded, &mut scratch);
         assert_eq!(fast.collision, slow.collision, "case {case_index}: {fast:?} vs {slow:?}");
+        // Below a cap: the same answer where the distance is below it, nothing where not.
+        let cap = rng.uniform(0.0, 0.3);
+        let links = &frames.links[1..];
+        let below = robot_distance_below(&c.geometry, links, &c.env, &c.excluded, cap, &mut scratch);
+        if slow.distance < cap || slow.collision {
+            assert_eq!(
+                (below.collision, below.distance),
+                (fast.collision, fast.distance),
+                "case {case_index}"
+            );
+        } else {
+            assert_eq!(below, Distance::NOTHING, "case {case_index}: cap {cap}, {slow:?}");
+        }
         if fast.distance.is_finite() || slow.distance.is_finite() {
             assert!(
                 (fast.distance - slow.distance).abs() <= 1e-12,
@@ -193,6 +206,7 @@ fn hierarchical_self_distance_equals_brute_force() {
         let fast = self_distance(&geometry, &frames.links[1..], &mut scratch);
         let slow = self_distance_brute_force(&geometry, &frames.links[1..]);
         assert_eq!(fast.collision, slow.collision);
+        assert_eq!(self_collides(&geometry, &frames.links[1..], &mut scratch), slow.collision);
         assert!((fast.distance - slow.distance).abs() <= 1e-12, "{fast:?} vs {slow:?}");
     }
 }
@@ -252,9 +266,12 @@ fn clear_level_zero_balls_need_no_decomposition() {
         &mut DistanceScratch::new(&geometry),
     );
     assert_eq!(d.level, 0);
-    // A table right under the reaching arm makes the query open finer levels.
-    let table =
-        Shape::Cuboid { pose: Pose::from_translation([0.6, 0.0, -0.2]), half_extents: [0.4, 0.4, 0.05] };
+    // A tilted table right under the reaching arm (its box around it overlaps the arm's
+    // capsules, the table itself does not) makes the query open finer levels.
+    let table = Shape::Cuboid {
+        pose: Pose::new(rpy(0.1, 0.0, 0.0), [0.6, 0.0, -0.2]),
+        half_extents: [0.4, 0.4, 0.05],
+    };
     let near = Environment::new(
         vec![Obstacle::from_shapes("table", &[table], &TreeSettings::default()).unwrap()],
         vec![],
@@ -269,7 +286,7 @@ fn clear_level_zero_balls_need_no_decomposition() {
         &Excluded::none(),
         &mut DistanceScratch::new(&geometry),
     );
-    assert!(d.level >= 1, "{d:?}");
+    assert!(d.level >= 1 && !d.collision, "{d:?}");
 }
 
 #[test]
@@ -435,5 +452,150 @@ fn a_far_box_with_a_slightly_skewed_rotation_still_equals_brute_force() {
             );
             assert!((fast.distance - slow.distance).abs() <= 1e-12, "{distance} m: {fast:?} vs {slow:?}");
         }
+    }
+}
+
+/// Points on the surface of a box or a cylinder, about `spacing` [m] apart (world frame): an
+/// independent reference for the exact measure.
+fn surface_points(shape: &Shape, spacing: f64) -> Vec<Vec3> {
+    let steps = |length: f64| ((length / spacing).ceil() as usize).max(1);
+    let mut local = Vec::new();
+    let pose = match shape {
+        Shape::Cuboid { pose, half_extents: h } => {
+            for k in 0..3 {
+                let (u, v) = ((k + 1) % 3, (k + 2) % 3);
+                let (nu, nv) = (steps(2.0 * h[u]), steps(2.0 * h[v]));
+                for side in [-1.0, 1.0] {
+                    for i in 0..=nu {
+                        for j in 0..=nv {
+                            let mut p = [0.0; 3];
+                            p[k] = side * h[k];
+                            p[u] = -h[u] + 2.0 * h[u] * i as f64 / nu as f64;
+                            p[v] = -h[v] + 2.0 * h[v] * j as f64 / nv as f64;
+                            local.push(p);
+                        }
+                    }
+                }
+            }
+            pose
+        }
+        Shape::Cylinder { pose, radius, half_height } => {
+            let around = steps(std::f64::consts::TAU * radius);
+            let rings = steps(2.0 * half_height);
+            let discs = steps(*radius);
+            for a in 0..around {
+                let (s, c) = (std::f64::consts::TAU * a as f64 / around as f64).sin_cos();
+                for i in 0..=rings {
+                    let z = -half_height + 2.0 * half_height * i as f64 / rings as f64;
+                    local.push([radius * c, radius * s, z]);
+                }
+                for i in 0..=discs {
+                    let r = radius * i as f64 / discs as f64;
+                    local.push([r * c, r * s, *half_height]);
+                    local.push([r * c, r * s, -half_height]);
+                }
+            }
+            pose
+        }
+        _ => unreachable!("boxes and cylinders only"),
+    };
+    local.into_iter().map(|p| pose.transform_point(p)).collect()
+}
+
+/// The distance to a box or a cylinder obstacle is the exact distance of the robot's finest
+/// balls to the primitive, not to its covering: it equals the distance to points sampled on the
+/// primitive's surface (to their spacing), the query equals brute force, and the covering's
+/// balls alone would measure less.
+#[test]
+fn obstacle_distance_is_the_exact_distance_to_its_primitives() {
+    let robots = [builtin::puma560().unwrap(), builtin::crs_a465().unwrap()];
+    let mut rng = Rng(4242);
+    let spacing = 0.005;
+    let (mut clear, mut nearer_by_covering) = (0, 0);
+    for case_index in 0..cases() / 10 {
+        let settings = TreeSettings { levels: 1 + rng.below(5), ..TreeSettings::default() };
+        let robot = &robots[rng.below(2)];
+        let geometry = RobotGeometry::from_robot(robot, &settings).unwrap();
+        let shape = if rng.below(2) == 0 {
+            random_cylinder(&mut rng)
+        } else {
+            Shape::Cuboid {
+                pose: Pose::new(rpy(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), 0.0), rng.point(1.0)),
+                half_extents: [rng.uniform(0.01, 0.4), rng.uniform(0.01, 0.4), rng.uniform(0.01, 0.4)],
+            }
+        };
+        let obstacle = Obstacle::from_shapes("o", std::slice::from_ref(&shape), &settings).unwrap();
+        let covering = Obstacle::from_tree(
+            "covering",
+            SphereTree::from_spheres(obstacle.tree.leaves().map(|n| (n.center, n.radius)).collect()).unwrap(),
+        );
+        let exact_env = Environment::new(vec![obstacle], vec![]).unwrap();
+        let covering_env = Environment::new(vec![covering], vec![]).unwrap();
+        let frames = forward_kinematics(robot, &random_q(&mut rng, robot)).unwrap();
+        let links = &frames.links[1..];
+        let mut scratch = DistanceScratch::new(&geometry);
+        let none = Excluded::none();
+        let fast = robot_distance(&geometry, links, &exact_env, &none, &mut scratch);
+        let slow = robot_distance_brute_force(&geometry, links, &exact_env, &none, &mut scratch);
+        assert_eq!(fast.collision, slow.collision, "case {case_index}: {fast:?} vs {slow:?}");
+        assert!((fast.distance - slow.distance).abs() <= 1e-12, "case {case_index}: {fast:?} vs {slow:?}");
+        let balls = robot_distance(&geometry, links, &covering_env, &none, &mut scratch);
+        assert!(balls.distance <= fast.distance + 1e-12, "case {case_index}: {balls:?} vs {fast:?}");
+        nearer_by_covering += usize::from(balls.distance < fast.distance - 1e-3 || balls.collision);
+        if fast.collision {
+            continue;
+        }
+        // Every finest robot ball against the sampled surface (outside the primitive, the
+        // nearest point of a solid is on its surface).
+        let mut sampled = f64::INFINITY;
+        let points = surface_points(&shape, spacing);
+        for (l, tree) in geometry.links.iter().enumerate() {
+            let Some(tree) = tree else { continue };
+            for leaf in tree.leaves() {
+                let c = links[l].transform_point(leaf.center);
+                for p in &points {
+                    sampled = sampled.min(safeplan::math::distance(c, *p) - leaf.radius);
+                }
+            }
+        }
+        assert!(
+            sampled >= fast.distance - 1e-12 && sampled <= fast.distance + spacing,
+            "case {case_index}: sampled {sampled} vs {fast:?}"
+        );
+        clear += 1;
+    }
+    assert!(clear > 10 && nearer_by_covering > 10, "{clear} clear, {nearer_by_covering} nearer by covering");
+}
+
+/// A ball 1 mm off a box's face, or a cylinder's side, is clear by 1 mm; the balls covering
+/// the same box, standing out of its face, touch it.
+#[test]
+fn a_ball_beside_a_box_face_or_a_cylinder_side_is_clear_by_its_true_gap() {
+    let (robot, geometry) = one_ball_robot();
+    // planar3 at q = 0: the tip ball (radius 0.1) is centred at x = 1.05 m.
+    let gap = 1e-3;
+    let face = 1.05 + 0.1 + gap;
+    let settings = TreeSettings::default();
+    let shapes = [
+        Shape::Cuboid {
+            pose: Pose::from_translation([face + 0.2, 0.1, 0.05]),
+            half_extents: [0.2, 0.3, 0.25],
+        },
+        Shape::Cylinder {
+            pose: Pose::from_translation([face + 0.2, 0.0, 0.1]),
+            radius: 0.2,
+            half_height: 0.3,
+        },
+    ];
+    for shape in shapes {
+        let obstacle = Obstacle::from_shapes("o", std::slice::from_ref(&shape), &settings).unwrap();
+        let covering =
+            SphereTree::from_spheres(obstacle.tree.leaves().map(|n| (n.center, n.radius)).collect());
+        let env = Environment::new(vec![obstacle], vec![]).unwrap();
+        let d = query(&robot, &geometry, &env, &Excluded::none());
+        assert!(!d.collision && (d.distance - gap).abs() < 1e-12, "{shape:?}: {d:?}");
+        let balls =
+            Environment::new(vec![Obstacle::from_tree("covering", covering.unwrap())], vec![]).unwrap();
+        assert!(query(&robot, &geometry, &balls, &Excluded::none()).collision, "{shape:?}");
     }
 }

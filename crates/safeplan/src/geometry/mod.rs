@@ -20,7 +20,9 @@ pub mod build;
 pub mod layout;
 pub mod query;
 
-pub use build::{ball, cover, distance_ball_ball, shape, sphere_tree, tree_budget, tree_settings};
+pub use build::{
+    ball, cover, distance_ball_ball, distance_ball_shape, shape, sphere_tree, tree_budget, tree_settings,
+};
 pub use layout::{environment, robot_geometry};
 pub use query::{distance_batch, distance_robot_environment, distance_self};
 
@@ -35,8 +37,8 @@ pub use query::brute_force::{robot_distance_brute_force, self_distance_brute_for
 pub use query::distance::Distance;
 pub use query::distance_batch::{distance_batch, distance_batch_each, DistanceQuery};
 pub use query::distance_plane::{plane_distance, SupportPlane};
-pub use query::distance_robot_environment::robot_distance;
-pub(crate) use query::distance_robot_environment::robot_distance_among;
-pub use query::distance_self::self_distance;
+pub use query::distance_robot_environment::{robot_distance, robot_distance_below};
+pub(crate) use query::distance_robot_environment::{robot_distance_among, robot_distance_among_below};
+pub use query::distance_self::{self_collides, self_distance};
 pub(crate) use query::root_stage::ObjectRoots;
 pub use query::scratch::DistanceScratch;

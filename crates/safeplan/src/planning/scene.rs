@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among, self_distance, DistanceScratch, Environment, Excluded, ObjectRoots,
+    plane_distance, robot_distance_among, self_collides, DistanceScratch, Environment, Excluded, ObjectRoots,
     RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
@@ -222,8 +222,8 @@ impl Landscape for SceneLandscape<'_> {
             d.collision = true;
         }
         if p.self_collision {
-            let s = self_distance(&p.geometry, poses, &mut self.scratch);
-            if s.collision {
+            // Only the flag is used: pairs that do not overlap are pruned at once.
+            if self_collides(&p.geometry, poses, &mut self.scratch) {
                 d.collision = true;
                 d.distance = 0.0;
             }

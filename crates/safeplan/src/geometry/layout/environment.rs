@@ -9,7 +9,8 @@ use crate::geometry::build::tree_settings::TreeSettings;
 use crate::limits;
 use crate::math::Vec3;
 
-/// A static obstacle (a table, a wall, a box) as a sphere hierarchy in the world frame.
+/// A static obstacle (a table, a wall, a box) as a sphere hierarchy in the world frame, whose
+/// primitives are measured exactly (`layout::solid`): the hierarchy only bounds them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
     /// Name, unique in its environment (used as the label of distances).
@@ -34,7 +35,7 @@ impl Obstacle {
 
     /// An obstacle whose hierarchy (world frame) is `tree`.
     pub fn from_tree(name: impl Into<String>, tree: SphereTree) -> Obstacle {
-        Obstacle { name: name.into(), layout: TreeLayout::of(&tree), tree }
+        Obstacle { name: name.into(), layout: TreeLayout::exact(&tree), tree }
     }
 }
 

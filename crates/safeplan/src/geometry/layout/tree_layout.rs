@@ -1,9 +1,11 @@
-//! The layout of one hierarchy for queries: its leaves depth first (`LeafBlocks`) and, where
-//! every primitive's leaves are a grid, the grids (`LeafLattice`). Built once, beside the tree,
-//! by whatever owns the tree (an obstacle, a body region, a robot link).
+//! The layout of one hierarchy for queries: its leaves depth first (`LeafBlocks`), where
+//! every primitive's leaves are a grid, the grids (`LeafLattice`), and for an obstacle its
+//! primitives measured exactly (`Solid`). Built once, beside the tree, by whatever owns the
+//! tree (an obstacle, a body region, a robot link).
 
 use super::leaf_block::LeafBlocks;
 use super::leaf_lattice::LeafLattice;
+use super::solid::Solid;
 use crate::geometry::build::sphere_tree::SphereTree;
 use crate::math::Vec3;
 
@@ -15,6 +17,9 @@ pub(crate) struct TreeLayout {
     /// The leaves as one grid per primitive (`leaf_lattice`), when every primitive's are one;
     /// empty otherwise (explicit spheres, a rotation that is not orthonormal).
     pub lattices: Vec<LeafLattice>,
+    /// The primitives, measured exactly in place of the leaves (`TreeLayout::exact`: an
+    /// obstacle's); empty when the leaves are measured.
+    pub solids: Vec<Solid>,
 }
 
 impl TreeLayout {
@@ -22,7 +27,17 @@ impl TreeLayout {
     pub fn of(tree: &SphereTree) -> TreeLayout {
         let blocks = LeafBlocks::new(tree.nodes());
         let lattices = detect_lattices(tree, &blocks);
-        TreeLayout { blocks, lattices }
+        TreeLayout { blocks, lattices, solids: Vec::new() }
+    }
+
+    /// The layout of `tree` whose primitives are measured exactly, its balls bounding them
+    /// (an obstacle's; a hierarchy over explicit balls has none, its balls are exact).
+    pub fn exact(tree: &SphereTree) -> TreeLayout {
+        let solids = Solid::of(tree);
+        if solids.is_empty() {
+            return TreeLayout::of(tree);
+        }
+        TreeLayout { blocks: LeafBlocks::new(tree.nodes()), lattices: Vec::new(), solids }
     }
 }
 

@@ -1,5 +1,6 @@
-//! The references of the distance queries: every finest ball of the robot against every finest
-//! ball of every object (`robot_distance_brute_force`), or of every checked link pair
+//! The references of the distance queries: every finest ball of the robot against every
+//! primitive of every obstacle, measured exactly, and every finest ball of every person's
+//! regions (`robot_distance_brute_force`), or of every checked link pair
 //! (`self_distance_brute_force`). The fast queries must equal them.
 
 use super::descend::View;
@@ -8,29 +9,48 @@ use super::scratch::{posed_link, DistanceScratch};
 use super::search::Search;
 use crate::geometry::build::ball::Ball;
 use crate::geometry::build::distance_ball_ball::ball_distance;
+use crate::geometry::build::distance_ball_shape::ball_shape_distance;
 use crate::geometry::build::sphere_tree::SphereTree;
 use crate::geometry::layout::environment::{Environment, Excluded, ObjectRef};
 use crate::geometry::layout::robot_geometry::RobotGeometry;
 use crate::math::Pose;
 
-/// Calls `f` for every object that counts as an obstacle: every obstacle, and every region of
-/// every person that `excluded` does not leave out.
+/// Calls `f` for every object that counts as an obstacle, with whether its primitives are
+/// measured exactly: every obstacle (exactly), and every region of every person that
+/// `excluded` does not leave out (by its finest balls).
 #[inline]
-fn for_each_object(env: &Environment, excluded: &Excluded, mut f: impl FnMut(ObjectRef, &SphereTree)) {
+fn for_each_object(env: &Environment, excluded: &Excluded, mut f: impl FnMut(ObjectRef, &SphereTree, bool)) {
     for (i, o) in env.obstacles.iter().enumerate() {
-        f(ObjectRef::Obstacle(i), &o.tree);
+        f(ObjectRef::Obstacle(i), &o.tree, true);
     }
     for (h, person) in env.humans.iter().enumerate() {
         for (r, region) in person.regions.iter().enumerate() {
             if excluded.is_empty() || !excluded.contains(h, &region.name) {
-                f(ObjectRef::Human { human: h, region: r }, &region.tree);
+                f(ObjectRef::Human { human: h, region: r }, &region.tree, false);
             }
         }
     }
 }
 
-/// The same query by brute force: every finest ball of the robot against every finest ball of
-/// every object. The reference that `robot_distance` must equal; `level` is the closest
+/// Surface distances [m] from the ball (`center`, `radius`) to the parts of `tree` with their
+/// levels, to `f`: its primitives measured exactly (at its finest level) when `exact` and it
+/// has any, else its finest balls.
+#[inline]
+fn for_each_part(tree: &SphereTree, exact: bool, ball: &Ball, mut f: impl FnMut(f64, u32)) {
+    if exact && !tree.primitives().is_empty() {
+        let level = tree.depth().saturating_sub(1) as u32;
+        for (shape, _) in tree.primitives() {
+            f(ball_shape_distance(ball.center, ball.radius, shape), level);
+        }
+        return;
+    }
+    for other in tree.leaves() {
+        f(ball_distance(ball.center, ball.radius, other.center, other.radius), other.level);
+    }
+}
+
+/// The same query by brute force: every finest ball of the robot against every primitive of
+/// every obstacle (exactly) and every finest ball of every person's regions. The reference that `robot_distance` must equal; `level` is the closest
 /// pair's.
 pub fn robot_distance_brute_force(
     geometry: &RobotGeometry,
@@ -55,16 +75,15 @@ pub fn robot_distance_brute_force(
         );
         for (i, leaf) in tree.nodes().iter().enumerate().filter(|(_, n)| n.is_leaf()) {
             let ball = Ball::new(view.center(i), leaf.radius);
-            for_each_object(env, excluded, |object, t| {
-                for other in t.leaves() {
-                    let d = ball_distance(ball.center, ball.radius, other.center, other.radius);
+            for_each_object(env, excluded, |object, t, exact| {
+                for_each_part(t, exact, &ball, |d, level| {
                     if d < search.best {
                         search.best = d;
-                        search.best_level = leaf.level.max(other.level) as usize;
+                        search.best_level = leaf.level.max(level) as usize;
                         closest.link = l;
                         closest.object = object;
                     }
-                }
+                });
             });
         }
     }

@@ -3,6 +3,7 @@
 //! hierarchies (Sec. 2.1.3); the reference by brute force is `brute_force.rs`.
 
 use super::compare_lattice::{compare_lattice, compare_line};
+use super::compare_solid::{descend_to_solid, rows_to_solid};
 use super::descend::{descend, Fixed};
 use super::descend_blocks::{descend_to_blocks, Rows};
 use super::distance::{finish, Distance};
@@ -14,6 +15,7 @@ use crate::geometry::layout::leaf_block::LeafBlocks;
 use crate::geometry::layout::leaf_lattice::{LeafLattice, LeafLine};
 use crate::geometry::layout::link_capsule::LinkCapsule;
 use crate::geometry::layout::robot_geometry::RobotGeometry;
+use crate::geometry::layout::solid::Solid;
 use crate::math::{Pose, Vec3};
 
 /// Minimum distance between the robot posed at `link_poses` (`base_from_link` for links
@@ -46,6 +48,25 @@ pub fn robot_distance(
     d
 }
 
+/// `robot_distance` when only a distance below `cap` [m] matters: the same answer where the
+/// distance is below `cap`, and `Distance::NOTHING` (infinite, no object) where it is not, so
+/// the distance is then at least `cap`. Pairs whose bounds are not below `cap` are pruned
+/// from the start: a certified edge check asks for no more clearance than its motion bound.
+pub fn robot_distance_below(
+    geometry: &RobotGeometry,
+    link_poses: &[Pose],
+    env: &Environment,
+    excluded: &Excluded,
+    cap: f64,
+    scratch: &mut DistanceScratch,
+) -> Distance {
+    let mut objects = std::mem::take(&mut scratch.objects);
+    objects.collect(env, excluded);
+    let d = robot_distance_among_below(geometry, link_poses, env, &objects, cap, scratch);
+    scratch.objects = objects;
+    d
+}
+
 /// `robot_distance` against `objects`, the obstacles of `env` gathered beforehand (once for
 /// a batch of configurations in one environment).
 pub(crate) fn robot_distance_among(
@@ -55,10 +76,22 @@ pub(crate) fn robot_distance_among(
     objects: &ObjectRoots,
     scratch: &mut DistanceScratch,
 ) -> Distance {
+    robot_distance_among_below(geometry, link_poses, env, objects, f64::INFINITY, scratch)
+}
+
+/// `robot_distance_below` against `objects` gathered beforehand.
+pub(crate) fn robot_distance_among_below(
+    geometry: &RobotGeometry,
+    link_poses: &[Pose],
+    env: &Environment,
+    objects: &ObjectRoots,
+    cap: f64,
+    scratch: &mut DistanceScratch,
+) -> Distance {
     scratch.begin(geometry);
     collect_roots(geometry, link_poses, objects, scratch);
     let DistanceScratch { posed, stamp, leaf_posed, leaf_stamp, epoch, roots, buffers, .. } = scratch;
-    let mut search = Search::new();
+    let mut search = Search::below(cap);
     let mut closest = Distance::NOTHING;
     // Group pairs nearest first: `best` is tight early and most pairs are pruned unexamined.
     while roots.next(search.best) {
@@ -76,7 +109,33 @@ pub(crate) fn robot_distance_among(
             let (lines, lattices) = (&geometry.lines[link], other_layout.lattices.as_slice());
             let blocks = &layout.blocks;
             let block = blocks.spans[0].is_block();
-            let improved = if !lattices.is_empty() && !lines.is_empty() {
+            let solids = other_layout.solids.as_slice();
+            let improved = if !solids.is_empty() {
+                let root = &roots.links[pair.slot];
+                let bound = |solid: &Solid| {
+                    let own = root.box_distance(solid.lo, solid.hi);
+                    if solids.len() == 1 && pair.lower_bound > own {
+                        pair.lower_bound
+                    } else {
+                        own
+                    }
+                };
+                if block || !lines.is_empty() {
+                    let rows =
+                        posed_rows(geometry, blocks, link, pose, leaf_posed, &mut leaf_stamp[link], *epoch);
+                    link_to_solids(solids, bound, rows.deepest, &mut search, |solid, search| {
+                        rows_to_solid(&rows, solid, search)
+                    })
+                } else if let Some(tree) = geometry.links[link].as_ref() {
+                    let mut a = posed_link(geometry, tree, link, pose, posed, stamp, *epoch);
+                    let stack = &mut buffers.solid;
+                    link_to_solids(solids, bound, 0, &mut search, |solid, search| {
+                        descend_to_solid(&mut a, solid, f64::NEG_INFINITY, search, stack)
+                    })
+                } else {
+                    false
+                }
+            } else if !lattices.is_empty() && !lines.is_empty() {
                 lines_to_lattices(lines, pose, capsule, lattices, pair.lower_bound, &mut search)
             } else if !lattices.is_empty() && block {
                 let rows =
@@ -143,6 +202,33 @@ fn link_to_lattices(
             continue;
         }
         improved |= compare(lattice, bound, search);
+        if search.collided() {
+            return true;
+        }
+    }
+    improved
+}
+
+/// A link against an obstacle whose primitives are `solids` (measured exactly): each solid
+/// whose `bound` [m] may beat `search.best` is handed to `compare`; a negative bound asks for
+/// the link's `deepest` level and the solid's. Returns true when `search.best` was lowered.
+fn link_to_solids(
+    solids: &[Solid],
+    bound: impl Fn(&Solid) -> f64,
+    deepest: u32,
+    search: &mut Search,
+    mut compare: impl FnMut(&Solid, &mut Search) -> bool,
+) -> bool {
+    let mut improved = false;
+    for solid in solids {
+        let b = bound(solid);
+        if b >= search.best {
+            continue;
+        }
+        if b < 0.0 {
+            search.clear_level = search.clear_level.max(deepest.max(solid.level) as usize);
+        }
+        improved |= compare(solid, search);
         if search.collided() {
             return true;
         }

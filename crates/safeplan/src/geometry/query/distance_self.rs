@@ -18,6 +18,22 @@ pub fn self_distance(
     link_poses: &[Pose],
     scratch: &mut DistanceScratch,
 ) -> Distance {
+    self_distance_below(geometry, link_poses, f64::INFINITY, scratch)
+}
+
+/// True when finest balls of a checked link pair overlap: `self_distance(..).collision`, with
+/// every pair that does not overlap pruned at once (a search below 0).
+pub fn self_collides(geometry: &RobotGeometry, link_poses: &[Pose], scratch: &mut DistanceScratch) -> bool {
+    self_distance_below(geometry, link_poses, 0.0, scratch).collision
+}
+
+/// `self_distance` when only a distance below `cap` [m] matters (as `robot_distance_below`).
+fn self_distance_below(
+    geometry: &RobotGeometry,
+    link_poses: &[Pose],
+    cap: f64,
+    scratch: &mut DistanceScratch,
+) -> Distance {
     scratch.begin(geometry);
     let DistanceScratch { posed, stamp, epoch, pairs, buffers, .. } = scratch;
     let epoch = *epoch;
@@ -29,7 +45,7 @@ pub fn self_distance(
         pairs.push((bound, i, j));
     }
     pairs.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-    let mut search = Search::new();
+    let mut search = Search::below(cap);
     let mut closest = Distance::NOTHING;
     for &(bound, i, j) in pairs.iter() {
         if bound >= search.best {

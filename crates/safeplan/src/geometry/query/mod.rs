@@ -3,7 +3,8 @@
 //!
 //! In order (a file uses only the lower layers and those before it): `search.rs` (the state of
 //! a branch and bound), `descend.rs` (the descent over two hierarchies), `descend_blocks.rs`
-//! (small pairs compared leaf to leaf), `compare_lattice.rs` (leaves against a grid in O(1)),
+//! (small pairs compared leaf to leaf), `compare_lattice.rs` (leaves against a grid in O(1)), `compare_solid.rs` (balls against an
+//! obstacle's primitive, exactly),
 //! `root_stage.rs` (the first level), `distance.rs` (the result), `scratch.rs` (reused
 //! buffers), `distance_robot_environment.rs`, `distance_self.rs`, `distance_plane.rs` (the exact
 //! support plane), `brute_force.rs` (the
@@ -11,6 +12,7 @@
 
 pub mod brute_force;
 pub(crate) mod compare_lattice;
+pub(crate) mod compare_solid;
 pub(crate) mod descend;
 pub(crate) mod descend_blocks;
 pub mod distance;

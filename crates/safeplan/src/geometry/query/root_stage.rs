@@ -49,7 +49,7 @@ impl LinkRoot {
     /// Surface distance [m] from the capsule to the box [lo, hi], bounded below by the gap
     /// between the box and the capsule's own bounding box.
     #[inline]
-    fn box_distance(&self, lo: Vec3, hi: Vec3) -> f64 {
+    pub(crate) fn box_distance(&self, lo: Vec3, hi: Vec3) -> f64 {
         self.box_gap2(lo, hi).sqrt() - self.capsule.radius
     }
 

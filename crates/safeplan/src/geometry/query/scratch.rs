@@ -1,6 +1,7 @@
 //! The reusable buffers of the distance queries (posed centres, the root stage, the search
 //! stacks), so that the hot query never allocates once warmed up.
 
+use super::compare_solid::SolidTask;
 use super::descend::{Posed, Task};
 use super::descend_blocks::NodeTask;
 use super::root_stage::{ObjectRoots, RootStage};
@@ -82,4 +83,6 @@ pub(crate) struct Buffers {
     pub stack: Vec<Task>,
     /// The stack of object nodes of `descend_blocks::descend_to_blocks`.
     pub nodes: Vec<NodeTask>,
+    /// The stack of link nodes of `compare_solid::descend_to_solid`.
+    pub solid: Vec<SolidTask>,
 }

@@ -15,7 +15,13 @@ pub(crate) struct Search {
 
 impl Search {
     pub fn new() -> Search {
-        Search { best: f64::INFINITY, best_level: 0, clear_level: 0 }
+        Search::below(f64::INFINITY)
+    }
+
+    /// A search for distances below `cap` [m] only: every pair whose bound is not below it is
+    /// pruned, so a query that needs no more than `cap` (a collision test: 0) examines less.
+    pub fn below(cap: f64) -> Search {
+        Search { best: cap, best_level: 0, clear_level: 0 }
     }
 
     /// True once overlapping leaves were found: the answer (collision, distance 0) is known.
