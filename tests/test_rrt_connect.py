@@ -21,14 +21,16 @@ def dense(path, step=0.01):
 
 def test_rrt_connect_settings_are_checked_and_bound_field_for_field():
     s = sp.SamplingSettings()
-    names = ["seed", "max_iterations", "time_limit", "step", "shortcut_attempts", "edge_depth"]
-    assert s.fields == [*names, "improve_time"]
-    with pytest.raises(InputError, match="time_limit"):
-        sp.SamplingSettings(time_limit=-1.0)
+    names = ["seed", "max_expansions", "max_time", "step", "shortcut_attempts", "edge_depth"]
+    assert s.fields == [*names, "improve_iterations"]
+    # The budgets are named as PlannerSettings names its own.
+    assert {"max_expansions", "max_time", "improve_iterations"} <= set(sp.PlannerSettings.fields)
+    with pytest.raises(InputError, match="max_time"):
+        sp.SamplingSettings(max_time=-1.0)
     with pytest.raises(InputError, match="step"):
         sp.SamplingSettings(step="far")
-    with pytest.raises(InputError, match="improve_time"):
-        sp.SamplingSettings(improve_time=-0.5)
+    with pytest.raises(InputError, match="improve_iterations"):
+        sp.SamplingSettings(improve_iterations=-5)
 
 
 @pytest.mark.skipif(not MBM.is_dir(), reason="MotionBenchMaker problems not present")
@@ -42,7 +44,7 @@ def test_rrt_connect_solves_mbm_problems_deterministically_and_densely_free(tmp_
             scene = sp.Scene(robot, obstacles=ms.obstacles)
             if bool(scene.distance(req.goal).collision):
                 continue
-            planner = sp.RRTConnectPlanner(seed=4, time_limit=5.0)
+            planner = sp.RRTConnectPlanner(seed=4, max_time=5.0)
             a = planner.plan(scene, req.start, {"configuration": req.goal})
             b = planner.plan(scene, req.start, {"configuration": req.goal})
             assert a.status == "solved", (family, a.status)

@@ -311,8 +311,8 @@ class RRTConnectPlanner(_BestFirstBase):
     """RRT-Connect over all joints, in the engine (``planning/rrt_connect.rs``): seeded and
     deterministic per seed, every edge certified free, then shortcuts that never raise the peak
     danger. Goals: ``{"configuration": q}`` over all joints. ``sampling``: its settings (seed,
-    iteration and time budget, step, shortcuts); ``seed`` and ``time_limit`` replace those
-    fields when given. The result has the same statuses and metrics as the other planners."""
+    expansion and time budget, step, shortcuts, optimisation); ``seed`` and ``max_time`` replace
+    those fields when given. The result has the same statuses and metrics as the other planners."""
 
     name = "rrt_connect"
     method = "rrt_connect"
@@ -324,12 +324,12 @@ class RRTConnectPlanner(_BestFirstBase):
         *,
         sampling: SamplingSettings | None = None,
         seed: int | None = None,
-        time_limit: float | None = None,
+        max_time: float | None = None,
     ):
         settings = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
         super().__init__(cost or CostSettings(), Stages(), settings)
         sampling = _typed(sampling or SamplingSettings(), SamplingSettings, "sampling")
-        given = {"seed": seed, "time_limit": time_limit}
+        given = {"seed": seed, "max_time": max_time}
         self.sampling = SamplingSettings(
             **{**sampling.to_dict(), **{k: v for k, v in given.items() if v is not None}}
         )

@@ -568,10 +568,10 @@ class SamplingModel(_Model):
     ``safeplan plan --planner rrt_connect``."""
 
     seed: Annotated[int, Field(ge=0, lt=2**64)] = _engine(SamplingSettings, _SAMPLING, "seed")
-    max_iterations: Annotated[int, Field(gt=0, le=MAX_BUDGET)] = _engine(
-        SamplingSettings, _SAMPLING, "max_iterations"
+    max_expansions: Annotated[int, Field(gt=0, le=MAX_BUDGET)] = _engine(
+        SamplingSettings, _SAMPLING, "max_expansions"
     )
-    time_limit: PositiveReal = _engine(SamplingSettings, _SAMPLING, "time_limit")
+    max_time: PositiveReal = _engine(SamplingSettings, _SAMPLING, "max_time")
     step: PositiveReal = _engine(SamplingSettings, _SAMPLING, "step")
     shortcut_attempts: Annotated[int, Field(ge=0)] = _engine(
         SamplingSettings, _SAMPLING, "shortcut_attempts"
@@ -579,7 +579,9 @@ class SamplingModel(_Model):
     edge_depth: Annotated[int, Field(ge=1, le=20)] = _engine(
         SamplingSettings, _SAMPLING, "edge_depth"
     )
-    improve_time: NonNegative = _engine(SamplingSettings, _SAMPLING, "improve_time")
+    improve_iterations: Annotated[int, Field(ge=0, le=MAX_BUDGET)] = _engine(
+        SamplingSettings, _SAMPLING, "improve_iterations"
+    )
 
 
 class MoveItModel(_Model):

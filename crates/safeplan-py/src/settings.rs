@@ -852,7 +852,7 @@ pub struct PySamplingSettings {
 }
 
 const SAMPLING_FIELDS: &[&str] =
-    &["seed", "max_iterations", "time_limit", "step", "shortcut_attempts", "edge_depth", "improve_time"];
+    &["seed", "max_expansions", "max_time", "step", "shortcut_attempts", "edge_depth", "improve_iterations"];
 
 #[pymethods]
 impl PySamplingSettings {
@@ -903,23 +903,23 @@ impl PySamplingSettings {
 
     /// Most tree extensions. Ours: 100 000.
     #[getter]
-    fn max_iterations(&self) -> usize {
-        self.inner.max_iterations
+    fn max_expansions(&self) -> usize {
+        self.inner.max_expansions
     }
     #[setter]
-    fn set_max_iterations(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.inner.max_iterations = count("max_iterations", v)?;
+    fn set_max_expansions(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.max_expansions = count("max_expansions", v)?;
         Ok(())
     }
 
-    /// Wall-time budget of the search and the shortcuts [s]. Ours: 1 s.
+    /// Wall-time budget of the search, the shortcuts and the optimisation [s]. Ours: 1 s.
     #[getter]
-    fn time_limit(&self) -> f64 {
-        self.inner.time_limit
+    fn max_time(&self) -> f64 {
+        self.inner.max_time
     }
     #[setter]
-    fn set_time_limit(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.inner.time_limit = real("time_limit", v)?;
+    fn set_max_time(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.max_time = real("max_time", v)?;
         Ok(())
     }
 
@@ -957,16 +957,16 @@ impl PySamplingSettings {
         Ok(())
     }
 
-    /// Time for the anytime optimisation of the path's cost after the shortcuts, within what
-    /// `time_limit` leaves [s] (the integral of W_G + W_O f_O + W_D K DC over the path, stage-1
-    /// weights). Ours: 0, off.
+    /// Trial moves of the anytime optimisation of the path's cost after the shortcuts (the
+    /// integral of W_G + W_O f_O + W_D K DC over the path, stage-1 weights), counted, not
+    /// timed, so a plan is deterministic; `max_time` also bounds it. Ours: 0, off.
     #[getter]
-    fn improve_time(&self) -> f64 {
-        self.inner.improve_time
+    fn improve_iterations(&self) -> usize {
+        self.inner.improve_iterations
     }
     #[setter]
-    fn set_improve_time(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
-        self.inner.improve_time = real("improve_time", v)?;
+    fn set_improve_iterations(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.improve_iterations = count("improve_iterations", v)?;
         Ok(())
     }
 }

@@ -168,10 +168,13 @@ fn the_anytime_optimisation_lowers_the_cost_and_keeps_the_path_free_and_no_more_
     let mut scratch = DistanceScratch::new(&p.geometry);
     for seed in [5, 6] {
         let plain = SamplingSettings { seed, ..Default::default() };
-        let better = SamplingSettings { seed, improve_time: 0.2, ..Default::default() };
+        let better = SamplingSettings { seed, improve_iterations: 300, max_time: 60.0, ..Default::default() };
         let a = plan_rrt_connect(&p, &START, &c, &plain, 0.025, &STAGE1).unwrap();
         let b = plan_rrt_connect(&p, &START, &c, &better, 0.025, &STAGE1).unwrap();
         assert_eq!(b.status, Status::Solved);
+        // A counted budget: the same seed gives the same optimised path.
+        let again = plan_rrt_connect(&p, &START, &c, &better, 0.025, &STAGE1).unwrap();
+        assert_eq!(again.path, b.path, "seed {seed}");
         let (ja, jb) = (
             path_objective(&p, &c, &STAGE1, &a.path, 0.025),
             path_objective(&p, &c, &STAGE1, &b.path, 0.025),

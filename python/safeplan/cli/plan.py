@@ -46,7 +46,7 @@ def check_plannable(sf: SceneFile, planner: str = "safe") -> None:
     if planner == "potential_field":
         p.potential_field = p.potential_field.replace(max_iterations=1)
     if planner == "rrt_connect":
-        p.sampling = p.sampling.replace(max_iterations=1, shortcut_attempts=0)
+        p.sampling = p.sampling.replace(max_expansions=1, shortcut_attempts=0)
     for k, seg in enumerate(with_departures(segments_for(sf))):
         try:
             goal, target = _resolve(sf.scene, seg)

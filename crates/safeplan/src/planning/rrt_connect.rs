@@ -1,8 +1,9 @@
 //! RRT-Connect (Kuffner & LaValle 2000) over all joints of the robot, for a configuration
 //! goal: two trees, one from the start and one from the goal, each extended toward a seeded
 //! random sample and the other tree then connected greedily toward the new node. Then
-//! shortcutting that never raises the peak danger. Deterministic per seed (a time budget can
-//! only cut it short).
+//! shortcutting that never raises the peak danger. Deterministic per seed (the budgets are
+//! counted: `max_expansions`, `shortcut_attempts`, `improve_iterations`; the time budget
+//! `max_time` can only cut it short).
 //!
 //! Edges are certified as `SceneLandscape`'s are (the clearance at both ends, less the
 //! margin, covers the bound on how far any robot ball moves, from `reach_bounds`), bisected
@@ -11,11 +12,14 @@
 //! (forward kinematics and the distance query, no mass properties), run in the engine, and
 //! stop at the first colliding sample.
 
+use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
 use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
-use crate::geometry::{plane_distance, robot_distance_among, self_distance, DistanceScratch, ObjectRoots};
+use crate::geometry::{
+    plane_distance, robot_distance_among_below, self_collides, DistanceScratch, ObjectRoots,
+};
 use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::{measure_path, DENSE_STEP};
@@ -23,17 +27,21 @@ use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{reach_bounds, Goal, Problem, SceneLandscape};
 
 /// Most tree extensions one search may ask for (ours: trees of this many nodes take ~1 GB).
-pub const MAX_ITERATIONS: usize = 10_000_000;
+pub const MAX_EXPANSIONS: usize = 10_000_000;
+/// Most trial moves of the anytime optimisation (ours: each costs two edge checks and their
+/// danger samples, so this is hours).
+pub const MAX_IMPROVE_ITERATIONS: usize = 10_000_000;
 
-/// Settings of the sampling planner (all ours).
+/// Settings of the sampling planner (all ours). The budgets are named as `PlannerSettings`
+/// names its own: `max_expansions`, `max_time`, `improve_iterations`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SamplingSettings {
     /// Seed of the random samples: the same seed gives the same path.
     pub seed: u64,
     /// Most tree extensions (ours: 100 000).
-    pub max_iterations: usize,
-    /// Wall-time budget [s] for the search and the shortcuts (ours: 1 s).
-    pub time_limit: f64,
+    pub max_expansions: usize,
+    /// Wall-time budget [s] for the search, the shortcuts and the optimisation (ours: 1 s).
+    pub max_time: f64,
     /// Longest extension step, the largest joint difference [rad] (ours: 0.5 rad).
     pub step: f64,
     /// Shortcut attempts after a path is found (ours: 100; 0: none).
@@ -41,21 +49,22 @@ pub struct SamplingSettings {
     /// Deepest bisection of an edge before it is refused as uncertified (ours: 10, 2^-10 of
     /// an edge).
     pub edge_depth: u32,
-    /// Time [s] for the anytime optimisation of the path's cost after the shortcuts, within
-    /// what `time_limit` leaves (ours: 0, off); see `path_objective`.
-    pub improve_time: f64,
+    /// Trial moves of the anytime optimisation of the path's cost after the shortcuts (see
+    /// `path_objective`), counted, not timed, so a plan is deterministic; `max_time` also
+    /// bounds it (ours: 0, off).
+    pub improve_iterations: usize,
 }
 
 impl Default for SamplingSettings {
     fn default() -> SamplingSettings {
         SamplingSettings {
             seed: 0,
-            max_iterations: 100_000,
-            time_limit: 1.0,
+            max_expansions: 100_000,
+            max_time: 1.0,
             step: 0.5,
             shortcut_attempts: 100,
             edge_depth: 10,
-            improve_time: 0.0,
+            improve_iterations: 0,
         }
     }
 }
@@ -63,15 +72,15 @@ impl Default for SamplingSettings {
 impl SamplingSettings {
     /// Checks every field's range.
     pub fn validate(&self) -> Result<()> {
-        if self.max_iterations == 0 || self.max_iterations > MAX_ITERATIONS {
+        if self.max_expansions == 0 || self.max_expansions > MAX_EXPANSIONS {
             return Err(Error::input(
-                "max_iterations",
-                self.max_iterations,
-                format!("must be in [1, {MAX_ITERATIONS}] (ours)"),
+                "max_expansions",
+                self.max_expansions,
+                format!("must be in [1, {MAX_EXPANSIONS}] (ours)"),
             ));
         }
-        if !(self.time_limit.is_finite() && self.time_limit > 0.0 && self.time_limit <= 86_400.0) {
-            return Err(Error::input("time_limit", self.time_limit, "must be in (0, 86400] [s]"));
+        if !(self.max_time.is_finite() && self.max_time > 0.0 && self.max_time <= 86_400.0) {
+            return Err(Error::input("max_time", self.max_time, "must be in (0, 86400] [s]"));
         }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= 10.0) {
             return Err(Error::input("step", self.step, "must be in (0, 10] [rad]"));
@@ -79,8 +88,12 @@ impl SamplingSettings {
         if self.shortcut_attempts > 1_000_000 {
             return Err(Error::input("shortcut_attempts", self.shortcut_attempts, "must be <= 1000000"));
         }
-        if !(self.improve_time.is_finite() && (0.0..=86_400.0).contains(&self.improve_time)) {
-            return Err(Error::input("improve_time", self.improve_time, "must be in [0, 86400] [s]"));
+        if self.improve_iterations > MAX_IMPROVE_ITERATIONS {
+            return Err(Error::input(
+                "improve_iterations",
+                self.improve_iterations,
+                format!("must be in [0, {MAX_IMPROVE_ITERATIONS}] (ours)"),
+            ));
         }
         if !(1..=20).contains(&self.edge_depth) {
             return Err(Error::input("edge_depth", self.edge_depth, "must be in [1, 20]"));
@@ -115,6 +128,7 @@ struct Checker<'a> {
     depth: u32,
     checks: usize,
     mid: Vec<f64>,
+    intervals: VecDeque<Interval>,
 }
 
 impl<'a> Checker<'a> {
@@ -128,30 +142,45 @@ impl<'a> Checker<'a> {
             depth,
             checks: 0,
             mid: Vec::new(),
+            intervals: VecDeque::new(),
         }
     }
 
     /// Obstacle clearance less the margin [m]; negative (-1) in collision.
     fn clearance(&mut self, q: &[f64]) -> f64 {
+        self.clearance_below(q, f64::INFINITY)
+    }
+
+    /// `clearance`, where only a clearance below `cap` [m] matters: at most `cap`, pairs
+    /// farther apart are not examined (an edge check needs no more than its motion bound).
+    fn clearance_below(&mut self, q: &[f64], cap: f64) -> f64 {
         self.checks += 1;
         let p = self.problem;
         forward_kinematics_into(&p.robot, q, &mut self.frames);
         let poses = &self.frames.links[1..];
-        let mut d =
-            robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        let margin = p.clearance_margin;
+        let env = &p.environment;
+        let mut d = robot_distance_among_below(
+            &p.geometry,
+            poses,
+            env,
+            &self.objects,
+            cap + margin,
+            &mut self.scratch,
+        );
         // The support plane, as `SceneLandscape::sample` counts it.
         if let Some(floor) = &p.floor {
             let (h, _) = plane_distance(&p.geometry, poses, floor);
             d.collision |= h < 0.0;
             d.distance = d.distance.min(h.max(0.0));
         }
-        if d.collision || d.distance < p.clearance_margin {
+        if d.collision || d.distance < margin {
             return -1.0;
         }
-        if p.self_collision && self_distance(&p.geometry, poses, &mut self.scratch).collision {
+        if p.self_collision && self_collides(&p.geometry, poses, &mut self.scratch) {
             return -1.0;
         }
-        d.distance - p.clearance_margin
+        (d.distance - margin).min(cap)
     }
 
     fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
@@ -159,16 +188,18 @@ impl<'a> Checker<'a> {
     }
 
     /// True when the straight motion a -> b is certified free; `ca`, `cb`: end clearances.
-    /// Intervals are kept on a stack (no recursion), the first collision ends the check.
+    /// Intervals are bisected coarse to fine (a queue, not recursion: a colliding edge is
+    /// usually caught by its first few midpoints, as VAMP orders its checks), the first
+    /// collision ends the check, and the buffers are reused (no allocation per check).
     fn edge_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
-        let dof = a.len();
-        // (t0, t1, c0, c1, depth) along a + t (b - a).
-        let mut stack = vec![(0.0f64, 1.0f64, ca, cb, 0u32)];
+        let mut queue = std::mem::take(&mut self.intervals);
         let mut q = std::mem::take(&mut self.mid);
-        q.resize(dof, 0.0);
+        queue.clear();
+        q.resize(a.len(), 0.0);
+        queue.push_back(Interval { t0: 0.0, t1: 1.0, c0: ca, c1: cb, depth: 0 });
         let full = self.motion_bound(a, b);
         let mut free = true;
-        while let Some((t0, t1, c0, c1, depth)) = stack.pop() {
+        while let Some(Interval { t0, t1, c0, c1, depth }) = queue.pop_front() {
             if c0 + c1 > full * (t1 - t0) {
                 continue;
             }
@@ -177,20 +208,33 @@ impl<'a> Checker<'a> {
                 break;
             }
             let tm = 0.5 * (t0 + t1);
-            for k in 0..dof {
-                q[k] = a[k] + tm * (b[k] - a[k]);
+            for (k, v) in q.iter_mut().enumerate() {
+                *v = a[k] + tm * (b[k] - a[k]);
             }
-            let cm = self.clearance(&q);
+            // A clearance of the whole interval's motion bound certifies both halves alone.
+            let cm = self.clearance_below(&q, full * (t1 - t0));
             if cm < 0.0 {
                 free = false;
                 break;
             }
-            stack.push((tm, t1, cm, c1, depth + 1));
-            stack.push((t0, tm, c0, cm, depth + 1));
+            queue.push_back(Interval { t0, t1: tm, c0, c1: cm, depth: depth + 1 });
+            queue.push_back(Interval { t0: tm, t1, c0: cm, c1, depth: depth + 1 });
         }
         self.mid = q;
+        self.intervals = queue;
         free
     }
+}
+
+/// A piece [t0, t1] of an edge a + t (b - a) still to certify, with the clearances [m] at its
+/// ends and its bisection depth.
+#[derive(Debug, Clone, Copy)]
+struct Interval {
+    t0: f64,
+    t1: f64,
+    c0: f64,
+    c1: f64,
+    depth: u32,
 }
 
 struct Tree {
@@ -290,7 +334,7 @@ pub fn plan_rrt_connect(
         return Err(Error::input("goal", "a position", "the sampling planner takes a configuration goal"));
     };
     let clock = Instant::now();
-    let deadline = clock + Duration::from_secs_f64(settings.time_limit);
+    let deadline = clock + Duration::from_secs_f64(settings.max_time);
     let mut checker = Checker::new(problem, settings.edge_depth);
     let cs = checker.clearance(start);
     if cs < 0.0 {
@@ -316,7 +360,7 @@ pub fn plan_rrt_connect(
     if checker.edge_free(start, goal, cs, cg) {
         found = Some(vec![start.to_vec(), goal.clone()]);
     }
-    while found.is_none() && iterations < settings.max_iterations && Instant::now() < deadline {
+    while found.is_none() && iterations < settings.max_expansions && Instant::now() < deadline {
         iterations += 1;
         let sample: Vec<f64> = bounds.iter().map(|(lo, hi)| lo + rng.unit() * (hi - lo)).collect();
         let a = if iterations % 2 == 1 { 0 } else { 1 };
@@ -356,10 +400,10 @@ pub fn plan_rrt_connect(
         });
     };
     shortcut(&mut path, &mut checker, &mut land, cost, settings, check_step, &mut rng, deadline);
-    if settings.improve_time > 0.0 {
-        let until = deadline.min(Instant::now() + Duration::from_secs_f64(settings.improve_time));
+    if settings.improve_iterations > 0 {
         let mut local = Local { checker: &mut checker, land: &mut land, cost, weights, step: check_step };
-        local.improve(&mut path, settings.step, &bounds, &mut rng, until);
+        let budget = Budget { tries: settings.improve_iterations, until: deadline };
+        local.improve(&mut path, settings.step, &bounds, &mut rng, budget);
     }
     let waypoints = path.iter().map(|q| Waypoint::new(cost, &unit, land.sample(q))).collect();
     let evaluations = checker.checks + land.samples;
@@ -416,6 +460,13 @@ fn edge_objective(
     total * length / n as f64
 }
 
+/// The anytime optimisation's budget: trial moves counted, and the deadline of the whole plan.
+#[derive(Debug, Clone, Copy)]
+struct Budget {
+    tries: usize,
+    until: Instant,
+}
+
 /// The anytime optimisation: seeded random moves of one interior waypoint (and shortcuts),
 /// each kept only when both new edges are certified free, the peak danger does not rise and
 /// `path_objective` falls, so the path only improves and stays certified. A path-local
@@ -441,7 +492,7 @@ impl Local<'_, '_> {
         step: f64,
         bounds: &[(f64, f64)],
         rng: &mut Rng,
-        until: Instant,
+        budget: Budget,
     ) {
         // Waypoints at most `step` apart, so that there is something to move: the pieces of a
         // certified free edge are free.
@@ -460,7 +511,7 @@ impl Local<'_, '_> {
         let mut clear: Vec<f64> = path.iter().map(|q| self.checker.clearance(q)).collect();
         let mut sigma = 0.5 * step;
         let mut tries = 0usize;
-        while Instant::now() < until && path.len() >= 3 {
+        while tries < budget.tries && Instant::now() < budget.until && path.len() >= 3 {
             tries += 1;
             let peak = edges.iter().map(|e| e.1).fold(0.0, f64::max);
             let k = 1 + (rng.next() % (path.len() as u64 - 2)) as usize;
@@ -506,7 +557,9 @@ fn peak_danger(land: &mut SceneLandscape, cost: &Cost, a: &[f64], b: &[f64], ste
 
 /// Seeded random shortcuts: (i, j) replaced by the straight edge when it is certified free
 /// and its peak danger is at most the replaced stretch's. Without people (no danger) only
-/// the edge check decides, and the danger is not measured.
+/// the edge check decides, and the danger is not measured. A pair that failed is not tried
+/// again until the path changes (the check is deterministic), and the attempts end once every
+/// pair of the path has failed.
 #[allow(clippy::too_many_arguments)]
 fn shortcut(
     path: &mut Vec<Vec<f64>>,
@@ -520,21 +573,23 @@ fn shortcut(
 ) {
     let danger_matters = !checker.problem.environment.humans.is_empty();
     let mut clear: Vec<f64> = Vec::new();
+    let mut failed = FailedPairs::default();
     for _ in 0..settings.shortcut_attempts {
         if clear.is_empty() && path.len() >= 3 {
             clear = path.iter().map(|q| checker.clearance(q)).collect();
         }
-        if path.len() < 3 || Instant::now() >= deadline {
+        let n = path.len();
+        if n < 3 || failed.all(n) || Instant::now() >= deadline {
             return;
         }
-        let n = path.len();
         let i = (rng.next() % n as u64) as usize;
         let j = (rng.next() % n as u64) as usize;
         let (i, j) = (i.min(j), i.max(j));
-        if j < i + 2 {
+        if j < i + 2 || failed.contains(n, i, j) {
             continue;
         }
         if !checker.edge_free(&path[i].clone(), &path[j].clone(), clear[i], clear[j]) {
+            failed.insert(n, i, j);
             continue;
         }
         if danger_matters {
@@ -542,10 +597,47 @@ fn shortcut(
                 .map(|k| peak_danger(land, cost, &path[k], &path[k + 1], check_step))
                 .fold(0.0, f64::max);
             if peak_danger(land, cost, &path[i], &path[j], check_step) > old {
+                failed.insert(n, i, j);
                 continue;
             }
         }
         path.drain(i + 1..j);
         clear.drain(i + 1..j);
+        failed.clear();
+    }
+}
+
+/// The waypoint pairs (i, j), j >= i + 2, whose shortcut failed on the current path.
+#[derive(Debug, Default)]
+struct FailedPairs {
+    /// Row-major over the path's n x n pairs; resized as the path shrinks.
+    seen: Vec<bool>,
+    count: usize,
+}
+
+impl FailedPairs {
+    fn contains(&self, n: usize, i: usize, j: usize) -> bool {
+        self.seen.get(i * n + j).copied().unwrap_or(false)
+    }
+
+    fn insert(&mut self, n: usize, i: usize, j: usize) {
+        if self.seen.len() != n * n {
+            self.seen = vec![false; n * n];
+            self.count = 0;
+        }
+        if !self.seen[i * n + j] {
+            self.seen[i * n + j] = true;
+            self.count += 1;
+        }
+    }
+
+    /// True when every pair of a path of `n` waypoints failed: (n - 1)(n - 2) / 2 of them.
+    fn all(&self, n: usize) -> bool {
+        self.seen.len() == n * n && self.count == (n - 1) * (n - 2) / 2
+    }
+
+    fn clear(&mut self) {
+        self.seen.clear();
+        self.count = 0;
     }
 }

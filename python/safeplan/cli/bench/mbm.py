@@ -6,8 +6,8 @@ query (``Scene.distance``) from Python, in one run.
 Per family and planner: problems solved within the time limit, median and 95th percentile wall
 time per problem (one core, each call timed from Python), and paths that collide when checked
 by brute force over the finest balls (``Scene.distance_brute_force``) every 0.01 rad. The
-archive is extracted to a temporary folder. Problems whose start or goal already touches our
-geometry (conservative: the finest balls stand out of a box's faces) are counted apart and not
+archive is extracted to a temporary folder. Problems whose start or goal already collides
+(with the scene's primitives, measured exactly, or with itself) are counted apart and not
 planned. The spherized Panda (``panda_spherized.urdf`` beside the archive) is the geometry.
 """
 
@@ -113,7 +113,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                 valid += 1
                 for name in planned:
                     if name != "ompl":
-                        sampling = SamplingSettings(seed=seed + k, time_limit=seconds)
+                        sampling = SamplingSettings(seed=seed + k, max_time=seconds)
                         if name == "bare":
                             sampling = sampling.replace(shortcut_attempts=0)
                         p = RRTConnectPlanner(sampling=sampling)
@@ -138,7 +138,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                 print(_row(NAMES[name], family, valid, *stats[name]))
             if skipped:
                 print(
-                    f"{'':16s} {skipped} problems not planned: start or goal touches our geometry"
+                    f"{'':16s} {skipped} problems not planned: start or goal in collision"
                 )
     print(
         "solved: within the limit; times: wall per problem (unsolved counted at the limit); "
