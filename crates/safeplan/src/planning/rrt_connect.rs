@@ -198,6 +198,12 @@ impl<'a> Checker<'a> {
         q.resize(a.len(), 0.0);
         queue.push_back(Interval { t0: 0.0, t1: 1.0, c0: ca, c1: cb, depth: 0 });
         let full = self.motion_bound(a, b);
+        if full <= 0.0 {
+            // No ball moves: the edge is its free ends (a cap of 0 would certify nothing).
+            self.mid = q;
+            self.intervals = queue;
+            return ca >= 0.0 && cb >= 0.0;
+        }
         let mut free = true;
         while let Some(Interval { t0, t1, c0, c1, depth }) = queue.pop_front() {
             if c0 + c1 > full * (t1 - t0) {
