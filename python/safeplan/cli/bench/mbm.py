@@ -137,9 +137,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
             for name in planned:
                 print(_row(NAMES[name], family, valid, *stats[name]))
             if skipped:
-                print(
-                    f"{'':16s} {skipped} problems not planned: start or goal in collision"
-                )
+                print(f"{'':16s} {skipped} problems not planned: start or goal in collision")
     print(
         "solved: within the limit; times: wall per problem (unsolved counted at the limit); "
         f"colliding: paths with a collision by brute force every {CHECK_STEP} rad"
