@@ -6,8 +6,8 @@ query (``Scene.distance``) from Python, in one run.
 Per family and planner: problems solved within the time limit, median and 95th percentile wall
 time per problem (one core, each call timed from Python), and paths that collide when checked
 by brute force over the finest balls (``Scene.distance_brute_force``) every 0.01 rad. The
-archive is extracted to a temporary folder. Problems whose start or goal already touches our
-geometry (conservative: the finest balls stand out of a box's faces) are counted apart and not
+archive is extracted to a temporary folder. Problems whose start or goal already collides
+(with the scene's primitives, measured exactly, or with itself) are counted apart and not
 planned. The spherized Panda (``panda_spherized.urdf`` beside the archive) is the geometry;
 each scene's allowed collision matrix is applied (``MoveItScene.link_pairs``).
 
@@ -15,12 +15,12 @@ each scene's allowed collision matrix is applied (``MoveItScene.link_pairs``).
 from (seed, family, problem) alone, clear of the objects, the start and the goal; the ranges,
 ours, are printed), the Panda with example-robot-data's mass properties, and on each problem
 our RRT-Connect danger-aware (its shortcuts never raise the peak danger, then the anytime
-optimisation of the safe planner's objective for ``IMPROVE_TIME``), danger-aware without the
+optimisation of the safe planner's objective, ``IMPROVE_ITERATIONS`` trial moves), danger-aware without the
 optimisation, and danger-blind (the person a plain obstacle: the same search and shortcuts).
 Per family: solved, times, and the median and 90th percentile of the per-problem ratios of
 the max and mean danger (product criterion, re-measured every 0.01 rad) to the danger-blind
-path's, with the share of problems where it is lower. The optimisation is bounded by time,
-so its results depend on the machine's speed; everything else is seeded and deterministic.
+path's, with the share of problems where it is lower. The optimisation's budget is counted,
+so a run is seeded and deterministic unless the time limit cuts a search or an optimisation.
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                 valid += 1
                 for name in planned:
                     if name != "ompl":
-                        sampling = SamplingSettings(seed=seed + k, time_limit=seconds)
+                        sampling = SamplingSettings(seed=seed + k, max_time=seconds)
                         if name == "bare":
                             sampling = sampling.replace(shortcut_attempts=0)
                         p = RRTConnectPlanner(sampling=sampling)
@@ -170,9 +170,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
             for name in planned:
                 print(_row(NAMES[name], family, valid, *stats[name]))
             if skipped:
-                print(
-                    f"{'':16s} {skipped} problems not planned: start or goal touches our geometry"
-                )
+                print(f"{'':16s} {skipped} problems not planned: start or goal in collision")
     print(
         "solved: within the limit; times: wall per problem (unsolved counted at the limit); "
         f"colliding: paths with a collision by brute force every {CHECK_STEP} rad"
@@ -181,19 +179,20 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
 
 # ----- --person: the danger-aware planner against the danger-blind one ------------------------
 
-#: Time the danger-aware planner's anytime optimisation gets within the limit [s] (ours).
-IMPROVE_TIME = 0.25
+#: Trial moves of the danger-aware planner's anytime optimisation (ours; counted, so the runs
+#: are deterministic; the time limit also bounds it).
+IMPROVE_ITERATIONS = 2000
 #: Relative margin under which a danger counts as lower (rounding) (ours).
 LOWER = 1e-9
 
 
 def _settings(name: str, seed: int, seconds: float) -> SamplingSettings:
     """``aware``: RRT-Connect, its danger-aware shortcuts (on where the scene has a person) and
-    the anytime optimisation of the safe planner's objective (``improve_time``); ``shortcuts``:
+    the anytime optimisation of the safe planner's objective (``improve_iterations``); ``shortcuts``:
     without the optimisation; ``blind``: the same search and shortcuts in a scene where the
     person is a plain obstacle."""
-    improve = min(IMPROVE_TIME, seconds) if name == "aware" else 0.0
-    return SamplingSettings(seed=seed, time_limit=seconds, improve_time=improve)
+    improve = IMPROVE_ITERATIONS if name == "aware" else 0
+    return SamplingSettings(seed=seed, max_time=seconds, improve_iterations=improve)
 
 
 #: The planners of ``--person``: name -> label (``_settings`` says what each is).
@@ -295,7 +294,7 @@ def person_run(
     print(f"person placement (ours): {mbm_person.parameters()}")
     print(
         "danger-aware: RRT-Connect, danger-aware shortcuts, then the optimisation of the safe "
-        f"planner's objective for improve_time = {IMPROVE_TIME:g} s (ours); aware, no optim.: "
+        f"planner's objective for improve_iterations = {IMPROVE_ITERATIONS} (ours); aware, no optim.: "
         "without it; danger-blind: the same search and shortcuts, the person a plain obstacle"
     )
     header = f"{'family':16s} {'planner':16s} {'valid':>5s} {'placed':>6s} {'seated':>6s} "
