@@ -181,7 +181,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
 
 #: Trial moves of the danger-aware planner's anytime optimisation (ours; counted, so the runs
 #: are deterministic; the time limit also bounds it).
-IMPROVE_ITERATIONS = 2000
+IMPROVE_ITERATIONS = 500
 #: Relative margin under which a danger counts as lower (rounding) (ours).
 LOWER = 1e-9
 
