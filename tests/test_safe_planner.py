@@ -1,5 +1,6 @@
 """The default safe planner (the paper's two-stage search with a relative stage-1 threshold,
-then the anytime improvement of crates/safeplan/src/planning/improve.rs) on seeded random
+then the portfolio of improved candidates of crates/safeplan/src/planning/portfolio.rs, whose
+peak danger is never above the danger-blind plan's) on seeded random
 scenes of the safety benchmark's generator, and the paper preset against results recorded
 with the search alone (tests/data/paper_preset.json: recorded before the improvement existed,
 re-recorded once when goals became tested at generation and configuration goals exact, which
@@ -93,30 +94,39 @@ def _plan(planner, b):
 
 
 @pytest.mark.parametrize(("seed", "index"), SCENES)
-def test_the_safe_plan_has_a_lower_dense_mean_danger_than_best_first_without_danger(seed, index):
+def test_the_safe_plan_is_never_above_the_danger_blind_peak_and_lowers_the_mean(seed, index):
     b = _bench(seed, index)
-    safe = _plan(sp.SafePlanner(), b)
+    # The same settings (and so the same budget) for both: the guarantee is against the
+    # danger-blind plan of the same problem and settings.
+    budget = sp.PlannerSettings(max_expansions=BASELINE_EXPANSIONS)
+    safe = _plan(sp.SafePlanner(settings=budget), b)
     assert safe.solved, safe.status
     assert safe.improvement is not None
-    assert safe.improvement["iterations"] <= sp.PlannerSettings().improve_iterations
-    budget = sp.PlannerSettings(max_expansions=BASELINE_EXPANSIONS)
     base = _plan(sp.BestFirstPlanner(settings=budget), b)
     assert base.solved, base.status
+    # The guarantee, exact in the engine's own dense measure...
+    assert safe.along_path["max_danger"] <= base.along_path["max_danger"] + 1e-12
+    # ... and in the benchmark's independent re-measure, up to its own sampling of the edges.
     ours = measure.dense_measure(b, np.asarray(safe.path))
     theirs = measure.dense_measure(b, np.asarray(base.path))
     assert not ours.collision
+    assert ours.max_danger <= 1.001 * theirs.max_danger, (ours.max_danger, theirs.max_danger)
     assert ours.mean_danger < theirs.mean_danger, (ours.mean_danger, theirs.mean_danger)
-    assert ours.max_danger <= 1.01 * theirs.max_danger, (ours.max_danger, theirs.max_danger)
+    shortest = min(c["length"] for c in safe.improvement["candidates"])
+    assert ours.length <= budget.length_bound * shortest + 1e-9
 
 
-def test_the_improved_plan_is_deterministic_and_never_above_the_searched_peak():
+def test_the_improved_plan_is_deterministic_and_is_the_candidate_it_reports():
     b = _bench(*SCENES[0])
     a, again = _plan(sp.SafePlanner(), b), _plan(sp.SafePlanner(), b)
     np.testing.assert_array_equal(a.path, again.path)
-    searched = _plan(sp.SafePlanner(settings=sp.PlannerSettings(improve_iterations=0)), b)
-    # Both measured at the same dense step; the improvement keeps the peak it was given
-    # (checked every check_step), so densely it may differ by the sampling only.
-    peak = measure.dense_measure(b, np.asarray(a.path)).max_danger
-    before = measure.dense_measure(b, np.asarray(searched.path)).max_danger
-    assert peak <= before * 1.001
+    chosen = a.improvement["candidates"][a.improvement["chosen"]]
+    assert chosen["origin"] == a.improvement["origin"]
+    assert chosen["max_danger"] == a.along_path["max_danger"]
+    assert chosen["mean_danger"] == a.along_path["mean_danger"]
+    origins = {c["origin"] for c in a.improvement["candidates"]}
+    assert {"searched", "danger_blind"} <= origins
+    assert a.improvement["iterations"] <= len(a.improvement["candidates"]) * (
+        sp.PlannerSettings().improve_iterations
+    )
     np.testing.assert_array_equal(a.path[0], b.start)

@@ -74,12 +74,18 @@ class PlanResult:
     #: Per waypoint, whether the tool orientation asked for was held; None when none was.
     orientation_held: list[bool] | None = None
     #: The whole path measured densely, every edge resampled at most ``step`` [rad] apart
-    #: (max-norm; ``planning/path_metrics.rs``): ``max_danger``, ``min_clearance`` [m],
+    #: (max-norm; ``planning/path_metrics.rs``): ``max_danger``, ``mean_danger`` (over the
+    #: samples), ``min_clearance`` [m],
     #: ``collision`` (any sample in contact), ``samples``, ``step``. Empty when not measured.
     along_path: dict = field(default_factory=dict)
-    #: What the anytime improvement did (``PlannerSettings.improve_iterations``), None when it
-    #: did not run: ``iterations`` (trial moves), ``accepted``, ``objective_before`` and
-    #: ``objective_after`` (the danger integral with its length term, ``planning/improve.rs``).
+    #: What the safe planner's portfolio of improved candidates did
+    #: (``PlannerSettings.improve_iterations``, ``planning/portfolio.rs``), None when it did
+    #: not run: ``iterations`` (trial moves, all candidates), ``accepted``,
+    #: ``objective_before`` and ``objective_after`` (the chosen candidate's danger integral
+    #: with its length term, ``planning/improve.rs``), ``candidates`` (each a dict: ``origin``
+    #: "searched", "danger_blind", "paper_stages" or "straight", ``improved``,
+    #: ``length_weight``, ``max_danger``, ``mean_danger``, ``length`` [rad]), ``chosen`` (its
+    #: index) and ``origin`` (the chosen one's).
     improvement: dict | None = None
 
     def __post_init__(self):

@@ -509,6 +509,9 @@ class PlannerModel(_Model):
     relative_threshold: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = _engine(
         PlannerSettings, _PLANNER, "relative_threshold"
     )
+    length_bound: Annotated[float, Field(ge=1, allow_inf_nan=False)] = _engine(
+        PlannerSettings, _PLANNER, "length_bound"
+    )
     preset: Literal["default", "paper"] = Field(
         "default",
         description=(

@@ -8,9 +8,9 @@ use safeplan::cost::Cost;
 use safeplan::geometry::Excluded;
 use safeplan::ik::{solve_all, IkGoal, IkSettings};
 use safeplan::planning::{
-    evaluate, hold_orientation, improve_plan, max_inertia, plan_best_first, plan_potential_field,
-    plan_rrt_connect, plan_with_backwards, BackwardsReport, Goal, PlanResult, PlannerSettings, Posture,
-    PotentialFieldSettings, Problem, SamplingSettings, Waypoint,
+    evaluate, hold_orientation, max_inertia, plan_potential_field, plan_rrt_connect, plan_safe,
+    BackwardsReport, Goal, ImproveReport, PlanResult, PlannerSettings, Posture, PotentialFieldSettings,
+    Problem, SamplingSettings, Waypoint,
 };
 use safeplan::Error;
 use std::borrow::Cow;
@@ -128,6 +128,7 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, dof: usize) -> PyResult<Boun
     d.set_item("nanoseconds", r.nanoseconds)?;
     let a = PyDict::new(py);
     a.set_item("max_danger", r.along_path.max_danger)?;
+    a.set_item("mean_danger", r.along_path.mean_danger)?;
     a.set_item("min_clearance", r.along_path.min_clearance)?;
     a.set_item("collision", r.along_path.collision)?;
     a.set_item("samples", r.along_path.samples)?;
@@ -169,12 +170,7 @@ fn plan<'py>(
     })?;
     let pf = potential_field.map(|p| p.inner).unwrap_or_default();
     let (result, report, held, improved) = detached(py, || {
-        let (mut result, report) = plan_with(&method, &start, &req, &pf, &sampling)?;
-        // The safe planner's anytime improvement (off for the baselines and the paper preset).
-        let improved = match method.as_str() {
-            "best_first" | "backwards" => improve_plan(&req.problem, &req.cost, &req.settings, &mut result)?,
-            _ => None,
-        };
+        let (mut result, report, improved) = plan_with(&method, &start, &req, &pf, &sampling)?;
         let held = match &orientation {
             Some(r) => Some(hold_orientation(&req.problem, &mut result, r, &req.cost, &req.settings)?),
             None => None,
@@ -183,12 +179,7 @@ fn plan<'py>(
     })?;
     let d = result_dict(py, result, dof)?;
     if let Some(im) = improved {
-        let r = PyDict::new(py);
-        r.set_item("iterations", im.iterations)?;
-        r.set_item("accepted", im.accepted)?;
-        r.set_item("objective_before", im.objective.0)?;
-        r.set_item("objective_after", im.objective.1)?;
-        d.set_item("improvement", r)?;
+        d.set_item("improvement", improvement_dict(py, &im)?)?;
     }
     if let Some(b) = report {
         d.set_item("backwards", report_dict(py, &b)?)?;
@@ -197,7 +188,7 @@ fn plan<'py>(
     Ok(d)
 }
 
-type Planned = (PlanResult, Option<BackwardsReport>);
+type Planned = (PlanResult, Option<BackwardsReport>, Option<ImproveReport>);
 
 fn plan_with(
     method: &str,
@@ -207,21 +198,20 @@ fn plan_with(
     sampling: &SamplingSettings,
 ) -> Result<Planned, Error> {
     let (problem, cost, settings) = (&req.problem, &req.cost, &req.settings);
-    let smoothing = settings.smoothing_settings();
     match method {
-        "best_first" => {
-            plan_best_first(problem, start, cost, settings, smoothing.as_ref()).map(|r| (r, None))
-        }
-        "backwards" => {
-            plan_with_backwards(problem, start, cost, settings, smoothing.as_ref(), &IkSettings::default())
-                .map(|(r, b)| (r, Some(b)))
+        // The safe planner (and, with improve_iterations 0, the paper's and the baseline's search).
+        "best_first" | "backwards" => {
+            let ik = IkSettings::default();
+            plan_safe(problem, start, cost, settings, method == "backwards", &ik)
+                .map(|p| (p.result, p.backwards, p.improvement))
         }
         "potential_field" => {
-            plan_potential_field(problem, start, cost, pf, smoothing.as_ref()).map(|r| (r, None))
+            let smoothing = settings.smoothing_settings();
+            plan_potential_field(problem, start, cost, pf, smoothing.as_ref()).map(|r| (r, None, None))
         }
         "rrt_connect" => {
             plan_rrt_connect(problem, start, cost, sampling, settings.check_step, &settings.stages.stage1)
-                .map(|r| (r, None))
+                .map(|r| (r, None, None))
         }
         other => Err(Error::input(
             "method",
@@ -229,6 +219,31 @@ fn plan_with(
             "expected 'best_first', 'backwards', 'potential_field' or 'rrt_connect'",
         )),
     }
+}
+
+/// The portfolio's report: counters, the chosen candidate's objective, and every candidate
+/// (origin, improved, max_danger, mean_danger, length) with the index of the chosen one.
+fn improvement_dict<'py>(py: Python<'py>, im: &ImproveReport) -> PyResult<Bound<'py, PyDict>> {
+    let r = PyDict::new(py);
+    r.set_item("iterations", im.iterations)?;
+    r.set_item("accepted", im.accepted)?;
+    r.set_item("objective_before", im.objective.0)?;
+    r.set_item("objective_after", im.objective.1)?;
+    let cands = pyo3::types::PyList::empty(py);
+    for c in &im.candidates {
+        let e = PyDict::new(py);
+        e.set_item("origin", c.origin.as_str())?;
+        e.set_item("improved", c.improved)?;
+        e.set_item("length_weight", c.length_weight)?;
+        e.set_item("max_danger", c.max_danger)?;
+        e.set_item("mean_danger", c.mean_danger)?;
+        e.set_item("length", c.length)?;
+        cands.append(e)?;
+    }
+    r.set_item("candidates", cands)?;
+    r.set_item("chosen", im.chosen)?;
+    r.set_item("origin", im.candidates[im.chosen].origin.as_str())?;
+    Ok(r)
 }
 
 fn report_dict<'py>(py: Python<'py>, b: &BackwardsReport) -> PyResult<Bound<'py, PyDict>> {

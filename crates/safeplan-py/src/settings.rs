@@ -131,6 +131,7 @@ const PLANNER_FIELDS: &[&str] = &[
     "posture_half_width",
     "improve_iterations",
     "relative_threshold",
+    "length_bound",
 ];
 
 impl PyPlannerSettings {
@@ -361,6 +362,19 @@ impl PyPlannerSettings {
     #[setter]
     fn set_relative_threshold(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
         self.inner.relative_threshold = real("relative_threshold", v)?;
+        Ok(())
+    }
+
+    /// The improved safe planner returns a path at most this many times as long (joint-space
+    /// length) as the shortest candidate it compared (ours: 2.5; >= 1). Unused when
+    /// `improve_iterations` is 0.
+    #[getter]
+    fn length_bound(&self) -> f64 {
+        self.inner.length_bound
+    }
+    #[setter]
+    fn set_length_bound(&mut self, v: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.inner.length_bound = real("length_bound", v)?;
         Ok(())
     }
 }

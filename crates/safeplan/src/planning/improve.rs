@@ -3,7 +3,7 @@
 //! the path's mean and peak danger, by danger-aware shortcuts and by coordinate descent of
 //! the waypoints, within a counted budget of trial moves.
 //!
-//! The objective is the path integral of `D + LENGTH_WEIGHT * D_ref` over the joint-space
+//! The objective is the path integral of `D + length_weight * D_ref` over the joint-space
 //! arc length (the largest joint change, as a dense re-measure steps it), `D_ref` being the
 //! input path's peak danger. A change is accepted only when it lowers the objective and keeps
 //! every invariant:
@@ -22,20 +22,22 @@ use std::time::Instant;
 use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
-use crate::planning::result::{PlanResult, Status, Waypoint};
-use crate::planning::scene::{Goal, Problem, SceneLandscape};
+use crate::planning::scene::{Problem, SceneLandscape};
+use crate::planning::segment::{clearance_floor, lerp, span, EPS};
 use crate::planning::settings::PlannerSettings;
 
 /// Ours: a radian of path costs as much as a radian spent at 5 % of the input's peak danger,
 /// so the descent does not lengthen the path where the danger is flat (e.g. beyond D_max).
 pub const LENGTH_WEIGHT: f64 = 0.05;
+/// Ours: a radian of path costs as much as a radian spent at the input's peak danger, so
+/// shortcuts that cut a low-danger detour short are taken when they add less danger than the
+/// length they save.
+pub const SHORT_LENGTH_WEIGHT: f64 = 1.0;
 /// Ours: the goal-set descent refines its step down to a quarter of the check step.
 const SETTLE_FINEST: f64 = 0.25;
 /// Ours: the goal-set descent tries every diagonal (3^n - 1 directions) up to this many
 /// active joints, and the 2n axis directions beyond.
 const SETTLE_FULL_JOINTS: usize = 4;
-/// Tolerance of the comparisons (danger and objective are O(1e-3..1)).
-const EPS: f64 = 1e-12;
 
 /// Settings of one improvement.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,6 +54,9 @@ pub struct ImproveSettings {
     pub free_end: bool,
     /// Wall-time guard [s]; the budget of `iterations` normally ends the improvement first.
     pub max_time: f64,
+    /// What a radian of path costs, as a fraction of the input path's peak danger
+    /// (`LENGTH_WEIGHT` by default; the portfolio's short candidate uses `SHORT_LENGTH_WEIGHT`).
+    pub length_weight: f64,
 }
 
 /// The improved path and what the improvement did.
@@ -107,14 +112,6 @@ impl EdgeStats {
             free: self.free && o.free,
         }
     }
-}
-
-fn span(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max)
-}
-
-fn lerp(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
 }
 
 struct Improver<'a, L: Landscape> {
@@ -200,7 +197,7 @@ impl<L: Landscape> Improver<'_, L> {
             peak_below: if holds_peak { self.peak - EPS } else { f64::NEG_INFINITY },
             rest_peak: rest,
             max_danger: self.peak + EPS,
-            min_clearance: old.min_clearance.min(self.influence) - EPS,
+            min_clearance: clearance_floor(old.min_clearance, self.influence) - EPS,
         }
     }
 
@@ -380,7 +377,7 @@ impl<L: Landscape> Improver<'_, L> {
             return false;
         }
         let limit = Limit {
-            min_clearance: end.s.measures.obstacle_distance.min(self.influence) - EPS,
+            min_clearance: clearance_floor(end.s.measures.obstacle_distance, self.influence) - EPS,
             ..Limit::open(self.peak + EPS)
         };
         let e = self.edge(&end, &p, &limit);
@@ -490,7 +487,7 @@ pub fn improve<L: Landscape>(
         clock,
     };
     let peak0 = im.points.iter().map(|p| p.danger).fold(0.0, f64::max);
-    im.length_cost = LENGTH_WEIGHT * peak0.max(f64::MIN_POSITIVE);
+    im.length_cost = settings.length_weight * peak0.max(f64::MIN_POSITIVE);
     let open = Limit::open(f64::INFINITY);
     for i in 1..im.points.len() {
         let (a, b) = (im.points[i - 1].clone(), im.points[i].clone());
@@ -546,83 +543,13 @@ fn validate(path: &[Vec<f64>], samples: &[Sample], s: &ImproveSettings, dof: usi
             return Err(Error::input(name, v, "must be > 0"));
         }
     }
+    if !(s.length_weight.is_finite() && s.length_weight >= 0.0) {
+        return Err(Error::input("length_weight", s.length_weight, "must be >= 0"));
+    }
     if s.active == 0 || s.active > dof {
         return Err(Error::input("active_joints", s.active, format!("must be in 1..={dof}")));
     }
     Ok(())
-}
-
-/// What `improve_plan` did, for the result's report.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImproveReport {
-    /// Trial moves evaluated.
-    pub iterations: usize,
-    /// Trial moves accepted.
-    pub accepted: usize,
-    /// The objective before and after.
-    pub objective: (f64, f64),
-}
-
-/// The improvement of a solved plan of `problem`, in place: the default safe planner's last
-/// step, after the search and the smoother. Does nothing (and returns `None`) when
-/// `settings.improve_iterations` is 0 (the paper preset) or the plan is not solved.
-pub fn improve_plan(
-    problem: &Problem,
-    cost: &Cost,
-    settings: &PlannerSettings,
-    result: &mut PlanResult,
-) -> Result<Option<ImproveReport>> {
-    if settings.improve_iterations == 0 || result.status != Status::Solved || result.path.len() < 2 {
-        return Ok(None);
-    }
-    let clock = Instant::now();
-    let mut land = SceneLandscape::new(problem);
-    // Measured on this problem: a backwards plan's waypoints carry the IL's goal distances.
-    let samples: Vec<Sample> = result.path.iter().map(|q| land.sample(q)).collect();
-    let im = ImproveSettings {
-        iterations: settings.improve_iterations,
-        check_step: settings.check_step,
-        output_step: settings.resolution,
-        active: problem.active_joints,
-        free_end: matches!(problem.goal, Goal::Position(_)),
-        max_time: left(settings.max_time, result.nanoseconds, &clock),
-    };
-    let mut out = improve(&mut land, cost, &result.path, &samples, result.stage2_index, &im)?;
-    // A second candidate, as cheap as one edge: the straight motion from the start to the
-    // searched end, when it is free; the safer of the two improved paths is kept.
-    let ends = (result.path[0].clone(), result.path[result.path.len() - 1].clone());
-    if let Some((line, line_samples)) = straight(&mut land, &ends.0, &ends.1, settings.resolution) {
-        let im = ImproveSettings { max_time: left(settings.max_time, result.nanoseconds, &clock), ..im };
-        let alt = improve(&mut land, cost, &line, &line_samples, None, &im)?;
-        if alt.safer_than(&out) {
-            out = alt;
-        }
-    }
-    let weights = |i: usize| match (settings.two_stage, out.anchor) {
-        (false, _) => settings.single_weights(),
-        (true, Some(a)) if i > a => settings.stages.stage2,
-        (true, _) => settings.stages.stage1,
-    };
-    result.waypoints =
-        out.samples.iter().enumerate().map(|(i, s)| Waypoint::new(cost, &weights(i), *s)).collect();
-    result.path = out.path;
-    result.stage2_index = out.anchor;
-    result.evaluations += land.samples;
-    // The path changed: its dense metrics are those of the improved path.
-    result.along_path = crate::planning::path_metrics::measure_path(
-        &mut land,
-        cost,
-        &result.path,
-        crate::planning::path_metrics::DENSE_STEP,
-    );
-    result.nanoseconds += clock.elapsed().as_nanos() as u64;
-    Ok(Some(ImproveReport { iterations: out.iterations, accepted: out.accepted, objective: out.objective }))
-}
-
-/// What `max_time` [s] leaves after the search (`spent_ns`) and this pass so far: the plan's
-/// whole wall time stays within it (a positive floor: the improvement then stops at once).
-fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
-    (max_time - spent_ns as f64 * 1e-9 - clock.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
 }
 
 /// The directions of the goal-set descent over `active` joints, in a fixed order: every
@@ -700,30 +627,6 @@ pub fn settle_goal<L: Landscape>(
         }
     }
     (best.0, best.1, best_d)
-}
-
-/// The straight motion a -> b cut every `step`, with its samples, when every sample is free
-/// and every piece certified by the landscape's edge check.
-fn straight<L: Landscape>(
-    land: &mut L,
-    a: &[f64],
-    b: &[f64],
-    step: f64,
-) -> Option<(Vec<Vec<f64>>, Vec<Sample>)> {
-    let n = (span(a, b) / step).ceil().max(1.0) as usize;
-    let mut path = vec![a.to_vec()];
-    let mut samples = vec![land.sample(a)];
-    for k in 1..=n {
-        let q = if k == n { b.to_vec() } else { lerp(a, b, k as f64 / n as f64) };
-        let s = land.sample(&q);
-        let prev = samples[k - 1].measures.obstacle_distance;
-        if s.collision || !land.edge_is_free(&path[k - 1], &q, prev, s.measures.obstacle_distance) {
-            return None;
-        }
-        path.push(q);
-        samples.push(s);
-    }
-    Some((path, samples))
 }
 
 /// Ours: trials of the goal-set descent per IK solution.
@@ -822,6 +725,7 @@ mod tests {
             active: 2,
             free_end,
             max_time: 60.0,
+            length_weight: LENGTH_WEIGHT,
         }
     }
 

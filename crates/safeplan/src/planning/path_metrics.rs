@@ -12,8 +12,7 @@ pub const DENSE_STEP: f64 = 0.01;
 
 /// The number of equal pieces that split a -> b into steps of at most `step` (max-norm).
 pub fn pieces(a: &[f64], b: &[f64], step: f64) -> usize {
-    let span = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
-    (span / step).ceil().max(1.0) as usize
+    crate::planning::segment::steps(a, b, step)
 }
 
 /// The configuration a fraction `t` of the way from a to b: `a + t (b - a)`, joint by joint
@@ -29,6 +28,7 @@ pub fn lerp_into(a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
 pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], step: f64) -> PathMetrics {
     let mut m = PathMetrics {
         max_danger: f64::NEG_INFINITY,
+        mean_danger: 0.0,
         min_clearance: f64::INFINITY,
         collision: false,
         samples: 0,
@@ -36,9 +36,12 @@ pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], 
     };
     let Some(first) = path.first() else { return PathMetrics::UNMEASURED };
     let mut q = first.clone();
+    let mut sum = 0.0;
     let mut add = |land: &mut L, q: &[f64]| {
         let s = land.sample(q);
-        m.max_danger = m.max_danger.max(cost.terms(&s.measures).danger);
+        let d = cost.terms(&s.measures).danger;
+        m.max_danger = m.max_danger.max(d);
+        sum += d;
         m.min_clearance = m.min_clearance.min(s.measures.obstacle_distance);
         m.collision |= s.collision;
         m.samples += 1;
@@ -51,6 +54,7 @@ pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], 
             add(land, &q);
         }
     }
+    m.mean_danger = sum / m.samples as f64;
     m
 }
 

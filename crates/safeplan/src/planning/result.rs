@@ -83,6 +83,9 @@ pub struct PlanResult {
 pub struct PathMetrics {
     /// The largest danger criterion at any sample (the `danger` term of the waypoints).
     pub max_danger: f64,
+    /// The danger criterion's mean over the samples (a path that lingers where danger is low
+    /// lowers it; the integral over the path is this times its length).
+    pub mean_danger: f64,
     /// The smallest obstacle distance D_O at any sample [m].
     pub min_clearance: f64,
     /// Whether any sample is in collision.
@@ -97,6 +100,7 @@ impl PathMetrics {
     /// Before measurement: NaN metrics, no samples.
     pub const UNMEASURED: PathMetrics = PathMetrics {
         max_danger: f64::NAN,
+        mean_danger: f64::NAN,
         min_clearance: f64::NAN,
         collision: false,
         samples: 0,

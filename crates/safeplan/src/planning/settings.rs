@@ -113,6 +113,11 @@ pub const DEFAULT_IMPROVE_ITERATIONS: usize = 4_000;
 pub const DEFAULT_RELATIVE_THRESHOLD: f64 = 0.5;
 /// Ours: a relative stage 1 may use a tenth of the node budget.
 pub const STAGE1_SHARE: f64 = 0.1;
+/// Ours: the safe planner returns a path at most 2.5 times as long as the shortest of its
+/// candidates (`planning::portfolio`), so a safer route is not an unbounded detour; chosen on
+/// the safety benchmark's development seed 5 (not the seeds 1 and 2 it reports) as the bound
+/// whose median length stays within the 1.5x of the danger-blind plan's.
+pub const DEFAULT_LENGTH_BOUND: f64 = 2.5;
 /// Ours: shortcuts are checked at a quarter of the paper's 0.1 rad grid [rad].
 pub const DEFAULT_CHECK_STEP: f64 = 0.025;
 
@@ -165,6 +170,10 @@ pub struct PlannerSettings {
     /// min(threshold, relative_threshold * D_start), within `STAGE1_SHARE` of the node
     /// budget, and short of that target stage 2 starts from the lowest danger reached.
     pub relative_threshold: f64,
+    /// The improved planner's path is at most this many times as long (joint-space length)
+    /// as the shortest candidate path it compared (`planning::portfolio`; ours: 2.5, >= 1).
+    /// Unused when `improve_iterations` is 0.
+    pub length_bound: f64,
 }
 
 impl Default for PlannerSettings {
@@ -186,6 +195,7 @@ impl Default for PlannerSettings {
             posture_half_width: DEFAULT_POSTURE_HALF_WIDTH,
             improve_iterations: DEFAULT_IMPROVE_ITERATIONS,
             relative_threshold: DEFAULT_RELATIVE_THRESHOLD,
+            length_bound: DEFAULT_LENGTH_BOUND,
         }
     }
 }
@@ -200,6 +210,19 @@ impl PlannerSettings {
             relative_threshold: 0.0,
             self_collision: false,
             ..Default::default()
+        }
+    }
+
+    /// The same search without the danger term: one stage with the stage-2 goal and obstacle
+    /// weights and W_D = 0 (the paper's no-danger baseline, Sec. 5), not improved; the safe
+    /// planner's danger-blind candidate (`planning::portfolio`).
+    pub fn danger_blind(&self) -> PlannerSettings {
+        let w = self.stages.stage2;
+        PlannerSettings {
+            two_stage: false,
+            single_stage: Some(Weights::new(w.goal, w.obstacle, 0.0)),
+            improve_iterations: 0,
+            ..self.clone()
         }
     }
 
@@ -263,6 +286,14 @@ impl PlannerSettings {
         let r = self.relative_threshold;
         if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
             return Err(Error::input("relative_threshold", r, "must be in [0, 1] (0 = off)"));
+        }
+        let b = self.length_bound;
+        if !(b.is_finite() && b >= 1.0) {
+            return Err(Error::input(
+                "length_bound",
+                b,
+                "must be >= 1 (a multiple of the shortest candidate's length)",
+            ));
         }
         let m = self.clearance_margin;
         if !(m.is_finite() && (0.0..=crate::limits::MAX_OBJECT_SIZE).contains(&m)) {

@@ -5,6 +5,7 @@
 use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::segment::{clearance_floor, lerp, segment_within, steps, Bounds};
 
 /// Settings of the shortcut smoother.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,50 +21,6 @@ impl Default for SmoothingSettings {
     fn default() -> Self {
         SmoothingSettings { check_step: 0.025, output_step: 0.1 }
     }
-}
-
-fn lerp(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
-}
-
-fn steps(a: &[f64], b: &[f64], step: f64) -> usize {
-    let span = a.iter().zip(b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);
-    (span / step).ceil().max(1.0) as usize
-}
-
-struct Bounds {
-    max_danger: f64,
-    min_clearance: f64,
-}
-
-/// Whether the straight segment a -> b satisfies `bounds`, checked every `check_step`.
-fn segment_ok<L: Landscape>(
-    land: &mut L,
-    cost: &Cost,
-    a: (&[f64], &Sample),
-    b: &[f64],
-    bounds: &Bounds,
-    step: f64,
-) -> bool {
-    let n = steps(a.0, b, step);
-    let (mut prev_q, mut prev_clear) = (a.0.to_vec(), a.1.measures.obstacle_distance);
-    for k in 1..=n {
-        let q = lerp(a.0, b, k as f64 / n as f64);
-        let s = land.sample(&q);
-        let dc = danger(&cost.danger, s.measures.inertia, s.measures.com_distance);
-        if s.collision
-            || dc > bounds.max_danger + 1e-12
-            || s.measures.obstacle_distance < bounds.min_clearance - 1e-12
-        {
-            return false;
-        }
-        if !land.edge_is_free(&prev_q, &q, prev_clear, s.measures.obstacle_distance) {
-            return false;
-        }
-        prev_q = q;
-        prev_clear = s.measures.obstacle_distance;
-    }
-    true
 }
 
 /// Shortcuts `path` (with its `samples`), returning the new path and its samples. Greedy:
@@ -101,9 +58,9 @@ pub fn smooth<L: Landscape>(
             let max_danger = dangers[i..=j].iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let stretch_clear =
                 samples[i..=j].iter().map(|s| s.measures.obstacle_distance).fold(f64::INFINITY, f64::min);
-            let min_clearance = stretch_clear.min(cost.influence_distance);
+            let min_clearance = clearance_floor(stretch_clear, cost.influence_distance);
             let bounds = Bounds { max_danger, min_clearance };
-            if segment_ok(land, cost, (&path[i], &samples[i]), &path[j], &bounds, settings.check_step) {
+            if segment_within(land, cost, (&path[i], &samples[i]), &path[j], &bounds, settings.check_step) {
                 next = j;
                 break;
             }

@@ -1,0 +1,436 @@
+//! The default safe planner's last step (ours; the paper stops at the search and its
+//! smoother, Sec. 3): a portfolio of candidate paths, each improved by `improve`, and the
+//! one returned chosen by a fixed rule.
+//!
+//! The candidates, in this order:
+//! - `searched`: the two-stage search's path (backwards or forwards, Secs. 3-4);
+//! - `danger_blind`: the same search without the danger term (one stage with the stage-2
+//!   goal and obstacle weights, W_D = 0: the paper's no-danger baseline, Sec. 5), run on the
+//!   same problem with the same settings and budget; it enters twice, as searched and improved;
+//! - `straight`: the straight motion from the start through the searched path's stage switch
+//!   (when it has one) to its end, and the straight motion to the danger-blind path's end,
+//!   each only when every leg is collision-free, certified, and keeps the clearance of the
+//!   path it is drawn from (at least min(its least clearance, D_Omin), the smoother's rule).
+//!
+//! Every candidate is measured densely (`measure_path` at `DENSE_STEP`). The rule
+//! (`choose`): only candidates whose peak danger is at most the danger-blind search's are
+//! eligible (that plan itself always is), so **the returned path's dense peak danger is never
+//! above that of the danger-blind plan of the same problem and settings** (the benchmark's
+//! `no_danger` planner); of those no longer than `length_bound` times the shortest eligible
+//! one, the lowest peak danger wins, candidates within `PEAK_TIE` of it compared by their
+//! mean danger. The rule and its constants are ours.
+
+use std::time::Instant;
+
+use crate::cost::{Cost, Weights};
+use crate::error::Result;
+use crate::planning::improve::{improve, ImproveSettings, Improved, LENGTH_WEIGHT, SHORT_LENGTH_WEIGHT};
+use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::path_metrics::{measure_path, DENSE_STEP};
+use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
+use crate::planning::scene::{Goal, Problem, SceneLandscape};
+use crate::planning::segment::{clearance_floor, cut, segment_within, Bounds, EPS};
+use crate::planning::settings::PlannerSettings;
+
+/// Ours: peaks within this fraction of the lowest eligible one count as equal, and the mean
+/// danger decides between them (a 1 % lower peak is not worth a path that stays near it).
+pub const PEAK_TIE: f64 = 0.01;
+
+/// Where a candidate path comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Origin {
+    /// The two-stage search.
+    Searched,
+    /// The search without the danger term.
+    DangerBlind,
+    /// The two-stage search with the paper's absolute stage-1 threshold alone.
+    PaperStages,
+    /// A straight motion to a searched path's end.
+    Straight,
+}
+
+impl Origin {
+    /// The origin as a snake_case word.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Origin::Searched => "searched",
+            Origin::DangerBlind => "danger_blind",
+            Origin::PaperStages => "paper_stages",
+            Origin::Straight => "straight",
+        }
+    }
+}
+
+/// One candidate as the rule saw it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CandidateReport {
+    /// Where it comes from.
+    pub origin: Origin,
+    /// Whether it is the improved path (else the path as searched).
+    pub improved: bool,
+    /// The improvement's length weight (`ImproveSettings::length_weight`; 0 when not improved).
+    pub length_weight: f64,
+    /// Its peak danger, densely measured.
+    pub max_danger: f64,
+    /// Its mean danger, densely measured.
+    pub mean_danger: f64,
+    /// Its joint-space length (Euclidean, over all joints) [rad].
+    pub length: f64,
+}
+
+/// What the portfolio did, for the result's report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImproveReport {
+    /// Trial moves evaluated, over all candidates.
+    pub iterations: usize,
+    /// Trial moves accepted, over all candidates.
+    pub accepted: usize,
+    /// The chosen candidate's objective before and after its improvement.
+    pub objective: (f64, f64),
+    /// Every candidate the rule compared.
+    pub candidates: Vec<CandidateReport>,
+    /// Index of the chosen one in `candidates`.
+    pub chosen: usize,
+}
+
+/// A candidate path with its measures.
+struct Entry {
+    report: CandidateReport,
+    path: Vec<Vec<f64>>,
+    samples: Vec<Sample>,
+    anchor: Option<usize>,
+    staged: bool,
+    along: PathMetrics,
+    objective: (f64, f64),
+}
+
+/// The joint-space length of `path` (Euclidean per edge, summed) [rad].
+pub fn path_length(path: &[Vec<f64>]) -> f64 {
+    path.windows(2).map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).powi(2)).sum::<f64>().sqrt()).sum()
+}
+
+/// The index of the chosen candidate by the rule of the module doc; `reference` is the
+/// danger-blind plan's peak danger when it solved (the bound every choice keeps).
+pub fn choose(candidates: &[CandidateReport], reference: Option<f64>, length_bound: f64) -> Option<usize> {
+    let eligible: Vec<usize> = (0..candidates.len())
+        .filter(|&i| reference.is_none_or(|r| candidates[i].max_danger <= r + EPS))
+        .collect();
+    let shortest = eligible.iter().map(|&i| candidates[i].length).fold(f64::INFINITY, f64::min);
+    let within: Vec<usize> =
+        eligible.into_iter().filter(|&i| candidates[i].length <= length_bound * shortest + EPS).collect();
+    let lowest = within.iter().map(|&i| candidates[i].max_danger).fold(f64::INFINITY, f64::min);
+    within
+        .into_iter()
+        .filter(|&i| candidates[i].max_danger <= lowest * (1.0 + PEAK_TIE) + EPS)
+        .min_by(|&a, &b| candidates[a].mean_danger.total_cmp(&candidates[b].mean_danger))
+}
+
+struct Portfolio<'a> {
+    problem: &'a Problem,
+    cost: &'a Cost,
+    settings: &'a PlannerSettings,
+    land: SceneLandscape<'a>,
+    clock: Instant,
+    spent_ns: u64,
+    iterations: usize,
+    accepted: usize,
+    entries: Vec<Entry>,
+}
+
+impl Portfolio<'_> {
+    fn improve_settings(&self) -> ImproveSettings {
+        ImproveSettings {
+            iterations: self.settings.improve_iterations,
+            check_step: self.settings.check_step,
+            output_step: self.settings.resolution,
+            active: self.problem.active_joints,
+            free_end: matches!(self.problem.goal, Goal::Position(_)),
+            max_time: left(self.settings.max_time, self.spent_ns, &self.clock),
+            length_weight: LENGTH_WEIGHT,
+        }
+    }
+
+    fn push(&mut self, origin: Origin, improved: Improved, staged: bool, length_weight: f64) {
+        self.iterations += improved.iterations;
+        self.accepted += improved.accepted;
+        let along = measure_path(&mut self.land, self.cost, &improved.path, DENSE_STEP);
+        let report = CandidateReport {
+            origin,
+            improved: true,
+            length_weight,
+            max_danger: along.max_danger,
+            mean_danger: along.mean_danger,
+            length: path_length(&improved.path),
+        };
+        self.entries.push(Entry {
+            report,
+            path: improved.path,
+            samples: improved.samples,
+            anchor: improved.anchor,
+            staged,
+            along,
+            objective: improved.objective,
+        });
+    }
+
+    /// `path` improved, as a candidate of `origin`; its samples measured on this problem (a
+    /// backwards plan's waypoints carry the intermediate location's goal distances).
+    fn add(&mut self, origin: Origin, path: &[Vec<f64>], anchor: Option<usize>, staged: bool) -> Result<()> {
+        self.add_weighted(origin, path, anchor, staged, LENGTH_WEIGHT)
+    }
+
+    fn add_weighted(
+        &mut self,
+        origin: Origin,
+        path: &[Vec<f64>],
+        anchor: Option<usize>,
+        staged: bool,
+        length_weight: f64,
+    ) -> Result<()> {
+        let samples: Vec<Sample> = path.iter().map(|q| self.land.sample(q)).collect();
+        let im = ImproveSettings { length_weight, ..self.improve_settings() };
+        let out = improve(&mut self.land, self.cost, path, &samples, anchor, &im)?;
+        self.push(origin, out, staged, length_weight);
+        Ok(())
+    }
+
+    /// The straight legs start -> `via` (when given) -> `end`, when every leg is free,
+    /// certified and keeps min(`clearance`, D_Omin); the via point is the anchor.
+    fn straight(&mut self, start: &[f64], via: Option<&[f64]>, end: &[f64], clearance: f64) -> Result<()> {
+        let bounds = Bounds::clearance(clearance_floor(clearance, self.cost.influence_distance));
+        let corners: Vec<&[f64]> = [Some(start), via, Some(end)].into_iter().flatten().collect();
+        let (check, out) = (self.settings.check_step, self.settings.resolution);
+        match straight_legs(&mut self.land, self.cost, &corners, &bounds, check, out) {
+            Some((path, anchor)) => self.add(Origin::Straight, &path, anchor, true),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The straight legs through `corners` (the start, the stage switch when there is one, the
+/// end) cut into pieces of at most `output_step`, when every leg keeps `bounds` at every
+/// sample `check_step` apart, collision-free and certified between (`segment_within`); with
+/// the index of the second corner when there are three (the stage switch, kept as the anchor).
+pub fn straight_legs<L: Landscape>(
+    land: &mut L,
+    cost: &Cost,
+    corners: &[&[f64]],
+    bounds: &Bounds,
+    check_step: f64,
+    output_step: f64,
+) -> Option<(Vec<Vec<f64>>, Option<usize>)> {
+    let mut path = vec![corners.first()?.to_vec()];
+    let mut anchor = None;
+    for (k, leg) in corners.windows(2).enumerate() {
+        let a = land.sample(leg[0]);
+        if !segment_within(land, cost, (leg[0], &a), leg[1], bounds, check_step) {
+            return None;
+        }
+        path.extend(cut(leg[0], leg[1], output_step));
+        if k == 0 && corners.len() == 3 {
+            anchor = Some(path.len() - 1);
+        }
+    }
+    Some((path, anchor))
+}
+
+/// What `max_time` [s] leaves after the search (`spent_ns`) and this pass so far: the plan's
+/// whole wall time stays within it (a positive floor: the improvement then stops at once).
+fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
+    (max_time - spent_ns as f64 * 1e-9 - clock.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
+}
+
+/// The portfolio of the module doc, in place: `result` (the two-stage search's plan) becomes
+/// the chosen candidate; `blind` is the danger-blind search's plan of the same problem. Does
+/// nothing (and returns `None`) when `settings.improve_iterations` is 0 (the paper preset) or
+/// neither search solved.
+pub fn improve_plan(
+    problem: &Problem,
+    cost: &Cost,
+    settings: &PlannerSettings,
+    result: &mut PlanResult,
+    blind: Option<&PlanResult>,
+    paper: Option<&PlanResult>,
+) -> Result<Option<ImproveReport>> {
+    let solved = |r: &PlanResult| r.status == Status::Solved && r.path.len() >= 2;
+    let blind = blind.filter(|b| solved(b));
+    let paper = paper.filter(|b| solved(b));
+    let searched = solved(result).then_some(&*result);
+    if settings.improve_iterations == 0 || (searched.is_none() && blind.is_none()) {
+        return Ok(None);
+    }
+    let mut pf = Portfolio {
+        problem,
+        cost,
+        settings,
+        land: SceneLandscape::new(problem),
+        clock: Instant::now(),
+        spent_ns: result.nanoseconds
+            + blind.map_or(0, |b| b.nanoseconds)
+            + paper.map_or(0, |b| b.nanoseconds),
+        iterations: 0,
+        accepted: 0,
+        entries: Vec::new(),
+    };
+    if let Some(s) = searched {
+        pf.add(Origin::Searched, &s.path, s.stage2_index, true)?;
+        pf.add_weighted(Origin::Searched, &s.path, s.stage2_index, true, SHORT_LENGTH_WEIGHT)?;
+    }
+    if let Some(p) = paper {
+        pf.add(Origin::PaperStages, &p.path, p.stage2_index, true)?;
+    }
+    if let Some(b) = blind {
+        let samples: Vec<Sample> = b.waypoints.iter().map(|w| w.sample).collect();
+        pf.entries.push(Entry {
+            report: CandidateReport {
+                origin: Origin::DangerBlind,
+                improved: false,
+                length_weight: 0.0,
+                max_danger: b.along_path.max_danger,
+                mean_danger: b.along_path.mean_danger,
+                length: path_length(&b.path),
+            },
+            path: b.path.clone(),
+            samples,
+            anchor: None,
+            staged: false,
+            along: b.along_path,
+            objective: (f64::NAN, f64::NAN),
+        });
+        pf.add(Origin::DangerBlind, &b.path, None, false)?;
+    }
+    for p in [searched, blind].into_iter().flatten() {
+        let via = p.stage2_index.filter(|&i| i > 0 && i + 1 < p.path.len()).map(|i| p.path[i].as_slice());
+        let (start, end) = (&p.path[0], &p.path[p.path.len() - 1]);
+        pf.straight(start, via, end, p.along_path.min_clearance)?;
+    }
+    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
+    let reference = blind.map(|b| b.along_path.max_danger);
+    let Some(chosen) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
+    let (iterations, accepted, nanos) = (pf.iterations, pf.accepted, pf.clock.elapsed().as_nanos() as u64);
+    let evaluations = pf.land.samples;
+    let entry = pf.entries.swap_remove(chosen);
+    let blind_weights = settings.danger_blind().single_weights();
+    let weights = |i: usize| -> Weights {
+        match (entry.staged, settings.two_stage, entry.anchor) {
+            (false, _, _) => blind_weights,
+            (true, false, _) => settings.single_weights(),
+            (true, true, Some(a)) if i > a => settings.stages.stage2,
+            (true, true, _) => settings.stages.stage1,
+        }
+    };
+    result.waypoints =
+        entry.samples.iter().enumerate().map(|(i, s)| Waypoint::new(cost, &weights(i), *s)).collect();
+    result.path = entry.path;
+    result.stage2_index = entry.anchor;
+    result.along_path = entry.along;
+    result.status = Status::Solved;
+    for b in [blind, paper].into_iter().flatten() {
+        result.expansions += b.expansions;
+        result.evaluations += b.evaluations;
+    }
+    result.evaluations += evaluations;
+    result.nanoseconds = pf.spent_ns + nanos;
+    Ok(Some(ImproveReport { iterations, accepted, objective: entry.objective, candidates: reports, chosen }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cost::Measures;
+
+    fn cand(origin: Origin, improved: bool, max: f64, mean: f64, length: f64) -> CandidateReport {
+        CandidateReport { origin, improved, length_weight: 0.0, max_danger: max, mean_danger: mean, length }
+    }
+
+    #[test]
+    fn no_candidate_above_the_danger_blind_peak_is_chosen_however_low_its_mean() {
+        let c = [
+            cand(Origin::Searched, true, 0.30, 0.01, 2.0),
+            cand(Origin::DangerBlind, false, 0.20, 0.15, 2.0),
+            cand(Origin::DangerBlind, true, 0.20, 0.12, 2.0),
+        ];
+        assert_eq!(choose(&c, Some(0.20), 1.5), Some(2));
+        // Without a danger-blind plan there is no bound: the lowest peak wins.
+        assert_eq!(choose(&c[..1], None, 1.5), Some(0));
+    }
+
+    #[test]
+    fn a_path_longer_than_the_bound_times_the_shortest_is_never_chosen() {
+        let c = [
+            cand(Origin::Searched, true, 0.10, 0.02, 4.0),
+            cand(Origin::DangerBlind, false, 0.20, 0.15, 2.0),
+        ];
+        assert_eq!(choose(&c, Some(0.20), 1.5), Some(1));
+        assert_eq!(choose(&c, Some(0.20), 2.0), Some(0));
+    }
+
+    #[test]
+    fn peaks_within_the_tie_are_decided_by_the_mean_danger() {
+        let c = [
+            cand(Origin::Searched, true, 0.100, 0.09, 2.0),
+            cand(Origin::Straight, true, 0.1005, 0.05, 2.0),
+            cand(Origin::DangerBlind, true, 0.150, 0.01, 2.0),
+        ];
+        assert_eq!(choose(&c, Some(0.2), 1.5), Some(1));
+    }
+
+    /// A point robot in the plane beside a disc obstacle of radius 0.5 at the origin.
+    struct Disc;
+
+    impl Landscape for Disc {
+        fn dof(&self) -> usize {
+            2
+        }
+        fn limits(&self, _joint: usize) -> (f64, f64) {
+            (-3.0, 3.0)
+        }
+        fn sample(&mut self, q: &[f64]) -> Sample {
+            let clearance = (q[0].hypot(q[1]) - 0.5).max(0.0);
+            Sample {
+                measures: Measures {
+                    goal_distance: 1.0,
+                    obstacle_distance: clearance,
+                    inertia: 1.0,
+                    com_distance: 1.0,
+                    posture: 0.0,
+                },
+                collision: clearance <= 0.0,
+                level: 0,
+                tool: [q[0], q[1], 0.0],
+            }
+        }
+        fn edge_is_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+            ca + cb > (a[0] - b[0]).hypot(a[1] - b[1])
+        }
+        fn at_goal(&self, _q: &[f64], _s: &Sample) -> bool {
+            false
+        }
+    }
+
+    #[test]
+    fn straight_legs_keep_the_clearance_rule_and_the_stage_switch_as_anchor() {
+        let cost = Cost::default();
+        let (start, via, end) = ([-1.0, 0.8], [0.0, 0.8], [1.0, 0.8]);
+        // The legs pass 0.3 m from the disc: refused where the path kept 0.35 m (within D_Omin)...
+        let floor = clearance_floor(0.35, 0.5);
+        let kept =
+            straight_legs(&mut Disc, &cost, &[&start, &via, &end], &Bounds::clearance(floor), 0.025, 0.1);
+        assert!(kept.is_none());
+        // ...taken where it kept 0.3 m or less, with the switch as the anchor.
+        let floor = clearance_floor(0.25, 0.5);
+        let (path, anchor) =
+            straight_legs(&mut Disc, &cost, &[&start, &via, &end], &Bounds::clearance(floor), 0.025, 0.1)
+                .expect("the legs keep 0.25 m");
+        let a = anchor.expect("three corners give an anchor");
+        assert_eq!(path[a], via.to_vec());
+        assert_eq!((path[0].as_slice(), path[path.len() - 1].as_slice()), (&start[..], &end[..]));
+        assert!(path.windows(2).all(|w| crate::planning::segment::span(&w[0], &w[1]) <= 0.1 + 1e-12));
+        // Far from every obstacle the floor is D_Omin: a path that kept 2 m needs only 0.5 m.
+        assert_eq!(clearance_floor(2.0, 0.5), 0.5);
+        // Two corners: no anchor.
+        let (_, none) = straight_legs(&mut Disc, &cost, &[&start, &end], &Bounds::clearance(0.0), 0.025, 0.1)
+            .expect("free");
+        assert_eq!(none, None);
+    }
+}
