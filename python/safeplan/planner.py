@@ -194,11 +194,16 @@ class _BestFirstBase:
 
 class SafePlanner(_BestFirstBase):
     """The safe planner: two-stage best-first search with the danger criterion (Secs. 2-3),
-    with the backwards search of Sec. 4 for goals among obstacles, then (ours) the anytime
-    improvement of the found path (``settings.improve_iterations``): danger-aware shortcuts
-    and coordinate descent of the waypoints that lower the danger integral without raising
-    the peak danger, uncertifying an edge or moving the start. ``SafePlanner.paper()`` is
-    the paper's algorithm exactly as published (no improvement).
+    with the backwards search of Sec. 4 for goals among obstacles, then (ours) a portfolio of
+    candidate paths (``planning/portfolio.rs``): the searched one, the danger-blind search's
+    (``BestFirstPlanner`` with the same settings), the two-stage search with the paper's
+    threshold alone, and free straight legs, each through the anytime improvement
+    (``settings.improve_iterations``: danger-aware shortcuts and coordinate descent that never
+    raise the peak danger, uncertify an edge or move the start). The plan returned never has a
+    higher dense peak danger than the danger-blind plan's, is at most
+    ``settings.length_bound`` times as long as the shortest candidate, and has the lowest peak
+    among those (within 1 %, then the lowest mean). ``SafePlanner.paper()`` is the paper's
+    algorithm exactly as published (no portfolio, no improvement).
 
     criterion: "product" (eqs. 5-8) or "sum" (eqs. 2-4); None = ``cost.criterion`` (the
     engine's default, product). stages: the stage weights and threshold (default Table 2)."""
