@@ -15,8 +15,9 @@ each scene's allowed collision matrix is applied (``MoveItScene.link_pairs``).
 from (seed, family, problem) alone, clear of the objects, the start and the goal; the ranges,
 ours, are printed), the Panda with example-robot-data's mass properties, and on each problem
 our RRT-Connect danger-aware (its shortcuts never raise the peak danger, then the anytime
-optimisation of the safe planner's objective, ``IMPROVE_ITERATIONS`` trial moves), danger-aware without the
-optimisation, and danger-blind (the person a plain obstacle: the same search and shortcuts).
+optimisation of the safe planner's objective, ``IMPROVE_ITERATIONS`` trial moves),
+danger-aware without the optimisation, and danger-blind (the person a plain obstacle: the
+same search and shortcuts).
 Per family: solved, times, and the median and 90th percentile of the per-problem ratios of
 the max and mean danger (product criterion, re-measured every 0.01 rad) to the danger-blind
 path's, with the share of problems where it is lower. The optimisation's budget is counted,
@@ -188,9 +189,9 @@ LOWER = 1e-9
 
 def _settings(name: str, seed: int, seconds: float) -> SamplingSettings:
     """``aware``: RRT-Connect, its danger-aware shortcuts (on where the scene has a person) and
-    the anytime optimisation of the safe planner's objective (``improve_iterations``); ``shortcuts``:
-    without the optimisation; ``blind``: the same search and shortcuts in a scene where the
-    person is a plain obstacle."""
+    the anytime optimisation of the safe planner's objective (``improve_iterations``);
+    ``shortcuts``: without the optimisation; ``blind``: the same search and shortcuts in a
+    scene where the person is a plain obstacle."""
     improve = IMPROVE_ITERATIONS if name == "aware" else 0
     return SamplingSettings(seed=seed, max_time=seconds, improve_iterations=improve)
 
@@ -294,8 +295,9 @@ def person_run(
     print(f"person placement (ours): {mbm_person.parameters()}")
     print(
         "danger-aware: RRT-Connect, danger-aware shortcuts, then the optimisation of the safe "
-        f"planner's objective for improve_iterations = {IMPROVE_ITERATIONS} (ours); aware, no optim.: "
-        "without it; danger-blind: the same search and shortcuts, the person a plain obstacle"
+        f"planner's objective for improve_iterations = {IMPROVE_ITERATIONS} (ours); "
+        "aware, no optim.: without it; danger-blind: the same search and shortcuts, the person "
+        "a plain obstacle"
     )
     header = f"{'family':16s} {'planner':16s} {'valid':>5s} {'placed':>6s} {'seated':>6s} "
     header += f"{'solved':>6s} "
