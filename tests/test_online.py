@@ -17,11 +17,12 @@ from safeplan.data import scene_path
 from safeplan.errors import InputError
 from safeplan.human import COCO17
 from safeplan.online.compare import _plan, compare, table
+from safeplan.online.episode import _masks, run_episode
 from safeplan.online.executive import Executive, StepInput
 from safeplan.online.interfaces import FakeDriver, OnlineLoop, joint_state
 from safeplan.online.motion import KeypointStream, body_primitives, keypoints_of, read_motion
 from safeplan.online.replan import Replanner
-from safeplan.online.safety import SafetyModule
+from safeplan.online.safety import SafetyModule, SafetySettings
 from safeplan.online.separation import SeparationSettings, person_distance, protective_distance
 
 
@@ -283,19 +284,75 @@ def test_episodes_are_deterministic_per_seed(handover):
     assert a.actions == b.actions and a.summary == b.summary
 
 
-def test_switching_paths_never_jumps_in_q_or_qd(handover):
-    robot = handover.scene_file.scene.robot
+def test_switching_paths_never_jumps_in_q_or_qd():
+    """Replanned paths, a deviation and the hold there (puma_person, a seated person whose
+    handover goal is inside S_p: the full loop replans and deviates), each a new follower
+    from rest."""
+    plan = _plan("puma_person")
+    robot = plan.scene_file.scene.robot
     lim = robot.limits
-    switched = 0
-    for motion, seed in (("reach", 1), ("withdraw", 1), ("lean_in", 1)):
-        ep = online.run(handover.scene_file, motion, seed=seed, plan=handover)
-        switched += ep.summary["switches"]
-        q, qd = ep.log["q"], ep.log["qd"]
-        assert (np.abs(np.diff(q, axis=0)) <= np.array(lim["max_velocity"]) * 0.01 * 1.01).all()
-        assert (
-            np.abs(np.diff(qd, axis=0)) <= np.array(lim["max_acceleration"]) * 0.01 * 1.01
-        ).all()
-    assert switched > 0  # the check above covered at least one switch
+    stream = online.scripted_motion("reach", plan.scene_file.scene.humans[0], 0, 40.0)
+    ep = run_episode(plan, stream, "full", max_time=33.0)
+    assert {"deviate", "hold"} <= set(ep.actions) and ep.summary["switches"] >= 1
+    q, qd = ep.log["q"], ep.log["qd"]
+    assert (np.abs(np.diff(q, axis=0)) <= np.array(lim["max_velocity"]) * 0.01 * 1.01).all()
+    assert (np.abs(np.diff(qd, axis=0)) <= np.array(lim["max_acceleration"]) * 0.01 * 1.01).all()
+
+
+def _still(person, duration: float) -> KeypointStream:
+    t = np.arange(0.0, duration, 1 / 30)
+    return KeypointStream(t, np.repeat(keypoints_of(person)[None], len(t), 0), height=person.height)
+
+
+def test_a_robot_at_rest_inside_sp_whose_path_ahead_moves_away_resumes(handover):
+    """At the handover (0.117 m from the forearm) with Z_d raised to 0.1 m, the robot rests
+    inside S_p; the path ahead moving away resumes, the same start moving toward does not."""
+    sf = handover.scene_file
+    robot = sf.scene.robot
+    prims, stale = _still(sf.scene.humans[0], 3.0).at(np.arange(150) * 0.01)
+    settings = SafetySettings(separation=SeparationSettings(human_uncertainty=0.1))
+    away = handover.paths[1]
+    q0 = away[0]
+    toward = np.vstack([q0, q0 - 2.0 * (away[1] - q0)])
+    masks = _masks(handover, prims)
+    rates = {}
+    for name, path in (("away", away), ("toward", toward)):
+        safety = SafetyModule(sf.scene, sf.cost, settings)
+        safety.set_motion(prims)
+        ex = Executive("separation", [path], robot, safety, masks)
+        outs = [ex.step(StepInput(i * 0.01, i, prims.frame(i), False, 1.0)) for i in range(150)]
+        a = outs[0].assessment
+        assert a.distance < a.protective and a.distance > 0  # at rest, inside S_p
+        g = ex.guard(StepInput(0.0, 0, prims.frame(0), False, 1.0), a)
+        assert g.approaches == (name == "toward")
+        rates[name] = max(o.rate for o in outs)
+    assert rates["away"] > 0.5 and rates["toward"] == 0.0
+
+
+def test_a_stop_keeps_the_standing_distance_along_the_path_ahead(handover):
+    """Against a person who keeps still, the guarded executives never come closer than
+    the standing part of S_p (S_h + C + Z_d + Z_r at the measured speed's floor)."""
+    from safeplan.online.separation import standing_distance
+
+    sf = handover.scene_file
+    stream = _still(sf.scene.humans[0], 30.0)
+    settings = SafetySettings(separation=SeparationSettings(human_uncertainty=0.08))
+    floor = standing_distance(settings.separation, 0.02, 0.0)
+    for executive in ("separation", "full"):
+        ep = run_episode(handover, stream, executive, settings=settings, max_time=25.0)
+        moving = ep.log["robot_speed"] > 0.01
+        assert moving.any() and ep.log["distance"][moving].min() > floor
+
+
+def test_the_full_loop_finishes_an_episode_the_old_executive_did_not():
+    """crs_pp, a person standing up next to it (seed 0): the old executive (S_p with the
+    fastest ball's speed, deviation and return into the blocked path) did not finish; the
+    guard, a deviation and replans around the person grown by S_p do, without contact."""
+    plan = _plan("crs_pp")
+    person = plan.scene_file.scene.humans[0]
+    stream = online.scripted_motion("stand_up", person, 0, 3 * plan.nominal_duration + 11.0)
+    s = run_episode(plan, stream, "full").summary
+    assert s["completed"] and s["contacts"] == 0 and s["switches"] >= 1
 
 
 def test_a_stream_that_stops_stops_the_robot(handover):
@@ -361,7 +418,7 @@ def test_the_executives_compared_on_a_few_seeded_episodes():
     assert set(t) == set(online.EXECUTIVES) and all(r["episodes"] == 2 for r in t.values())
     assert t["open_loop"]["completed"] == 1.0  # it ignores the person
     for ex in ("separation", "full"):
-        assert t[ex]["contact_moving"] <= t["open_loop"]["contact_moving"]
+        assert t[ex]["contact_moving"] == 0 and t[ex]["completed"] == 1.0
 
 
 # ----- interfaces ------------------------------------------------------------------------------
@@ -431,3 +488,19 @@ def test_the_loops_scenes_keep_the_floor_and_the_hierarchies():
     assert moved.core.max_level == sf.scene.core.max_level and not moved.humans
     q = sf.start
     assert moved.core.floor_distance(q.tolist()) == sf.scene.core.floor_distance(q.tolist())
+
+
+def test_sample_distances_are_person_distance_per_configuration(handover):
+    from safeplan.online.separation import sample_distances
+
+    sf = handover.scene_file
+    prims, _ = online.scripted_motion("reach", sf.scene.humans[0], 0, 3.0).at(np.arange(3) * 0.5)
+    safety = SafetyModule(sf.scene, sf.cost)
+    balls = np.array([safety.balls(q) for q in np.vstack(handover.paths)])
+    masks = (np.arange(len(prims.capsule_regions)) % 3 > 0, np.array([True, False]))
+    for i in range(3):
+        got = sample_distances(
+            balls[..., :3], balls[0, :, 3], prims.capsules[i], prims.boxes[i], *masks
+        )
+        want = [person_distance(b, prims.capsules[i], prims.boxes[i], *masks)[0] for b in balls]
+        np.testing.assert_allclose(got, want, atol=1e-9)

@@ -20,7 +20,6 @@ import numpy as np
 
 from .. import atomic
 from ..errors import InputError, invalid
-from ..planner import SafePlanner
 from ..scene import load_scene
 from ..task import plan_task, planner_for, segments_for, with_departures
 from ..trajectory_files import Samples, joint_trajectory
@@ -28,7 +27,7 @@ from .approval import ApprovalModel
 from .executive import EXECUTIVES, Executive, StepInput
 from .follower import NOMINAL_SPEED, PathFollower
 from .motion import KeypointStream, read_motion, scripted_motion
-from .replan import MAX_EXPANSIONS, MAX_TIME, Replanner
+from .replan import Replanner, plan_function
 from .safety import SafetyModule, SafetySettings
 
 __all__ = ["CONTROL_PERIOD", "Episode", "GlobalPlan", "global_plan", "run", "run_episode"]
@@ -112,24 +111,6 @@ def _masks(plan: GlobalPlan, prims):
     return masks
 
 
-def _plan_fn(plan: GlobalPlan, stream: KeypointStream):
-    sf = plan.scene_file
-    settings = sf.settings.replace(max_expansions=MAX_EXPANSIONS, max_time=MAX_TIME)
-    planner = SafePlanner(None, sf.stages, settings, sf.cost)
-    scene = sf.scene
-
-    def plan_fn(start, context):
-        segment, inp = context
-        person = stream.human_at(inp.t, name=scene.humans[0].name if scene.humans else "person")
-        now = scene.with_humans([person])
-        goal = {"configuration": plan.paths[segment][-1]}
-        ex = plan.excluded[segment]
-        r = planner.plan(now, start, goal, interactive=bool(ex), target=ex[0] if ex else None)
-        return r.path if r.solved else None
-
-    return plan_fn
-
-
 def run_episode(
     plan: GlobalPlan,
     stream: KeypointStream,
@@ -156,7 +137,7 @@ def run_episode(
     times = np.arange(steps) * dt
     prims, stale = stream.at(times)
     if replanner is None and executive == "full":
-        replanner = Replanner(_plan_fn(plan, stream))
+        replanner = Replanner(plan_function(plan, stream, safety.settings.separation))
     safety.set_motion(prims)
     safety.stepper.reset()
     ex = Executive(executive, plan.paths, robot, safety, _masks(plan, prims), replanner, dt)
@@ -236,6 +217,7 @@ def _summary(log, ex, done_at, executive, motion) -> dict:
         "contacts_moving": _events(moving),
         "contacts_above_iso": _events(moving & (log["iso_margin"] < 0)),
         "protective_stops": ex.stops,
+        "aborted": ex.aborted,
         "deviations": ex.deviations,
         "replans": ex.replanner.requests if ex.replanner is not None else 0,
         "switches": ex.switches,

@@ -73,10 +73,14 @@ class PathFollower:
         time-optimal jerk-limited S-curve's, times ``STOP_MARGIN`` plus two periods (the
         discrete landing rule of ``_jerk`` is up to 31 % slower on the rates
         tests/test_online.py tries)."""
-        return STOP_MARGIN * self._optimal_stop_time() + 0.02
+        return self.stop_time_at(self.rate, self.rate_dot)
 
-    def _optimal_stop_time(self) -> float:
-        v, a = self.rate, max(self.rate_dot, 0.0)
+    def stop_time_at(self, rate: float, rate_dot: float = 0.0) -> float:
+        """``stop_time`` for a stop begun at ``rate`` and ``rate_dot`` instead of the current."""
+        return STOP_MARGIN * self._optimal_stop_time(rate, rate_dot) + 0.02
+
+    def _optimal_stop_time(self, v: float, a: float) -> float:
+        a = max(a, 0.0)
         v = v + a * a / (2 * self.j_s)  # the rate still gained while the acceleration unwinds
         extra = a / self.j_s
         if v <= 0:

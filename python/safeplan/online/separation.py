@@ -33,7 +33,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SeparationSettings", "person_distance", "protective_distance"]
+__all__ = [
+    "SeparationSettings",
+    "ball_distances",
+    "person_distance",
+    "protective_distance",
+    "sample_distances",
+    "standing_distance",
+]
 
 
 @dataclass(frozen=True)
@@ -84,6 +91,42 @@ def protective_distance(
     )
 
 
+def standing_distance(settings: SeparationSettings, stop_time: float, human_speed: float) -> float:
+    """The part of S_p that does not depend on the robot's motion [m]: S_h + C + Z_d + Z_r
+    for a stop that takes ``stop_time`` [s]. The executive adds the robot's own approach,
+    S_r + S_s, as the distance its path ahead actually closes (``executive.Lookahead``)."""
+    return protective_distance(settings, 0.0, stop_time, 0.0, human_speed)
+
+
+def ball_distances(centres, radii, capsules, boxes, capsule_mask=None, box_mask=None):
+    """``person_distance`` per ball for many robot configurations at once: centres (N, B, 3)
+    of the same B balls of radii (B,), against one frame's capsules (C, 7) and boxes
+    (K, 15), masked as there. Returns each ball's smallest surface distance, (N, B)."""
+    n, b = centres.shape[:2]
+    pts = centres.reshape(-1, 3)
+    best = np.full(n * b, np.inf)
+    if capsule_mask is not None:
+        capsules = capsules[np.asarray(capsule_mask, bool)]
+    if len(capsules):
+        d = _segment_distance_fast(pts, capsules[:, :3], capsules[:, 3:6]) - capsules[None, :, 6]
+        best = np.minimum(best, d.min(axis=1))
+    if box_mask is not None:
+        boxes = boxes[np.asarray(box_mask, bool)]
+    if len(boxes):
+        rot = boxes[:, 6:].reshape(-1, 3, 3)
+        local = np.einsum("nji,bnj->bni", rot, pts[:, None, :] - boxes[None, :, :3])
+        half = boxes[None, :, 3:6]
+        outside = np.linalg.norm(np.maximum(np.abs(local) - half, 0.0), axis=-1)
+        inside = np.minimum(np.max(np.abs(local) - half, axis=-1), 0.0)
+        best = np.minimum(best, (outside + inside).min(axis=1))
+    return best.reshape(n, b) - np.asarray(radii)[None]
+
+
+def sample_distances(centres, radii, capsules, boxes, capsule_mask=None, box_mask=None):
+    """The smallest of ``ball_distances`` per configuration, (N,)."""
+    return ball_distances(centres, radii, capsules, boxes, capsule_mask, box_mask).min(axis=1)
+
+
 def _segment_distance(p, a, b):
     """|p - nearest point of segment ab| for points p (B, 3) and segments (S, 3): (B, S)."""
     ab = b - a
@@ -91,6 +134,17 @@ def _segment_distance(p, a, b):
     ap = p[:, None, :] - a[None]
     u = np.clip(np.einsum("bsk,sk->bs", ap, ab) / denom, 0.0, 1.0)
     return np.linalg.norm(ap - u[..., None] * ab[None], axis=-1)
+
+
+def _segment_distance_fast(p, a, b):
+    """``_segment_distance`` through dot products (3x faster on many points; equal to
+    ~1e-12 m, checked in the tests)."""
+    ab = b - a
+    denom = np.maximum((ab * ab).sum(1), 1e-18)
+    pab = p @ ab.T - (a * ab).sum(1)
+    u = np.clip(pab / denom, 0.0, 1.0)
+    d2 = (p * p).sum(1)[:, None] + (a * a).sum(1)[None] - 2 * p @ a.T - 2 * u * pab
+    return np.sqrt(np.maximum(d2 + u * u * denom, 0.0))
 
 
 def person_distance(
