@@ -504,3 +504,13 @@ def test_sample_distances_are_person_distance_per_configuration(handover):
         )
         want = [person_distance(b, prims.capsules[i], prims.boxes[i], *masks)[0] for b in balls]
         np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_a_person_walking_into_the_robot_meets_it_stopped():
+    """puma_person, walking past (seed 1) into the robot's path ahead: moving away is no
+    exception while the person moves, so the robot has stopped before the contact."""
+    plan = _plan("puma_person")
+    person = plan.scene_file.scene.humans[0]
+    stream = online.scripted_motion("walk_past", person, 1, 3 * plan.nominal_duration + 11.0)
+    s = run_episode(plan, stream, "full", max_time=8.0).summary
+    assert s["contacts"] >= 1 and s["contacts_moving"] == 0

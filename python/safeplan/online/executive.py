@@ -24,8 +24,9 @@ speed). A robot at rest or moving tangentially is not charged a travel it does n
 charges every ball's speed in every direction). A motion whose path ahead does not bring any
 ball closer to the person (by more than ``approach_tolerance``) increases the separation and
 is allowed even inside S_p (ISO/TS 15066 5.5.4: SSM protects against the robot's *approach*;
-the standard's remedies include "an alternative path which does not violate S_p"), except
-in contact (distance <= 0), where the robot stays still.
+the standard's remedies include "an alternative path which does not violate S_p"), while
+the person keeps still (``SafetySettings.still_speed``: a person walking into a robot that
+moves away would meet it moving) and never in contact (distance <= 0).
 
 Every motion is a :class:`~.follower.PathFollower` started at rest where the robot rests, so
 switching paths never jumps in q or qd (tests/test_online.py checks both).
@@ -260,7 +261,8 @@ class Executive:
         lb = np.minimum.accumulate(lb)
         closest = [float(lb[e - i0 - 1]) for e in ends]
         approaches = float(d[1:].min()) < float(d[0]) - xs.approach_tolerance
-        if not approaches and a.distance > 0.0:  # moving away: allowed inside S_p
+        still = a.human_speed <= self.safety.settings.still_speed
+        if not approaches and still and a.distance > 0.0:  # moving away: allowed inside S_p
             return Guard(xs.rates[0], True, False, closest[0] - need[0])
         ok = [c > s for c, s in zip(closest, need, strict=True)]
         rate = next((r for r, o in zip(xs.rates, ok, strict=False) if o), 0.0)
