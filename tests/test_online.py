@@ -305,16 +305,30 @@ def _still(person, duration: float) -> KeypointStream:
 
 
 def test_a_robot_at_rest_inside_sp_whose_path_ahead_moves_away_resumes(handover):
-    """At the handover (0.117 m from the forearm) with Z_d raised to 0.1 m, the robot rests
-    inside S_p; the path ahead moving away resumes, the same start moving toward does not."""
+    """At the handover (~0.1 m from the forearm) with Z_d raised to 0.1 m, the robot rests
+    inside S_p; a path ahead moving away resumes, one from the same start moving toward
+    does not."""
     sf = handover.scene_file
     robot = sf.scene.robot
     prims, stale = _still(sf.scene.humans[0], 3.0).at(np.arange(150) * 0.01)
     settings = SafetySettings(separation=SeparationSettings(human_uncertainty=0.1))
-    away = handover.paths[1]
-    q0 = away[0]
-    toward = np.vstack([q0, q0 - 2.0 * (away[1] - q0)])
     masks = _masks(handover, prims)
+    q0 = handover.paths[1][0]
+    probe = SafetyModule(sf.scene, sf.cost, settings)
+
+    def profile(c):  # the distance along q0 -> c
+        return [
+            person_distance(
+                probe.balls(q0 + x * (c - q0)), prims.capsules[0], prims.boxes[0], *masks(0)
+            )[0]
+            for x in np.linspace(0, 1, 6)
+        ]
+
+    ends = [q0 + d * np.eye(robot.dof)[j] for j in range(robot.dof) for d in (0.4, -0.4)]
+    rising = [c for c in ends if (np.diff(profile(c)) > 0).all()]
+    falling = [c for c in ends if (np.diff(profile(c)) < 0).all() and min(profile(c)) > 0]
+    assert rising and falling  # both directions exist at the handover
+    away, toward = np.vstack([q0, rising[0]]), np.vstack([q0, falling[0]])
     rates = {}
     for name, path in (("away", away), ("toward", toward)):
         safety = SafetyModule(sf.scene, sf.cost, settings)
