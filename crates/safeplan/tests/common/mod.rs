@@ -1,6 +1,8 @@
-//! What the integration tests share: a small seeded generator, and case counts read from the
-//! environment. Each test binary uses part of it.
+//! What the integration tests share: a small seeded generator, case counts read from the
+//! environment, and the hand-over scene (`handover`). Each test binary uses part of it.
 #![allow(dead_code)]
+
+pub mod handover;
 
 use safeplan::math::Vec3;
 use safeplan::robot::Robot;
