@@ -49,6 +49,25 @@ fn for_each_part(tree: &SphereTree, exact: bool, ball: &Ball, mut f: impl FnMut(
     }
 }
 
+/// Makes the pair of `link` and `object`, `d` [m] apart at `level`, the closest when it is
+/// closer than the closest so far (the first of equals stays).
+#[inline]
+fn keep_closer(
+    search: &mut Search,
+    closest: &mut Distance,
+    d: f64,
+    level: u32,
+    link: usize,
+    object: ObjectRef,
+) {
+    if d < search.best {
+        search.best = d;
+        search.best_level = level as usize;
+        closest.link = link;
+        closest.object = object;
+    }
+}
+
 /// The same query by brute force: every finest ball of the robot against every primitive of
 /// every obstacle (exactly) and every finest ball of every person's regions. The reference that `robot_distance` must equal; `level` is the closest
 /// pair's.
@@ -77,12 +96,7 @@ pub fn robot_distance_brute_force(
             let ball = Ball::new(view.center(i), leaf.radius);
             for_each_object(env, excluded, |object, t, exact| {
                 for_each_part(t, exact, &ball, |d, level| {
-                    if d < search.best {
-                        search.best = d;
-                        search.best_level = leaf.level.max(level) as usize;
-                        closest.link = l;
-                        closest.object = object;
-                    }
+                    keep_closer(&mut search, &mut closest, d, leaf.level.max(level), l, object);
                 });
             });
         }
@@ -102,12 +116,7 @@ pub fn self_distance_brute_force(geometry: &RobotGeometry, link_poses: &[Pose]) 
             for b in tj.leaves() {
                 let d =
                     ball_distance(ba.center, ba.radius, link_poses[j].transform_point(b.center), b.radius);
-                if d < search.best {
-                    search.best = d;
-                    search.best_level = a.level.max(b.level) as usize;
-                    closest.link = i;
-                    closest.object = ObjectRef::Link(j);
-                }
+                keep_closer(&mut search, &mut closest, d, a.level.max(b.level), i, ObjectRef::Link(j));
             }
         }
     }
