@@ -200,26 +200,28 @@ def factor_plot(path_png: Path, series: Sequence[tuple[str, dict]], title: str) 
     return _save(fig, path_png)
 
 
-def danger_plot(path_png: Path, series: Sequence[tuple[str, np.ndarray]], title: str) -> Path:
-    """The danger criterion along each path, the safe plan beside its baseline."""
+def _line_plot(path_png: Path, lines, xlabel: str, ylabel: str, title: str) -> Path:
+    """One axes of labelled lines (label, x, y), legend and grid: the danger and speed plots."""
     fig, ax = plt.subplots(figsize=(5, 3))
-    for label, danger in series:
-        x = np.linspace(0, 1, len(danger)) if len(danger) > 1 else [0.0]
-        ax.plot(x, danger, label=label)
-    ax.set(xlabel="fraction of the path (waypoints)", ylabel="danger criterion", title=title)
+    for label, x, y in lines:
+        ax.plot(x, y, label=label)
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return _save(fig, path_png)
+
+
+def danger_plot(path_png: Path, series: Sequence[tuple[str, np.ndarray]], title: str) -> Path:
+    """The danger criterion along each path, the safe plan beside its baseline."""
+    lines = [
+        (label, np.linspace(0, 1, len(danger)) if len(danger) > 1 else [0.0], danger)
+        for label, danger in series
+    ]
+    xlabel = "fraction of the path (waypoints)"
+    return _line_plot(path_png, lines, xlabel, "danger criterion", title)
 
 
 def speed_plot(path_png: Path, series: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str):
     """End-effector speed over time for trajectories (label, t [s], speed [m/s])."""
-    fig, ax = plt.subplots(figsize=(5, 3))
-    for label, t, v in series:
-        ax.plot(t, v, label=label)
-    ax.set(xlabel="t [s]", ylabel="tool speed [m/s]", title=title)
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return _save(fig, path_png)
+    return _line_plot(path_png, series, "t [s]", "tool speed [m/s]", title)
