@@ -181,30 +181,6 @@ fn lattice_bound(lattice: &LeafLattice, count: usize, capsule: &LinkCapsule, pai
     }
 }
 
-/// A link against each of an object's `parts` (its grids or its solids) whose `bound` [m] may
-/// beat `search.best`: each is handed to `compare` with that bound. Returns true when
-/// `search.best` was lowered.
-#[inline]
-fn link_to_parts<T>(
-    parts: &[T],
-    bound: impl Fn(&T) -> f64,
-    search: &mut Search,
-    mut compare: impl FnMut(&T, f64, &mut Search) -> bool,
-) -> bool {
-    let mut improved = false;
-    for part in parts {
-        let b = bound(part);
-        if b >= search.best {
-            continue;
-        }
-        improved |= compare(part, b, search);
-        if search.collided() {
-            return true;
-        }
-    }
-    improved
-}
-
 /// A link inside the posed `capsule` against an object whose leaves are `lattices`: each grid
 /// the capsule may beat `search.best` against is handed to `compare` with its bound [m] (the
 /// link's leaves against that grid). Returns true when `search.best` was lowered.
@@ -213,10 +189,20 @@ fn link_to_lattices(
     lattices: &[LeafLattice],
     pair_bound: f64,
     search: &mut Search,
-    compare: impl FnMut(&LeafLattice, f64, &mut Search) -> bool,
+    mut compare: impl FnMut(&LeafLattice, f64, &mut Search) -> bool,
 ) -> bool {
-    let bound = |lattice: &LeafLattice| lattice_bound(lattice, lattices.len(), capsule, pair_bound);
-    link_to_parts(lattices, bound, search, compare)
+    let mut improved = false;
+    for lattice in lattices {
+        let bound = lattice_bound(lattice, lattices.len(), capsule, pair_bound);
+        if bound >= search.best {
+            continue;
+        }
+        improved |= compare(lattice, bound, search);
+        if search.collided() {
+            return true;
+        }
+    }
+    improved
 }
 
 /// A link against an obstacle whose primitives are `solids` (measured exactly): each solid
@@ -229,12 +215,21 @@ fn link_to_solids(
     search: &mut Search,
     mut compare: impl FnMut(&Solid, &mut Search) -> bool,
 ) -> bool {
-    link_to_parts(solids, bound, search, |solid, b, search| {
+    let mut improved = false;
+    for solid in solids {
+        let b = bound(solid);
+        if b >= search.best {
+            continue;
+        }
         if b < 0.0 {
             search.clear_level = search.clear_level.max(deepest.max(solid.level) as usize);
         }
-        compare(solid, search)
-    })
+        improved |= compare(solid, search);
+        if search.collided() {
+            return true;
+        }
+    }
+    improved
 }
 
 /// `link_to_lattices` for a link whose leaves are `lines` (posed by `pose`): line by line.
