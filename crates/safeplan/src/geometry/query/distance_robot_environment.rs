@@ -41,11 +41,7 @@ pub fn robot_distance(
     excluded: &Excluded,
     scratch: &mut DistanceScratch,
 ) -> Distance {
-    let mut objects = std::mem::take(&mut scratch.objects);
-    objects.collect(env, excluded);
-    let d = robot_distance_among(geometry, link_poses, env, &objects, scratch);
-    scratch.objects = objects;
-    d
+    robot_distance_below(geometry, link_poses, env, excluded, f64::INFINITY, scratch)
 }
 
 /// `robot_distance` when only a distance below `cap` [m] matters: the same answer where the
