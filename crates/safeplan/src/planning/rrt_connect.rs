@@ -18,13 +18,14 @@ use std::time::{Duration, Instant};
 use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among_below, self_collides, DistanceScratch, ObjectRoots,
+    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, DistanceScratch,
+    ObjectRoots,
 };
 use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::{measure_path, DENSE_STEP};
 use crate::planning::result::{PlanResult, Status, Waypoint};
-use crate::planning::scene::{reach_bounds, Goal, Problem, SceneLandscape};
+use crate::planning::scene::{pair_motion_bounds, reach_bounds, Goal, Problem, SceneLandscape};
 
 /// Most tree extensions one search may ask for (ours: trees of this many nodes take ~1 GB).
 pub const MAX_EXPANSIONS: usize = 10_000_000;
@@ -125,6 +126,8 @@ struct Checker<'a> {
     scratch: DistanceScratch,
     objects: ObjectRoots,
     reach: Vec<f64>,
+    /// Per self pair, the bound on its relative motion on the edge being checked [m].
+    pair_bounds: Vec<f64>,
     depth: u32,
     checks: usize,
     mid: Vec<f64>,
@@ -139,6 +142,7 @@ impl<'a> Checker<'a> {
             scratch: DistanceScratch::new(&problem.geometry),
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
+            pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             depth,
             checks: 0,
             mid: Vec::new(),
@@ -148,12 +152,13 @@ impl<'a> Checker<'a> {
 
     /// Obstacle clearance less the margin [m]; negative (-1) in collision.
     fn clearance(&mut self, q: &[f64]) -> f64 {
-        self.clearance_below(q, f64::INFINITY)
+        self.clearance_below(q, f64::INFINITY, self.problem.self_collision)
     }
 
     /// `clearance`, where only a clearance below `cap` [m] matters: at most `cap`, pairs
     /// farther apart are not examined (an edge check needs no more than its motion bound).
-    fn clearance_below(&mut self, q: &[f64], cap: f64) -> f64 {
+    /// Self-collision counts when `self_collision`.
+    fn clearance_below(&mut self, q: &[f64], cap: f64, self_collision: bool) -> f64 {
         self.checks += 1;
         let p = self.problem;
         forward_kinematics_into(&p.robot, q, &mut self.frames);
@@ -177,10 +182,23 @@ impl<'a> Checker<'a> {
         if d.collision || d.distance < margin {
             return -1.0;
         }
-        if p.self_collision && self_collides(&p.geometry, poses, &mut self.scratch) {
+        if self_collision && self_collides(&p.geometry, poses, &mut self.scratch) {
             return -1.0;
         }
         (d.distance - margin).min(cap)
+    }
+
+    /// The self-clearance of the configuration of `frames`, in units of the edge's pair
+    /// bounds, at most `cap`; negative in self-collision.
+    fn self_clearance_here(&mut self, cap: f64) -> f64 {
+        let p = self.problem;
+        self_clearance_scaled(&p.geometry, &self.frames.links[1..], &self.pair_bounds, cap, &mut self.scratch)
+    }
+
+    fn self_clearance_at(&mut self, q: &[f64], cap: f64) -> f64 {
+        self.checks += 1;
+        forward_kinematics_into(&self.problem.robot, q, &mut self.frames);
+        self.self_clearance_here(cap)
     }
 
     fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
@@ -190,23 +208,36 @@ impl<'a> Checker<'a> {
     /// True when the straight motion a -> b is certified free; `ca`, `cb`: end clearances.
     /// Intervals are bisected coarse to fine (a queue, not recursion: a colliding edge is
     /// usually caught by its first few midpoints, as VAMP orders its checks), the first
-    /// collision ends the check, and the buffers are reused (no allocation per check).
+    /// collision ends the check, and the buffers are reused (no allocation per check). With
+    /// self-collision checked, each self pair is certified likewise, by its self-distance
+    /// against the bound on its two links' relative motion (`pair_motion_bounds`).
     fn edge_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+        let full = self.motion_bound(a, b);
+        if full <= 0.0 {
+            // No ball moves: the edge is its free ends (a cap of 0 would certify nothing).
+            return ca >= 0.0 && cb >= 0.0;
+        }
+        let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
+        let p = self.problem;
+        if p.self_collision {
+            pair_motion_bounds(&p.geometry.self_pairs, &self.reach, a, b, &mut self.pair_bounds);
+            sa = self.self_clearance_at(a, 1.0);
+            sb = if sa < 0.0 { sa } else { self.self_clearance_at(b, 1.0) };
+            if sb < 0.0 {
+                return false;
+            }
+        }
         let mut queue = std::mem::take(&mut self.intervals);
         let mut q = std::mem::take(&mut self.mid);
         queue.clear();
         q.resize(a.len(), 0.0);
-        queue.push_back(Interval { t0: 0.0, t1: 1.0, c0: ca, c1: cb, depth: 0 });
-        let full = self.motion_bound(a, b);
-        if full <= 0.0 {
-            // No ball moves: the edge is its free ends (a cap of 0 would certify nothing).
-            self.mid = q;
-            self.intervals = queue;
-            return ca >= 0.0 && cb >= 0.0;
-        }
+        queue.push_back(Interval { t0: 0.0, t1: 1.0, c0: ca, c1: cb, s0: sa, s1: sb, depth: 0 });
         let mut free = true;
-        while let Some(Interval { t0, t1, c0, c1, depth }) = queue.pop_front() {
-            if c0 + c1 > full * (t1 - t0) {
+        while let Some(Interval { t0, t1, c0, c1, s0, s1, depth }) = queue.pop_front() {
+            let len = t1 - t0;
+            let obstacles_certified = c0 + c1 > full * len;
+            let self_certified = s0 + s1 > len;
+            if obstacles_certified && self_certified {
                 continue;
             }
             if depth >= self.depth {
@@ -217,14 +248,26 @@ impl<'a> Checker<'a> {
             for (k, v) in q.iter_mut().enumerate() {
                 *v = a[k] + tm * (b[k] - a[k]);
             }
-            // A clearance of the whole interval's motion bound certifies both halves alone.
-            let cm = self.clearance_below(&q, full * (t1 - t0));
+            // A certified quantity needs no query: its lower bound at the midpoint (from either
+            // end, less half the motion) certifies both halves. A clearance of the whole
+            // interval's bound certifies both halves alone.
+            let cm = if obstacles_certified {
+                forward_kinematics_into(&self.problem.robot, &q, &mut self.frames);
+                c0.max(c1) - 0.5 * full * len
+            } else {
+                self.clearance_below(&q, full * len, false)
+            };
             if cm < 0.0 {
                 free = false;
                 break;
             }
-            queue.push_back(Interval { t0, t1: tm, c0, c1: cm, depth: depth + 1 });
-            queue.push_back(Interval { t0: tm, t1, c0: cm, c1, depth: depth + 1 });
+            let sm = if self_certified { s0.max(s1) - 0.5 * len } else { self.self_clearance_here(len) };
+            if sm < 0.0 {
+                free = false;
+                break;
+            }
+            queue.push_back(Interval { t0, t1: tm, c0, c1: cm, s0, s1: sm, depth: depth + 1 });
+            queue.push_back(Interval { t0: tm, t1, c0: cm, c1, s0: sm, s1, depth: depth + 1 });
         }
         self.mid = q;
         self.intervals = queue;
@@ -232,7 +275,7 @@ impl<'a> Checker<'a> {
     }
 }
 
-/// A piece [t0, t1] of an edge a + t (b - a) still to certify, with the clearances [m] at its
+/// A piece [t0, t1] of an edge a + t (b - a) still to certify, with the clearances at its
 /// ends and its bisection depth.
 #[derive(Debug, Clone, Copy)]
 struct Interval {
@@ -240,6 +283,9 @@ struct Interval {
     t1: f64,
     c0: f64,
     c1: f64,
+    /// Self-clearances at the ends, in units of the edge's pair bounds (`self_clearance_scaled`).
+    s0: f64,
+    s1: f64,
     depth: u32,
 }
 

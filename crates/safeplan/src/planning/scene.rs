@@ -6,8 +6,8 @@ use std::sync::Arc;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among, self_collides, DistanceScratch, Environment, Excluded, ObjectRoots,
-    RobotGeometry, SupportPlane,
+    plane_distance, robot_distance_among, self_clearance_scaled, self_collides, DistanceScratch, Environment,
+    Excluded, ObjectRoots, RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
@@ -107,10 +107,17 @@ impl Problem {
 pub struct SceneLandscape<'a> {
     problem: &'a Problem,
     frames: Frames,
+    /// The configuration `frames` were computed at (NaN before the first).
+    frames_q: Vec<f64>,
     scratch: DistanceScratch,
     /// The problem's obstacles (the environment less the excluded regions), gathered once.
     objects: ObjectRoots,
     reach: Vec<f64>,
+    /// Per pair of `RobotGeometry::self_pairs`, the bound on the relative motion of its balls
+    /// on the edge being checked (`pair_motion_bounds`) [m].
+    pair_bounds: Vec<f64>,
+    /// The bisection midpoints of an edge check, one configuration per depth.
+    mids: Vec<f64>,
     /// Configurations measured so far.
     pub samples: usize,
 }
@@ -118,12 +125,16 @@ pub struct SceneLandscape<'a> {
 impl<'a> SceneLandscape<'a> {
     /// A landscape over `problem`.
     pub fn new(problem: &'a Problem) -> SceneLandscape<'a> {
+        let n = problem.robot.dof();
         SceneLandscape {
             problem,
             frames: Frames::new(&problem.robot),
+            frames_q: vec![f64::NAN; n],
             scratch: DistanceScratch::new(&problem.geometry),
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
+            pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
+            mids: vec![0.0; n * EDGE_DEPTH as usize],
             samples: 0,
         }
     }
@@ -133,24 +144,143 @@ impl<'a> SceneLandscape<'a> {
         a.iter().zip(b).zip(&self.reach).map(|((x, y), r)| (y - x).abs() * r).sum()
     }
 
-    fn edge_free_at(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64, depth: u32) -> bool {
+    fn forward_kinematics(&mut self, q: &[f64]) {
+        if self.frames_q.as_slice() != q {
+            forward_kinematics_into(&self.problem.robot, q, &mut self.frames);
+            self.frames_q.clear();
+            self.frames_q.extend_from_slice(q);
+        }
+    }
+
+    /// The self-clearance of `q` in units of the edge's pair bounds (`self_clearance_scaled`),
+    /// at most `cap`; negative in self-collision.
+    fn self_clearance(&mut self, q: &[f64], cap: f64) -> f64 {
+        self.forward_kinematics(q);
+        let p = self.problem;
+        self_clearance_scaled(&p.geometry, &self.frames.links[1..], &self.pair_bounds, cap, &mut self.scratch)
+    }
+
+    /// `edge_is_free` on the piece a -> b of an edge: `ca`, `cb` the obstacle distances at its
+    /// ends, `sa`, `sb` their self-clearances in units of the whole edge's pair bounds
+    /// (infinite when self-collision is not checked), `len` the piece's fraction of the edge,
+    /// `mids` the midpoint buffers of this depth and below.
+    #[allow(clippy::too_many_arguments)]
+    fn edge_free_at(
+        &mut self,
+        (a, b): (&[f64], &[f64]),
+        (ca, cb): (f64, f64),
+        (sa, sb): (f64, f64),
+        len: f64,
+        depth: u32,
+        mids: &mut [f64],
+    ) -> bool {
         // Distance is 1-Lipschitz in each sphere's position and no sphere moves farther than
         // the bound, so the motion is free when the end clearances, less the margin the
-        // obstacles are grown by, cover it.
+        // obstacles are grown by, cover it; likewise each self pair's distance, with the bound
+        // on its two links' relative motion.
         let m = self.problem.clearance_margin;
-        if (ca - m) + (cb - m) > self.motion_bound(a, b) {
+        let bound = self.motion_bound(a, b);
+        let obstacles_certified = (ca - m) + (cb - m) > bound;
+        let self_certified = sa + sb > len;
+        if obstacles_certified && self_certified {
             return true;
         }
         if depth == 0 {
-            return true;
+            // The grid search's rule for obstacles: accepted at the deepest bisection (its
+            // samples are 2^-8 of an edge apart); self-collision: refused unless certified.
+            return self_certified;
         }
-        let mid: Vec<f64> = a.iter().zip(b).map(|(x, y)| 0.5 * (x + y)).collect();
-        let s = self.sample(&mid);
-        if s.collision {
+        let (mid, rest) = mids.split_at_mut(a.len());
+        for ((v, x), y) in mid.iter_mut().zip(a).zip(b) {
+            *v = 0.5 * (x + y);
+        }
+        // A certified quantity needs no query: its lower bound at the midpoint (from either
+        // end, less half the motion) certifies both halves.
+        let cm = if obstacles_certified {
+            ca.max(cb) - 0.5 * bound
+        } else {
+            let s = self.measure(mid, false);
+            if s.collision {
+                return false;
+            }
+            s.measures.obstacle_distance
+        };
+        let sm = if self_certified { sa.max(sb) - 0.5 * len } else { self.self_clearance(mid, len) };
+        if sm < 0.0 {
             return false;
         }
-        let cm = s.measures.obstacle_distance;
-        self.edge_free_at(a, &mid, ca, cm, depth - 1) && self.edge_free_at(&mid, b, cm, cb, depth - 1)
+        let mid: &[f64] = mid;
+        self.edge_free_at((a, mid), (ca, cm), (sa, sm), 0.5 * len, depth - 1, rest)
+            && self.edge_free_at((mid, b), (cm, cb), (sm, sb), 0.5 * len, depth - 1, rest)
+    }
+
+    /// Measures at q, self-collision included when `self_collision`.
+    fn measure(&mut self, q: &[f64], self_collision: bool) -> Sample {
+        self.samples += 1;
+        let p = self.problem;
+        forward_kinematics_into(&p.robot, q, &mut self.frames);
+        self.frames_q.clear();
+        self.frames_q.extend_from_slice(q);
+        let mp = mass_properties(&p.robot, &self.frames);
+        let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
+        let com_distance =
+            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
+        let poses = &self.frames.links[1..];
+        // As `robot_distance`, with the obstacles gathered in `new`.
+        let mut d =
+            robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        if let Some(floor) = &p.floor {
+            let (h, _) = plane_distance(&p.geometry, poses, floor);
+            if h < d.distance {
+                d.distance = h.max(0.0);
+                d.collision |= h < 0.0;
+            }
+        }
+        if d.distance < p.clearance_margin {
+            d.collision = true;
+        }
+        if self_collision {
+            // Only the flag is used: pairs that do not overlap are pruned at once.
+            if self_collides(&p.geometry, poses, &mut self.scratch) {
+                d.collision = true;
+                d.distance = 0.0;
+            }
+        }
+        let tool = self.frames.tool.translation;
+        let goal_distance = match &p.goal {
+            Goal::Position(g) => distance(tool, *g),
+            Goal::Configuration(g) => {
+                q.iter().zip(g).take(p.active_joints).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+            }
+            Goal::Clearance(c) => (c - d.distance).max(0.0),
+        };
+        let posture = p
+            .posture
+            .as_ref()
+            .map_or(0.0, |ps| posture_potential(&q[..ps.joints], &ps.center[..ps.joints], ps.half_width));
+        Sample {
+            measures: Measures {
+                goal_distance,
+                obstacle_distance: d.distance,
+                inertia,
+                com_distance,
+                posture,
+            },
+            collision: d.collision,
+            level: d.level,
+            tool,
+        }
+    }
+}
+
+/// Per pair (i, j) of `geometry.self_pairs`, a bound [m] on how far any ball of link j moves
+/// relative to link i on the straight motion a -> b: in link i's frame only the joints i+1..=j
+/// between them move link j, each by at most |dq_k| times its reach (`reach_bounds`), so the
+/// bound is that sum (at most the whole robot's motion bound; the joints up to i move both links
+/// rigidly together and leave their distance unchanged). Written into `out`.
+pub fn pair_motion_bounds(pairs: &[(usize, usize)], reach: &[f64], a: &[f64], b: &[f64], out: &mut [f64]) {
+    for (o, &(i, j)) in out.iter_mut().zip(pairs) {
+        *o = (i + 1..=j).map(|k| (b[k] - a[k]).abs() * reach[k]).sum();
     }
 }
 
@@ -200,62 +330,26 @@ impl Landscape for SceneLandscape<'_> {
     }
 
     fn sample(&mut self, q: &[f64]) -> Sample {
-        self.samples += 1;
-        let p = self.problem;
-        forward_kinematics_into(&p.robot, q, &mut self.frames);
-        let mp = mass_properties(&p.robot, &self.frames);
-        let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
-        let com_distance =
-            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
-        let poses = &self.frames.links[1..];
-        // As `robot_distance`, with the obstacles gathered in `new`.
-        let mut d =
-            robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
-        if let Some(floor) = &p.floor {
-            let (h, _) = plane_distance(&p.geometry, poses, floor);
-            if h < d.distance {
-                d.distance = h.max(0.0);
-                d.collision |= h < 0.0;
-            }
-        }
-        if d.distance < p.clearance_margin {
-            d.collision = true;
-        }
-        if p.self_collision {
-            // Only the flag is used: pairs that do not overlap are pruned at once.
-            if self_collides(&p.geometry, poses, &mut self.scratch) {
-                d.collision = true;
-                d.distance = 0.0;
-            }
-        }
-        let tool = self.frames.tool.translation;
-        let goal_distance = match &p.goal {
-            Goal::Position(g) => distance(tool, *g),
-            Goal::Configuration(g) => {
-                q.iter().zip(g).take(p.active_joints).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
-            }
-            Goal::Clearance(c) => (c - d.distance).max(0.0),
-        };
-        let posture = p
-            .posture
-            .as_ref()
-            .map_or(0.0, |ps| posture_potential(&q[..ps.joints], &ps.center[..ps.joints], ps.half_width));
-        Sample {
-            measures: Measures {
-                goal_distance,
-                obstacle_distance: d.distance,
-                inertia,
-                com_distance,
-                posture,
-            },
-            collision: d.collision,
-            level: d.level,
-            tool,
-        }
+        self.measure(q, self.problem.self_collision)
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
-        self.edge_free_at(a, b, clearance_a, clearance_b, EDGE_DEPTH)
+        let p = self.problem;
+        let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
+        if p.self_collision {
+            pair_motion_bounds(&p.geometry.self_pairs, &self.reach, a, b, &mut self.pair_bounds);
+            // The end just measured first: its frames are usually still at hand.
+            sb = self.self_clearance(b, 1.0);
+            sa = if sb < 0.0 { sb } else { self.self_clearance(a, 1.0) };
+            if sa < 0.0 {
+                return false;
+            }
+        }
+        let mut mids = std::mem::take(&mut self.mids);
+        let free =
+            self.edge_free_at((a, b), (clearance_a, clearance_b), (sa, sb), 1.0, EDGE_DEPTH, &mut mids);
+        self.mids = mids;
+        free
     }
 
     fn goal_tail(&mut self, q: &[f64], sample: &Sample) -> Option<Vec<(Vec<f64>, Sample)>> {

@@ -75,3 +75,64 @@ fn self_distance_below(
     }
     finish(closest, &search)
 }
+
+/// The smallest `distance / scale[p]` over the checked pairs (`geometry.self_pairs[p]`, in that
+/// order) whose `scale[p]` is > 0, at most `cap`; -1 when finest balls of such a pair overlap.
+/// Pairs of scale 0 are skipped. With `scale[p]` a bound [m] on how far any ball of one link of
+/// pair p moves relative to the other link over a motion, the result σ at both ends of a piece
+/// [t0, t1] of that motion certifies the piece free of self-collision when σ0 + σ1 > t1 - t0
+/// (each pair's distance changes by at most `scale[p]` times the fraction of the motion).
+/// Cheap when only a small `cap` matters: a pair whose root balls are `cap * scale[p]` apart
+/// is pruned at once, the others are descended nearest first with the best ratio so far as
+/// their cap.
+pub fn self_clearance_scaled(
+    geometry: &RobotGeometry,
+    link_poses: &[Pose],
+    scale: &[f64],
+    cap: f64,
+    scratch: &mut DistanceScratch,
+) -> f64 {
+    scratch.begin(geometry);
+    let DistanceScratch { posed, stamp, epoch, scaled, buffers, .. } = scratch;
+    let epoch = *epoch;
+    for (p, (&(i, j), &s)) in geometry.self_pairs.iter().zip(scale).enumerate() {
+        if s <= 0.0 {
+            continue;
+        }
+        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
+        let ci = posed_link(geometry, ti, i, &link_poses[i], posed, stamp, epoch).center(0);
+        let cj = posed_link(geometry, tj, j, &link_poses[j], posed, stamp, epoch).center(0);
+        let bound = ball_distance(ci, ti.root().radius, cj, tj.root().radius);
+        if bound < cap * s {
+            scaled.push((bound / s, bound, p));
+        }
+    }
+    scaled.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+    let mut best = cap;
+    for &(ratio, bound, p) in scaled.iter() {
+        if ratio >= best {
+            break;
+        }
+        let (i, j) = geometry.self_pairs[p];
+        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
+        let split = geometry.offset(j);
+        let (posed_lo, posed_hi) = posed.split_at_mut(split);
+        let (stamp_lo, stamp_hi) = stamp.split_at_mut(split);
+        let mut a = posed_link(geometry, ti, i, &link_poses[i], posed_lo, stamp_lo, epoch);
+        let end = tj.nodes().len();
+        let mut b = Posed {
+            nodes: tj.nodes(),
+            pose: &link_poses[j],
+            posed: &mut posed_hi[..end],
+            stamp: &mut stamp_hi[..end],
+            epoch,
+        };
+        let mut search = Search::below(best * scale[p]);
+        descend(&mut a, &mut b, bound, &mut search, &mut buffers.stack);
+        if search.collided() {
+            return -1.0;
+        }
+        best = best.min(search.best / scale[p]);
+    }
+    best
+}

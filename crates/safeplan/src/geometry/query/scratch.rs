@@ -25,6 +25,8 @@ pub struct DistanceScratch {
     pub(crate) objects: ObjectRoots,
     /// (bound [m], link i, link j) of the self-distance pairs.
     pub(crate) pairs: Vec<(f64, usize, usize)>,
+    /// (bound / scale, bound [m], pair index) of `self_clearance_scaled`.
+    pub(crate) scaled: Vec<(f64, f64, usize)>,
     pub(crate) buffers: Buffers,
 }
 
@@ -59,6 +61,7 @@ impl DistanceScratch {
         }
         self.roots.clear();
         self.pairs.clear();
+        self.scaled.clear();
     }
 }
 
