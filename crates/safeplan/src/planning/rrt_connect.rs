@@ -25,7 +25,9 @@ use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::{measure_path, DENSE_STEP};
 use crate::planning::result::{PlanResult, Status, Waypoint};
-use crate::planning::scene::{pair_motion_bounds, reach_bounds, Goal, Problem, SceneLandscape};
+use crate::planning::scene::{
+    end_cap, link_reach_bounds, midpoint_cap, pair_motion_bounds, reach_bounds, Goal, Problem, SceneLandscape,
+};
 
 /// Most tree extensions one search may ask for (ours: trees of this many nodes take ~1 GB).
 pub const MAX_EXPANSIONS: usize = 10_000_000;
@@ -126,6 +128,8 @@ struct Checker<'a> {
     scratch: DistanceScratch,
     objects: ObjectRoots,
     reach: Vec<f64>,
+    /// `link_reach_bounds`.
+    link_reach: Vec<f64>,
     /// Per self pair, the bound on its relative motion on the edge being checked [m].
     pair_bounds: Vec<f64>,
     depth: u32,
@@ -142,6 +146,7 @@ impl<'a> Checker<'a> {
             scratch: DistanceScratch::new(&problem.geometry),
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
+            link_reach: link_reach_bounds(&problem.robot, &problem.geometry),
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             depth,
             checks: 0,
@@ -220,9 +225,9 @@ impl<'a> Checker<'a> {
         let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
         let p = self.problem;
         if p.self_collision {
-            pair_motion_bounds(&p.geometry.self_pairs, &self.reach, a, b, &mut self.pair_bounds);
+            pair_motion_bounds(&p.geometry.self_pairs, &self.link_reach, a, b, &mut self.pair_bounds);
             sa = self.self_clearance_at(a, 1.0);
-            sb = if sa < 0.0 { sa } else { self.self_clearance_at(b, 1.0) };
+            sb = if sa < 0.0 { sa } else { self.self_clearance_at(b, end_cap(sa)) };
             if sb < 0.0 {
                 return false;
             }
@@ -261,7 +266,11 @@ impl<'a> Checker<'a> {
                 free = false;
                 break;
             }
-            let sm = if self_certified { s0.max(s1) - 0.5 * len } else { self.self_clearance_here(len) };
+            let sm = if self_certified {
+                s0.max(s1) - 0.5 * len
+            } else {
+                self.self_clearance_here(midpoint_cap(s0, s1, len))
+            };
             if sm < 0.0 {
                 free = false;
                 break;

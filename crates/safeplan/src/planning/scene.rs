@@ -113,6 +113,12 @@ pub struct SceneLandscape<'a> {
     /// The problem's obstacles (the environment less the excluded regions), gathered once.
     objects: ObjectRoots,
     reach: Vec<f64>,
+    /// `link_reach_bounds`.
+    link_reach: Vec<f64>,
+    /// Frames at a second configuration (`edge_frames_q`), for the far end of an edge check:
+    /// the grid search checks the edges to all neighbours of one node in a row.
+    edge_frames: Frames,
+    edge_frames_q: Vec<f64>,
     /// Per pair of `RobotGeometry::self_pairs`, the bound on the relative motion of its balls
     /// on the edge being checked (`pair_motion_bounds`) [m].
     pair_bounds: Vec<f64>,
@@ -133,6 +139,9 @@ impl<'a> SceneLandscape<'a> {
             scratch: DistanceScratch::new(&problem.geometry),
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
+            link_reach: link_reach_bounds(&problem.robot, &problem.geometry),
+            edge_frames: Frames::new(&problem.robot),
+            edge_frames_q: vec![f64::NAN; n],
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             mids: vec![0.0; n * EDGE_DEPTH as usize],
             samples: 0,
@@ -144,20 +153,21 @@ impl<'a> SceneLandscape<'a> {
         a.iter().zip(b).zip(&self.reach).map(|((x, y), r)| (y - x).abs() * r).sum()
     }
 
-    fn forward_kinematics(&mut self, q: &[f64]) {
-        if self.frames_q.as_slice() != q {
-            forward_kinematics_into(&self.problem.robot, q, &mut self.frames);
-            self.frames_q.clear();
-            self.frames_q.extend_from_slice(q);
-        }
-    }
-
     /// The self-clearance of `q` in units of the edge's pair bounds (`self_clearance_scaled`),
-    /// at most `cap`; negative in self-collision.
+    /// at most `cap`; negative in self-collision. FK only where neither frame buffer holds q.
     fn self_clearance(&mut self, q: &[f64], cap: f64) -> f64 {
-        self.forward_kinematics(q);
         let p = self.problem;
-        self_clearance_scaled(&p.geometry, &self.frames.links[1..], &self.pair_bounds, cap, &mut self.scratch)
+        let frames = if self.frames_q.as_slice() == q {
+            &self.frames
+        } else {
+            if self.edge_frames_q.as_slice() != q {
+                forward_kinematics_into(&p.robot, q, &mut self.edge_frames);
+                self.edge_frames_q.clear();
+                self.edge_frames_q.extend_from_slice(q);
+            }
+            &self.edge_frames
+        };
+        self_clearance_scaled(&p.geometry, &frames.links[1..], &self.pair_bounds, cap, &mut self.scratch)
     }
 
     /// `edge_is_free` on the piece a -> b of an edge: `ca`, `cb` the obstacle distances at its
@@ -205,7 +215,11 @@ impl<'a> SceneLandscape<'a> {
             }
             s.measures.obstacle_distance
         };
-        let sm = if self_certified { sa.max(sb) - 0.5 * len } else { self.self_clearance(mid, len) };
+        let sm = if self_certified {
+            sa.max(sb) - 0.5 * len
+        } else {
+            self.self_clearance(mid, midpoint_cap(sa, sb, len))
+        };
         if sm < 0.0 {
             return false;
         }
@@ -273,20 +287,44 @@ impl<'a> SceneLandscape<'a> {
     }
 }
 
+/// The cap of the self-clearance query at the second end of an edge whose first end has `s`
+/// (edge units): a value at the cap certifies the edge (ours: 1e-3 of the edge above the least).
+pub(crate) fn end_cap(s: f64) -> f64 {
+    (1.0 - s).max(0.0) + 1e-3
+}
+
+/// The cap of the self-clearance query at the midpoint of a piece of `len` (edge units) whose
+/// ends have `s0`, `s1`: a value at the cap certifies both halves (ours: 1e-3 of the piece
+/// above the least).
+pub(crate) fn midpoint_cap(s0: f64, s1: f64, len: f64) -> f64 {
+    (0.5 * len - s0.min(s1)).max(0.0) + 1e-3 * len
+}
+
 /// Per pair (i, j) of `geometry.self_pairs`, a bound [m] on how far any ball of link j moves
 /// relative to link i on the straight motion a -> b: in link i's frame only the joints i+1..=j
-/// between them move link j, each by at most |dq_k| times its reach (`reach_bounds`), so the
-/// bound is that sum (at most the whole robot's motion bound; the joints up to i move both links
-/// rigidly together and leave their distance unchanged). Written into `out`.
+/// between them move link j, each by at most |dq_k| times its reach to link j
+/// (`link_reach_bounds`, `reach` here), so the bound is that sum (the joints up to i move both
+/// links rigidly together and leave their distance unchanged). Written into `out`.
 pub fn pair_motion_bounds(pairs: &[(usize, usize)], reach: &[f64], a: &[f64], b: &[f64], out: &mut [f64]) {
+    let n = a.len();
     for (o, &(i, j)) in out.iter_mut().zip(pairs) {
-        *o = (i + 1..=j).map(|k| (b[k] - a[k]).abs() * reach[k]).sum();
+        *o = (i + 1..=j).map(|k| (b[k] - a[k]).abs() * reach[k * n + j]).sum();
     }
 }
 
 /// Per joint, an upper bound on the distance from its axis to any point of any robot sphere
 /// it moves [m] (1 for prismatic joints: their motion moves points by exactly |dq|).
 pub fn reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
+    let n = robot.dof();
+    let to_links = link_reach_bounds(robot, geometry);
+    (0..n).map(|k| to_links[k * n..(k + 1) * n].iter().fold(0.0, |m: f64, &r| m.max(r))).collect()
+}
+
+/// Per joint k and link j (entry `k * dof + j`), an upper bound on the distance from joint k's
+/// axis to any point of link j's spheres [m], for the links k moves (j >= k; 0 for the others):
+/// the lengths of the joint transforms from k out to link j, the prismatic joints between at
+/// their longest, plus link j's extent (1 for prismatic k: it moves points by exactly |dq|).
+pub fn link_reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
     let extent: Vec<f64> = geometry
         .links
         .iter()
@@ -296,27 +334,26 @@ pub fn reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
         })
         .collect();
     let n = robot.dof();
-    (0..n)
-        .map(|j| {
-            if robot.joints[j].kind == JointKind::Prismatic {
-                return 1.0;
+    let mut out = vec![0.0; n * n];
+    for j in 0..n {
+        if robot.joints[j].kind == JointKind::Prismatic {
+            out[j * n + j..(j + 1) * n].fill(1.0);
+            continue;
+        }
+        let mut chain = 0.0;
+        for k in j..n {
+            if k > j {
+                chain += norm(robot.joints[k].pre.translation);
             }
-            let mut chain = 0.0;
-            let mut best: f64 = 0.0;
-            for k in j..n {
-                if k > j {
-                    chain += norm(robot.joints[k].pre.translation);
-                }
-                chain += norm(robot.joints[k].post.translation);
-                // Prismatic joints further out can extend the chain up to their upper limit.
-                if k > j && robot.joints[k].kind == JointKind::Prismatic {
-                    chain += robot.joints[k].limits.upper.abs().max(robot.joints[k].limits.lower.abs());
-                }
-                best = best.max(chain + extent[k]);
+            chain += norm(robot.joints[k].post.translation);
+            // Prismatic joints further out can extend the chain up to their upper limit.
+            if k > j && robot.joints[k].kind == JointKind::Prismatic {
+                chain += robot.joints[k].limits.upper.abs().max(robot.joints[k].limits.lower.abs());
             }
-            best
-        })
-        .collect()
+            out[j * n + k] = chain + extent[k];
+        }
+    }
+    out
 }
 
 impl Landscape for SceneLandscape<'_> {
@@ -337,10 +374,11 @@ impl Landscape for SceneLandscape<'_> {
         let p = self.problem;
         let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
         if p.self_collision {
-            pair_motion_bounds(&p.geometry.self_pairs, &self.reach, a, b, &mut self.pair_bounds);
-            // The end just measured first: its frames are usually still at hand.
+            pair_motion_bounds(&p.geometry.self_pairs, &self.link_reach, a, b, &mut self.pair_bounds);
+            // The end just measured first: its frames are usually still at hand. The other
+            // end needs no more than what certifies the edge with it.
             sb = self.self_clearance(b, 1.0);
-            sa = if sb < 0.0 { sb } else { self.self_clearance(a, 1.0) };
+            sa = if sb < 0.0 { sb } else { self.self_clearance(a, end_cap(sb)) };
             if sa < 0.0 {
                 return false;
             }
