@@ -18,15 +18,15 @@ use std::time::{Duration, Instant};
 use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, DistanceScratch,
-    ObjectRoots,
+    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, self_motion_ends,
+    DistanceScratch, ObjectRoots,
 };
 use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::{measure_path, DENSE_STEP};
 use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{
-    end_cap, link_reach_bounds, midpoint_cap, pair_motion_bounds, reach_bounds, Goal, Problem, SceneLandscape,
+    link_reach_bounds, midpoint_cap, pair_motion_bounds, reach_bounds, Goal, Problem, SceneLandscape,
 };
 
 /// Most tree extensions one search may ask for (ours: trees of this many nodes take ~1 GB).
@@ -130,6 +130,12 @@ struct Checker<'a> {
     reach: Vec<f64>,
     /// `link_reach_bounds`.
     link_reach: Vec<f64>,
+    /// Frames and distance buffers of an edge's first end, for the self-collision check.
+    edge_frames: Frames,
+    edge_scratch: DistanceScratch,
+    /// The configurations `frames` and `edge_frames` were computed at (NaN before the first).
+    frames_q: Vec<f64>,
+    edge_frames_q: Vec<f64>,
     /// Per self pair, the bound on its relative motion on the edge being checked [m].
     pair_bounds: Vec<f64>,
     depth: u32,
@@ -147,6 +153,10 @@ impl<'a> Checker<'a> {
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
             link_reach: link_reach_bounds(&problem.robot, &problem.geometry),
+            edge_frames: Frames::new(&problem.robot),
+            edge_scratch: DistanceScratch::new(&problem.geometry),
+            frames_q: vec![f64::NAN; problem.robot.dof()],
+            edge_frames_q: vec![f64::NAN; problem.robot.dof()],
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             depth,
             checks: 0,
@@ -167,6 +177,8 @@ impl<'a> Checker<'a> {
         self.checks += 1;
         let p = self.problem;
         forward_kinematics_into(&p.robot, q, &mut self.frames);
+        self.frames_q.clear();
+        self.frames_q.extend_from_slice(q);
         let poses = &self.frames.links[1..];
         let margin = p.clearance_margin;
         let env = &p.environment;
@@ -200,10 +212,28 @@ impl<'a> Checker<'a> {
         self_clearance_scaled(&p.geometry, &self.frames.links[1..], &self.pair_bounds, cap, &mut self.scratch)
     }
 
-    fn self_clearance_at(&mut self, q: &[f64], cap: f64) -> f64 {
-        self.checks += 1;
-        forward_kinematics_into(&self.problem.robot, q, &mut self.frames);
-        self.self_clearance_here(cap)
+    /// `self_motion_ends` of the edge a -> b, with `pair_bounds` set for it.
+    fn self_ends(&mut self, a: &[f64], b: &[f64]) -> Option<(f64, f64)> {
+        let p = self.problem;
+        // b is usually the configuration just checked (an extension), a the node extended.
+        if self.frames_q.as_slice() != b {
+            self.checks += 1;
+            forward_kinematics_into(&p.robot, b, &mut self.frames);
+            self.frames_q.clear();
+            self.frames_q.extend_from_slice(b);
+        }
+        if self.edge_frames_q.as_slice() != a {
+            self.checks += 1;
+            forward_kinematics_into(&p.robot, a, &mut self.edge_frames);
+            self.edge_frames_q.clear();
+            self.edge_frames_q.extend_from_slice(a);
+        }
+        self_motion_ends(
+            &p.geometry,
+            (&self.edge_frames.links[1..], &self.frames.links[1..]),
+            &mut self.pair_bounds,
+            (&mut self.edge_scratch, &mut self.scratch),
+        )
     }
 
     fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
@@ -226,11 +256,9 @@ impl<'a> Checker<'a> {
         let p = self.problem;
         if p.self_collision {
             pair_motion_bounds(&p.geometry.self_pairs, &self.link_reach, a, b, &mut self.pair_bounds);
-            sa = self.self_clearance_at(a, 1.0);
-            sb = if sa < 0.0 { sa } else { self.self_clearance_at(b, end_cap(sa)) };
-            if sb < 0.0 {
-                return false;
-            }
+            // Pairs certified by their ends alone get a bound of 0: the midpoints skip them.
+            let Some(ends) = self.self_ends(a, b) else { return false };
+            (sa, sb) = ends;
         }
         let mut queue = std::mem::take(&mut self.intervals);
         let mut q = std::mem::take(&mut self.mid);
@@ -258,6 +286,8 @@ impl<'a> Checker<'a> {
             // interval's bound certifies both halves alone.
             let cm = if obstacles_certified {
                 forward_kinematics_into(&self.problem.robot, &q, &mut self.frames);
+                self.frames_q.clear();
+                self.frames_q.extend_from_slice(&q);
                 c0.max(c1) - 0.5 * full * len
             } else {
                 self.clearance_below(&q, full * len, false)

@@ -6,8 +6,8 @@ use std::sync::Arc;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among, self_clearance_scaled, self_collides, DistanceScratch, Environment,
-    Excluded, ObjectRoots, RobotGeometry, SupportPlane,
+    plane_distance, robot_distance_among, self_clearance_scaled, self_collides, self_motion_ends,
+    DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
@@ -119,6 +119,8 @@ pub struct SceneLandscape<'a> {
     /// the grid search checks the edges to all neighbours of one node in a row.
     edge_frames: Frames,
     edge_frames_q: Vec<f64>,
+    /// The distance buffers of that end.
+    edge_scratch: DistanceScratch,
     /// Per pair of `RobotGeometry::self_pairs`, the bound on the relative motion of its balls
     /// on the edge being checked (`pair_motion_bounds`) [m].
     pair_bounds: Vec<f64>,
@@ -142,6 +144,7 @@ impl<'a> SceneLandscape<'a> {
             link_reach: link_reach_bounds(&problem.robot, &problem.geometry),
             edge_frames: Frames::new(&problem.robot),
             edge_frames_q: vec![f64::NAN; n],
+            edge_scratch: DistanceScratch::new(&problem.geometry),
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             mids: vec![0.0; n * EDGE_DEPTH as usize],
             samples: 0,
@@ -287,12 +290,6 @@ impl<'a> SceneLandscape<'a> {
     }
 }
 
-/// The cap of the self-clearance query at the second end of an edge whose first end has `s`
-/// (edge units): a value at the cap certifies the edge (ours: 1e-3 of the edge above the least).
-pub(crate) fn end_cap(s: f64) -> f64 {
-    (1.0 - s).max(0.0) + 1e-3
-}
-
 /// The cap of the self-clearance query at the midpoint of a piece of `len` (edge units) whose
 /// ends have `s0`, `s1`: a value at the cap certifies both halves (ours: 1e-3 of the piece
 /// above the least).
@@ -375,13 +372,27 @@ impl Landscape for SceneLandscape<'_> {
         let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
         if p.self_collision {
             pair_motion_bounds(&p.geometry.self_pairs, &self.link_reach, a, b, &mut self.pair_bounds);
-            // The end just measured first: its frames are usually still at hand. The other
-            // end needs no more than what certifies the edge with it.
-            sb = self.self_clearance(b, 1.0);
-            sa = if sb < 0.0 { sb } else { self.self_clearance(a, end_cap(sb)) };
-            if sa < 0.0 {
-                return false;
+            // b was usually just measured: its frames are still at hand; a's are kept for the
+            // next edge from the same node.
+            if self.frames_q.as_slice() != b {
+                forward_kinematics_into(&p.robot, b, &mut self.frames);
+                self.frames_q.clear();
+                self.frames_q.extend_from_slice(b);
             }
+            if self.edge_frames_q.as_slice() != a {
+                forward_kinematics_into(&p.robot, a, &mut self.edge_frames);
+                self.edge_frames_q.clear();
+                self.edge_frames_q.extend_from_slice(a);
+            }
+            // Pairs certified by their ends alone get a bound of 0: the midpoints skip them.
+            let ends = self_motion_ends(
+                &p.geometry,
+                (&self.edge_frames.links[1..], &self.frames.links[1..]),
+                &mut self.pair_bounds,
+                (&mut self.edge_scratch, &mut self.scratch),
+            );
+            let Some(ends) = ends else { return false };
+            (sa, sb) = ends;
         }
         let mut mids = std::mem::take(&mut self.mids);
         let free =

@@ -136,3 +136,99 @@ pub fn self_clearance_scaled(
     }
     best
 }
+
+/// The self-collision check of the two ends of a straight motion a -> b, pair by pair, with
+/// `bounds[p]` the bound [m] on pair p's relative motion over it (as `self_clearance_scaled`'s
+/// `scale`): a pair whose root balls, or else finest balls, are farther apart at the two ends
+/// together than its bound is certified free over the whole motion and its bound set to 0 (so
+/// later queries of the motion skip it). `None` when a pair collides at either end; else
+/// (σa, σb), the smallest distance / bound at each end over the pairs left (at most 1 + 1e-3:
+/// enough to tell). Cheap: only pairs whose root balls are close at both ends are descended,
+/// each end only up to what certifies the pair with the other.
+pub fn self_motion_ends(
+    geometry: &RobotGeometry,
+    (poses_a, poses_b): (&[Pose], &[Pose]),
+    bounds: &mut [f64],
+    (scratch_a, scratch_b): (&mut DistanceScratch, &mut DistanceScratch),
+) -> Option<(f64, f64)> {
+    const CAP: f64 = 1.0 + 1e-3;
+    root_centres(geometry, poses_a, scratch_a);
+    root_centres(geometry, poses_b, scratch_b);
+    let (mut sa, mut sb) = (CAP, CAP);
+    for (&(i, j), bound) in geometry.self_pairs.iter().zip(bounds.iter_mut()) {
+        if *bound <= 0.0 {
+            continue;
+        }
+        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
+        let (ri, rj) = (ti.root().radius, tj.root().radius);
+        let ra = ball_distance(scratch_a.root_centres[i], ri, scratch_a.root_centres[j], rj);
+        let rb = ball_distance(scratch_b.root_centres[i], ri, scratch_b.root_centres[j], rj);
+        if ra + rb > *bound {
+            *bound = 0.0;
+            continue;
+        }
+        let da = pair_distance(geometry, poses_a, (i, j), ra, CAP * *bound, scratch_a);
+        if da < 0.0 {
+            return None;
+        }
+        let db =
+            pair_distance(geometry, poses_b, (i, j), rb, (*bound - da).max(0.0) + 1e-3 * *bound, scratch_b);
+        if db < 0.0 {
+            return None;
+        }
+        if da + db > *bound {
+            *bound = 0.0;
+            continue;
+        }
+        sa = sa.min(da / *bound);
+        sb = sb.min(db / *bound);
+    }
+    Some((sa, sb))
+}
+
+/// Starts a query at `poses` and poses each link's root ball into `scratch.root_centres`
+/// (left as is for links without geometry).
+fn root_centres(geometry: &RobotGeometry, poses: &[Pose], scratch: &mut DistanceScratch) {
+    scratch.begin(geometry);
+    let DistanceScratch { posed, stamp, epoch, root_centres, .. } = scratch;
+    root_centres.resize(geometry.links.len(), [0.0; 3]);
+    for (l, tree) in geometry.links.iter().enumerate() {
+        if let Some(t) = tree {
+            root_centres[l] = posed_link(geometry, t, l, &poses[l], posed, stamp, *epoch).center(0);
+        }
+    }
+}
+
+/// The finest-ball distance of links i < j [m], below `cap` only (at most `cap`; negative when
+/// they overlap), within the current query; `root` is their roots' `root_bound`.
+fn pair_distance(
+    geometry: &RobotGeometry,
+    poses: &[Pose],
+    (i, j): (usize, usize),
+    root: f64,
+    cap: f64,
+    scratch: &mut DistanceScratch,
+) -> f64 {
+    let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { return f64::INFINITY };
+    let DistanceScratch { posed, stamp, epoch, buffers, .. } = scratch;
+    let epoch = *epoch;
+    let split = geometry.offset(j);
+    let (posed_lo, posed_hi) = posed.split_at_mut(split);
+    let (stamp_lo, stamp_hi) = stamp.split_at_mut(split);
+    let mut a = posed_link(geometry, ti, i, &poses[i], posed_lo, stamp_lo, epoch);
+    let end = tj.nodes().len();
+    let mut b = Posed {
+        nodes: tj.nodes(),
+        pose: &poses[j],
+        posed: &mut posed_hi[..end],
+        stamp: &mut stamp_hi[..end],
+        epoch,
+    };
+    let mut search = Search::below(cap);
+    descend(&mut a, &mut b, root, &mut search, &mut buffers.stack);
+    if search.collided() {
+        -1.0
+    } else {
+        search.best
+    }
+}

@@ -27,6 +27,8 @@ pub struct DistanceScratch {
     pub(crate) pairs: Vec<(f64, usize, usize)>,
     /// (bound / scale, bound [m], pair index) of `self_clearance_scaled`.
     pub(crate) scaled: Vec<(f64, f64, usize)>,
+    /// World centres [m] of each link's root ball, of `self_motion_ends`.
+    pub(crate) root_centres: Vec<Vec3>,
     pub(crate) buffers: Buffers,
 }
 
