@@ -6,8 +6,8 @@ use std::sync::Arc;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among, self_collides, DistanceScratch, Environment, Excluded, ObjectRoots,
-    RobotGeometry, SupportPlane,
+    plane_distance, robot_distance_among, self_clearance_scaled, self_collides, self_motion_ends,
+    DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
@@ -107,10 +107,25 @@ impl Problem {
 pub struct SceneLandscape<'a> {
     problem: &'a Problem,
     frames: Frames,
+    /// The configuration `frames` were computed at (NaN before the first).
+    frames_q: Vec<f64>,
     scratch: DistanceScratch,
     /// The problem's obstacles (the environment less the excluded regions), gathered once.
     objects: ObjectRoots,
     reach: Vec<f64>,
+    /// `link_reach_bounds`.
+    link_reach: Vec<f64>,
+    /// Frames at a second configuration (`edge_frames_q`), for the far end of an edge check:
+    /// the grid search checks the edges to all neighbours of one node in a row.
+    edge_frames: Frames,
+    edge_frames_q: Vec<f64>,
+    /// The distance buffers of that end.
+    edge_scratch: DistanceScratch,
+    /// Per pair of `RobotGeometry::self_pairs`, the bound on the relative motion of its balls
+    /// on the edge being checked (`pair_motion_bounds`) [m].
+    pair_bounds: Vec<f64>,
+    /// The bisection midpoints of an edge check, one configuration per depth.
+    mids: Vec<f64>,
     /// Configurations measured so far.
     pub samples: usize,
 }
@@ -118,12 +133,20 @@ pub struct SceneLandscape<'a> {
 impl<'a> SceneLandscape<'a> {
     /// A landscape over `problem`.
     pub fn new(problem: &'a Problem) -> SceneLandscape<'a> {
+        let n = problem.robot.dof();
         SceneLandscape {
             problem,
             frames: Frames::new(&problem.robot),
+            frames_q: vec![f64::NAN; n],
             scratch: DistanceScratch::new(&problem.geometry),
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
+            link_reach: link_reach_bounds(&problem.robot, &problem.geometry),
+            edge_frames: Frames::new(&problem.robot),
+            edge_frames_q: vec![f64::NAN; n],
+            edge_scratch: DistanceScratch::new(&problem.geometry),
+            pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
+            mids: vec![0.0; n * EDGE_DEPTH as usize],
             samples: 0,
         }
     }
@@ -133,76 +156,88 @@ impl<'a> SceneLandscape<'a> {
         a.iter().zip(b).zip(&self.reach).map(|((x, y), r)| (y - x).abs() * r).sum()
     }
 
-    fn edge_free_at(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64, depth: u32) -> bool {
+    /// The self-clearance of `q` in units of the edge's pair bounds (`self_clearance_scaled`),
+    /// at most `cap`; negative in self-collision. FK only where neither frame buffer holds q.
+    fn self_clearance(&mut self, q: &[f64], cap: f64) -> f64 {
+        let p = self.problem;
+        let frames = if self.frames_q.as_slice() == q {
+            &self.frames
+        } else {
+            if self.edge_frames_q.as_slice() != q {
+                forward_kinematics_into(&p.robot, q, &mut self.edge_frames);
+                self.edge_frames_q.clear();
+                self.edge_frames_q.extend_from_slice(q);
+            }
+            &self.edge_frames
+        };
+        self_clearance_scaled(&p.geometry, &frames.links[1..], &self.pair_bounds, cap, &mut self.scratch)
+    }
+
+    /// `edge_is_free` on the piece a -> b of an edge: `ca`, `cb` the obstacle distances at its
+    /// ends, `sa`, `sb` their self-clearances in units of the whole edge's pair bounds
+    /// (infinite when self-collision is not checked), `len` the piece's fraction of the edge,
+    /// `mids` the midpoint buffers of this depth and below.
+    #[allow(clippy::too_many_arguments)]
+    fn edge_free_at(
+        &mut self,
+        (a, b): (&[f64], &[f64]),
+        (ca, cb): (f64, f64),
+        (sa, sb): (f64, f64),
+        len: f64,
+        depth: u32,
+        mids: &mut [f64],
+    ) -> bool {
         // Distance is 1-Lipschitz in each sphere's position and no sphere moves farther than
         // the bound, so the motion is free when the end clearances, less the margin the
-        // obstacles are grown by, cover it.
+        // obstacles are grown by, cover it; likewise each self pair's distance, with the bound
+        // on its two links' relative motion.
         let m = self.problem.clearance_margin;
-        if (ca - m) + (cb - m) > self.motion_bound(a, b) {
+        let bound = self.motion_bound(a, b);
+        let obstacles_certified = (ca - m) + (cb - m) > bound;
+        let self_certified = sa + sb > len;
+        if obstacles_certified && self_certified {
             return true;
         }
         if depth == 0 {
-            return true;
+            // The grid search's rule for obstacles: accepted at the deepest bisection (its
+            // samples are 2^-8 of an edge apart); self-collision: refused unless certified.
+            return self_certified;
         }
-        let mid: Vec<f64> = a.iter().zip(b).map(|(x, y)| 0.5 * (x + y)).collect();
-        let s = self.sample(&mid);
-        if s.collision {
+        let (mid, rest) = mids.split_at_mut(a.len());
+        for ((v, x), y) in mid.iter_mut().zip(a).zip(b) {
+            *v = 0.5 * (x + y);
+        }
+        // A certified quantity needs no query: its lower bound at the midpoint (from either
+        // end, less half the motion) certifies both halves.
+        let cm = if obstacles_certified {
+            ca.max(cb) - 0.5 * bound
+        } else {
+            let s = self.measure(mid, false);
+            if s.collision {
+                return false;
+            }
+            s.measures.obstacle_distance
+        };
+        let sm = if self_certified {
+            sa.max(sb) - 0.5 * len
+        } else {
+            self.self_clearance(mid, midpoint_cap(sa, sb, len))
+        };
+        if sm < 0.0 {
             return false;
         }
-        let cm = s.measures.obstacle_distance;
-        self.edge_free_at(a, &mid, ca, cm, depth - 1) && self.edge_free_at(&mid, b, cm, cb, depth - 1)
-    }
-}
-
-/// Per joint, an upper bound on the distance from its axis to any point of any robot sphere
-/// it moves [m] (1 for prismatic joints: their motion moves points by exactly |dq|).
-pub fn reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
-    let extent: Vec<f64> = geometry
-        .links
-        .iter()
-        .map(|t| {
-            t.as_ref()
-                .map_or(0.0, |t| t.nodes().iter().map(|n| norm(n.center) + n.radius).fold(0.0, f64::max))
-        })
-        .collect();
-    let n = robot.dof();
-    (0..n)
-        .map(|j| {
-            if robot.joints[j].kind == JointKind::Prismatic {
-                return 1.0;
-            }
-            let mut chain = 0.0;
-            let mut best: f64 = 0.0;
-            for k in j..n {
-                if k > j {
-                    chain += norm(robot.joints[k].pre.translation);
-                }
-                chain += norm(robot.joints[k].post.translation);
-                // Prismatic joints further out can extend the chain up to their upper limit.
-                if k > j && robot.joints[k].kind == JointKind::Prismatic {
-                    chain += robot.joints[k].limits.upper.abs().max(robot.joints[k].limits.lower.abs());
-                }
-                best = best.max(chain + extent[k]);
-            }
-            best
-        })
-        .collect()
-}
-
-impl Landscape for SceneLandscape<'_> {
-    fn dof(&self) -> usize {
-        self.problem.robot.dof()
+        let mid: &[f64] = mid;
+        self.edge_free_at((a, mid), (ca, cm), (sa, sm), 0.5 * len, depth - 1, rest)
+            && self.edge_free_at((mid, b), (cm, cb), (sm, sb), 0.5 * len, depth - 1, rest)
     }
 
-    fn limits(&self, joint: usize) -> (f64, f64) {
-        let l = &self.problem.robot.joints[joint].limits;
-        (l.lower, l.upper)
-    }
-
-    fn sample(&mut self, q: &[f64]) -> Sample {
+    /// Measures at q, self-collision included when `self_collision`.
+    fn measure(&mut self, q: &[f64], self_collision: bool) -> Sample {
         self.samples += 1;
         let p = self.problem;
         forward_kinematics_into(&p.robot, q, &mut self.frames);
+        self.frames_q.clear();
+        self.frames_q.extend_from_slice(q);
         let mp = mass_properties(&p.robot, &self.frames);
         let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
         let com_distance =
@@ -221,7 +256,7 @@ impl Landscape for SceneLandscape<'_> {
         if d.distance < p.clearance_margin {
             d.collision = true;
         }
-        if p.self_collision {
+        if self_collision {
             // Only the flag is used: pairs that do not overlap are pruned at once.
             if self_collides(&p.geometry, poses, &mut self.scratch) {
                 d.collision = true;
@@ -253,9 +288,117 @@ impl Landscape for SceneLandscape<'_> {
             tool,
         }
     }
+}
+
+/// The cap of the self-clearance query at the midpoint of a piece of `len` (edge units) whose
+/// ends have `s0`, `s1`: a value at the cap certifies both halves (ours: 1e-3 of the piece
+/// above the least).
+pub(crate) fn midpoint_cap(s0: f64, s1: f64, len: f64) -> f64 {
+    (0.5 * len - s0.min(s1)).max(0.0) + 1e-3 * len
+}
+
+/// Per pair (i, j) of `geometry.self_pairs`, a bound [m] on how far any ball of link j moves
+/// relative to link i on the straight motion a -> b: in link i's frame only the joints i+1..=j
+/// between them move link j, each by at most |dq_k| times its reach to link j
+/// (`link_reach_bounds`, `reach` here), so the bound is that sum (the joints up to i move both
+/// links rigidly together and leave their distance unchanged). Written into `out`.
+pub fn pair_motion_bounds(pairs: &[(usize, usize)], reach: &[f64], a: &[f64], b: &[f64], out: &mut [f64]) {
+    let n = a.len();
+    for (o, &(i, j)) in out.iter_mut().zip(pairs) {
+        *o = (i + 1..=j).map(|k| (b[k] - a[k]).abs() * reach[k * n + j]).sum();
+    }
+}
+
+/// Per joint, an upper bound on the distance from its axis to any point of any robot sphere
+/// it moves [m] (1 for prismatic joints: their motion moves points by exactly |dq|).
+pub fn reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
+    let n = robot.dof();
+    let to_links = link_reach_bounds(robot, geometry);
+    (0..n).map(|k| to_links[k * n..(k + 1) * n].iter().fold(0.0, |m: f64, &r| m.max(r))).collect()
+}
+
+/// Per joint k and link j (entry `k * dof + j`), an upper bound on the distance from joint k's
+/// axis to any point of link j's spheres [m], for the links k moves (j >= k; 0 for the others):
+/// the lengths of the joint transforms from k out to link j, the prismatic joints between at
+/// their longest, plus link j's extent (1 for prismatic k: it moves points by exactly |dq|).
+pub fn link_reach_bounds(robot: &Robot, geometry: &RobotGeometry) -> Vec<f64> {
+    let extent: Vec<f64> = geometry
+        .links
+        .iter()
+        .map(|t| {
+            t.as_ref()
+                .map_or(0.0, |t| t.nodes().iter().map(|n| norm(n.center) + n.radius).fold(0.0, f64::max))
+        })
+        .collect();
+    let n = robot.dof();
+    let mut out = vec![0.0; n * n];
+    for j in 0..n {
+        if robot.joints[j].kind == JointKind::Prismatic {
+            out[j * n + j..(j + 1) * n].fill(1.0);
+            continue;
+        }
+        let mut chain = 0.0;
+        for k in j..n {
+            if k > j {
+                chain += norm(robot.joints[k].pre.translation);
+            }
+            chain += norm(robot.joints[k].post.translation);
+            // Prismatic joints further out can extend the chain up to their upper limit.
+            if k > j && robot.joints[k].kind == JointKind::Prismatic {
+                chain += robot.joints[k].limits.upper.abs().max(robot.joints[k].limits.lower.abs());
+            }
+            out[j * n + k] = chain + extent[k];
+        }
+    }
+    out
+}
+
+impl Landscape for SceneLandscape<'_> {
+    fn dof(&self) -> usize {
+        self.problem.robot.dof()
+    }
+
+    fn limits(&self, joint: usize) -> (f64, f64) {
+        let l = &self.problem.robot.joints[joint].limits;
+        (l.lower, l.upper)
+    }
+
+    fn sample(&mut self, q: &[f64]) -> Sample {
+        self.measure(q, self.problem.self_collision)
+    }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
-        self.edge_free_at(a, b, clearance_a, clearance_b, EDGE_DEPTH)
+        let p = self.problem;
+        let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
+        if p.self_collision {
+            pair_motion_bounds(&p.geometry.self_pairs, &self.link_reach, a, b, &mut self.pair_bounds);
+            // b was usually just measured: its frames are still at hand; a's are kept for the
+            // next edge from the same node.
+            if self.frames_q.as_slice() != b {
+                forward_kinematics_into(&p.robot, b, &mut self.frames);
+                self.frames_q.clear();
+                self.frames_q.extend_from_slice(b);
+            }
+            if self.edge_frames_q.as_slice() != a {
+                forward_kinematics_into(&p.robot, a, &mut self.edge_frames);
+                self.edge_frames_q.clear();
+                self.edge_frames_q.extend_from_slice(a);
+            }
+            // Pairs certified by their ends alone get a bound of 0: the midpoints skip them.
+            let ends = self_motion_ends(
+                &p.geometry,
+                (&self.edge_frames.links[1..], &self.frames.links[1..]),
+                &mut self.pair_bounds,
+                (&mut self.edge_scratch, &mut self.scratch),
+            );
+            let Some(ends) = ends else { return false };
+            (sa, sb) = ends;
+        }
+        let mut mids = std::mem::take(&mut self.mids);
+        let free =
+            self.edge_free_at((a, b), (clearance_a, clearance_b), (sa, sb), 1.0, EDGE_DEPTH, &mut mids);
+        self.mids = mids;
+        free
     }
 
     fn goal_tail(&mut self, q: &[f64], sample: &Sample) -> Option<Vec<(Vec<f64>, Sample)>> {
