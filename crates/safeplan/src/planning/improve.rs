@@ -33,6 +33,10 @@ pub const LENGTH_WEIGHT: f64 = 0.05;
 /// shortcuts that cut a low-danger detour short are taken when they add less danger than the
 /// length they save.
 pub const SHORT_LENGTH_WEIGHT: f64 = 1.0;
+/// Ours: a round of shortcuts and descent at one step that lowers the objective by less than
+/// this fraction (and not the peak) has converged at that step, and the step is halved: the
+/// last rounds at a step polish by tiny amounts at the full cost of a sweep.
+pub const CONVERGED_GAIN: f64 = 1e-3;
 /// Ours: the goal-set descent refines its step down to a quarter of the check step.
 const SETTLE_FINEST: f64 = 0.25;
 /// Ours: the goal-set descent tries every diagonal (3^n - 1 directions) up to this many
@@ -57,6 +61,9 @@ pub struct ImproveSettings {
     /// What a radian of path costs, as a fraction of the input path's peak danger
     /// (`LENGTH_WEIGHT` by default; the portfolio's short candidate uses `SHORT_LENGTH_WEIGHT`).
     pub length_weight: f64,
+    /// D_ref, the danger the length is priced at [-]: `None` = the input's peak (a continued
+    /// improvement passes its first run's, so both optimise one objective).
+    pub length_reference: Option<f64>,
 }
 
 /// The improved path and what the improvement did.
@@ -76,6 +83,8 @@ pub struct Improved {
     pub objective: (f64, f64),
     /// The peak danger after, sampled every `check_step`.
     pub peak: f64,
+    /// The D_ref the length was priced at.
+    pub length_reference: f64,
 }
 
 impl Improved {
@@ -487,7 +496,8 @@ pub fn improve<L: Landscape>(
         clock,
     };
     let peak0 = im.points.iter().map(|p| p.danger).fold(0.0, f64::max);
-    im.length_cost = settings.length_weight * peak0.max(f64::MIN_POSITIVE);
+    let reference = settings.length_reference.unwrap_or(peak0).max(f64::MIN_POSITIVE);
+    im.length_cost = settings.length_weight * reference;
     let open = Limit::open(f64::INFINITY);
     for i in 1..im.points.len() {
         let (a, b) = (im.points[i - 1].clone(), im.points[i].clone());
@@ -509,18 +519,24 @@ pub fn improve<L: Landscape>(
         accepted: im.accepted,
         objective: (before, after),
         peak: im.peak,
+        length_reference: reference,
     })
 }
 
-/// The goal posture first, then shortcuts and descent sweeps from half a grid step, halving the step whenever a sweep
-/// finds nothing, down to half the check step.
+/// The goal posture first, then rounds of shortcuts and descent sweeps from half a grid step,
+/// halving the step whenever a round finds nothing, down to half the check step.
+/// A round that lowers the objective by less than `CONVERGED_GAIN` of it, and not the peak,
+/// counts as finding nothing.
 fn run<L: Landscape>(im: &mut Improver<'_, L>) {
     im.settle_end();
     let mut h = 0.5 * im.settings.output_step;
     let h_min = 0.5 * im.settings.check_step;
     while h >= h_min && !im.out_of_budget() {
+        let (objective, peak) = (im.objective(), im.peak);
         im.shortcut_pass();
-        if !im.descent_pass(h) {
+        let moved = im.descent_pass(h);
+        let gained = objective - im.objective() >= CONVERGED_GAIN * objective || im.peak < peak - EPS;
+        if !(moved && gained) {
             h *= 0.5;
         }
     }
@@ -726,6 +742,7 @@ mod tests {
             free_end,
             max_time: 60.0,
             length_weight: LENGTH_WEIGHT,
+            length_reference: None,
         }
     }
 

@@ -8,6 +8,7 @@ pub mod backwards;
 pub mod best_first;
 pub mod improve;
 pub mod landscape;
+pub mod memo;
 pub mod orientation;
 pub mod path_metrics;
 pub mod plan;

@@ -6,12 +6,17 @@
 //! - `searched`: the two-stage search's path (backwards or forwards, Secs. 3-4);
 //! - `danger_blind`: the same search without the danger term (one stage with the stage-2
 //!   goal and obstacle weights, W_D = 0: the paper's no-danger baseline, Sec. 5), run on the
-//!   same problem with the same settings and budget; it enters twice, as searched and improved;
+//!   same problem with the same settings and budget; it enters three times, as searched, and
+//!   improved with the default length weight and with the length priced at its peak
+//!   (`SHORT_LENGTH_WEIGHT`: the shortest route made safer, a short low-danger candidate);
 //! - `straight`: the straight motion from the start through the searched path's stage switch
 //!   (when it has one) to its end, and the straight motion to the danger-blind path's end,
 //!   each only when every leg is collision-free, certified, and keeps the clearance of the
 //!   path it is drawn from (at least min(its least clearance, D_Omin), the smoother's rule).
 //!
+//! Each candidate is improved with `SCOUT_SHARE` of the budget (one improved from the same
+//! input as an earlier one is that one's copy: the improvement is deterministic), the rule
+//! picks one, that one is improved with the rest of the budget, and the rule picks again.
 //! Every candidate is measured densely (`measure_path` at `DENSE_STEP`). The rule
 //! (`choose`): only candidates whose peak danger is at most the danger-blind search's are
 //! eligible (that plan itself always is), so **the returned path's dense peak danger is never
@@ -26,6 +31,7 @@ use crate::cost::{Cost, Weights};
 use crate::error::Result;
 use crate::planning::improve::{improve, ImproveSettings, Improved, LENGTH_WEIGHT, SHORT_LENGTH_WEIGHT};
 use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::memo::Memo;
 use crate::planning::path_metrics::{measure_path, DENSE_STEP};
 use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Problem, SceneLandscape};
@@ -35,6 +41,10 @@ use crate::planning::settings::PlannerSettings;
 /// Ours: peaks within this fraction of the lowest eligible one count as equal, and the mean
 /// danger decides between them (a 1 % lower peak is not worth a path that stays near it).
 pub const PEAK_TIE: f64 = 0.01;
+/// Ours: every candidate is first improved with this share of `improve_iterations`; the one
+/// the rule then chooses is improved on with the rest. An improvement never raises a peak,
+/// so the continued candidate stays eligible, and the budget goes where it can matter.
+pub const SCOUT_SHARE: f64 = 0.25;
 
 /// Where a candidate path comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,6 +104,7 @@ pub struct ImproveReport {
 }
 
 /// A candidate path with its measures.
+#[derive(Clone)]
 struct Entry {
     report: CandidateReport,
     path: Vec<Vec<f64>>,
@@ -102,6 +113,8 @@ struct Entry {
     staged: bool,
     along: PathMetrics,
     objective: (f64, f64),
+    /// The D_ref its improvement priced the length at.
+    length_reference: f64,
 }
 
 /// The joint-space length of `path` (Euclidean per edge, summed) [rad].
@@ -129,24 +142,35 @@ struct Portfolio<'a> {
     problem: &'a Problem,
     cost: &'a Cost,
     settings: &'a PlannerSettings,
-    land: SceneLandscape<'a>,
+    land: Memo<SceneLandscape<'a>>,
     clock: Instant,
     spent_ns: u64,
     iterations: usize,
     accepted: usize,
     entries: Vec<Entry>,
+    /// What each improved entry was improved from: (path, anchor, length weight, index).
+    inputs: Vec<Input>,
+}
+
+/// An improvement's input, for the dedup of candidates searched twice alike.
+struct Input {
+    path: Vec<Vec<f64>>,
+    anchor: Option<usize>,
+    length_weight: f64,
+    entry: usize,
 }
 
 impl Portfolio<'_> {
     fn improve_settings(&self) -> ImproveSettings {
         ImproveSettings {
-            iterations: self.settings.improve_iterations,
+            iterations: scout_budget(self.settings.improve_iterations),
             check_step: self.settings.check_step,
             output_step: self.settings.resolution,
             active: self.problem.active_joints,
             free_end: matches!(self.problem.goal, Goal::Position(_)),
             max_time: left(self.settings.max_time, self.spent_ns, &self.clock),
             length_weight: LENGTH_WEIGHT,
+            length_reference: None,
         }
     }
 
@@ -170,7 +194,38 @@ impl Portfolio<'_> {
             staged,
             along,
             objective: improved.objective,
+            length_reference: improved.length_reference,
         });
+    }
+
+    /// The rest of the budget on entry `i` (when it is an improved one), in place.
+    fn continue_entry(&mut self, i: usize) -> Result<()> {
+        let rest =
+            self.settings.improve_iterations.saturating_sub(scout_budget(self.settings.improve_iterations));
+        let e = self.entries[i].clone();
+        if !e.report.improved || rest == 0 {
+            return Ok(());
+        }
+        let im = ImproveSettings {
+            iterations: rest,
+            length_weight: e.report.length_weight,
+            length_reference: Some(e.length_reference),
+            ..self.improve_settings()
+        };
+        let out = improve(&mut self.land, self.cost, &e.path, &e.samples, e.anchor, &im)?;
+        self.iterations += out.iterations;
+        self.accepted += out.accepted;
+        let along = measure_path(&mut self.land, self.cost, &out.path, DENSE_STEP);
+        let entry = &mut self.entries[i];
+        entry.report.max_danger = along.max_danger;
+        entry.report.mean_danger = along.mean_danger;
+        entry.report.length = path_length(&out.path);
+        entry.objective = (e.objective.0, out.objective.1);
+        entry.along = along;
+        entry.path = out.path;
+        entry.samples = out.samples;
+        entry.anchor = out.anchor;
+        Ok(())
     }
 
     /// `path` improved, as a candidate of `origin`; its samples measured on this problem (a
@@ -187,6 +242,17 @@ impl Portfolio<'_> {
         staged: bool,
         length_weight: f64,
     ) -> Result<()> {
+        // The improvement is deterministic: the same input (e.g. the paper-stage search found
+        // the danger-blind route) gives the same candidate, improved once.
+        let same = |i: &&Input| i.path == path && i.anchor == anchor && i.length_weight == length_weight;
+        if let Some(i) = self.inputs.iter().find(same) {
+            let mut e = self.entries[i.entry].clone();
+            e.report.origin = origin;
+            e.staged = staged;
+            self.entries.push(e);
+            return Ok(());
+        }
+        self.inputs.push(Input { path: path.to_vec(), anchor, length_weight, entry: self.entries.len() });
         let samples: Vec<Sample> = path.iter().map(|q| self.land.sample(q)).collect();
         let im = ImproveSettings { length_weight, ..self.improve_settings() };
         let out = improve(&mut self.land, self.cost, path, &samples, anchor, &im)?;
@@ -234,6 +300,11 @@ pub fn straight_legs<L: Landscape>(
     Some((path, anchor))
 }
 
+/// The trial moves each candidate is first improved with (`SCOUT_SHARE`, at least one).
+fn scout_budget(iterations: usize) -> usize {
+    ((iterations as f64 * SCOUT_SHARE).ceil() as usize).clamp(iterations.min(1), iterations)
+}
+
 /// What `max_time` [s] leaves after the search (`spent_ns`) and this pass so far: the plan's
 /// whole wall time stays within it (a positive floor: the improvement then stops at once).
 fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
@@ -263,7 +334,7 @@ pub fn improve_plan(
         problem,
         cost,
         settings,
-        land: SceneLandscape::new(problem),
+        land: Memo::new(SceneLandscape::new(problem)),
         clock: Instant::now(),
         spent_ns: result.nanoseconds
             + blind.map_or(0, |b| b.nanoseconds)
@@ -271,6 +342,7 @@ pub fn improve_plan(
         iterations: 0,
         accepted: 0,
         entries: Vec::new(),
+        inputs: Vec::new(),
     };
     if let Some(s) = searched {
         pf.add(Origin::Searched, &s.path, s.stage2_index, true)?;
@@ -296,19 +368,25 @@ pub fn improve_plan(
             staged: false,
             along: b.along_path,
             objective: (f64::NAN, f64::NAN),
+            length_reference: f64::NAN,
         });
         pf.add(Origin::DangerBlind, &b.path, None, false)?;
+        // The short low-danger candidate: the shortest route, its length priced at its peak.
+        pf.add_weighted(Origin::DangerBlind, &b.path, None, false, SHORT_LENGTH_WEIGHT)?;
     }
     for p in [searched, blind].into_iter().flatten() {
         let via = p.stage2_index.filter(|&i| i > 0 && i + 1 < p.path.len()).map(|i| p.path[i].as_slice());
         let (start, end) = (&p.path[0], &p.path[p.path.len() - 1]);
         pf.straight(start, via, end, p.along_path.min_clearance)?;
     }
-    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
     let reference = blind.map(|b| b.along_path.max_danger);
+    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
+    let Some(scouted) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
+    pf.continue_entry(scouted)?;
+    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
     let Some(chosen) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
     let (iterations, accepted, nanos) = (pf.iterations, pf.accepted, pf.clock.elapsed().as_nanos() as u64);
-    let evaluations = pf.land.samples;
+    let evaluations = pf.land.inner.samples;
     let entry = pf.entries.swap_remove(chosen);
     let blind_weights = settings.danger_blind().single_weights();
     let weights = |i: usize| -> Weights {

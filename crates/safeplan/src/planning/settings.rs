@@ -161,8 +161,9 @@ pub struct PlannerSettings {
     /// quadrant around the intermediate location's joint angles).
     pub posture_half_width: f64,
     /// Budget of the anytime improvement of a solved path (`planning::improve`, ours): trial
-    /// moves evaluated (shortcuts and waypoint steps) per candidate path (the searched one
-    /// and, when free, the straight motion to its end), counted, not timed, so a plan is
+    /// moves evaluated (shortcuts and waypoint steps) per candidate path (every candidate is
+    /// first improved with `portfolio::SCOUT_SHARE` of it, the one the rule chooses then with
+    /// the rest), counted, not timed, so a plan is
     /// deterministic; `max_time` also bounds it. 0 = off: the paper's algorithm (`paper()`).
     pub improve_iterations: usize,
     /// Stage 1 also runs until the danger is below this fraction of the start's (ours: 0.5;
