@@ -10,6 +10,7 @@ use safeplan::geometry::{
 };
 use safeplan::ik::IkSettings;
 use safeplan::math::{Pose, Vec3};
+use safeplan::planning::portfolio::SCOUT_SHARE;
 use safeplan::planning::{
     max_inertia, plan_best_first, plan_safe, plan_with_backwards, Goal, Origin, PlannerSettings, Problem,
     Status,
@@ -112,6 +113,10 @@ fn the_safe_plan_is_never_above_the_danger_blind_plans_peak_and_reports_its_cand
         let shortest = im.candidates.iter().map(|c| c.length).fold(f64::INFINITY, f64::min);
         assert!(chosen.length <= s.length_bound * shortest + 1e-9);
         assert_eq!(backwards, safe.backwards.is_some());
+        // Each improved candidate had at most its scout share; only the chosen one the rest.
+        let scout = (s.improve_iterations as f64 * SCOUT_SHARE).ceil() as usize;
+        let improved = im.candidates.iter().filter(|c| c.improved).count();
+        assert!(im.iterations <= improved * scout + (s.improve_iterations - scout), "{}", im.iterations);
     }
 }
 

@@ -444,6 +444,14 @@ mod tests {
     }
 
     #[test]
+    fn a_candidate_is_scouted_with_a_share_of_the_budget_never_more_than_all_of_it() {
+        assert_eq!(scout_budget(4_000), 1_000);
+        assert_eq!(scout_budget(3), 1);
+        assert_eq!(scout_budget(1), 1);
+        assert_eq!(scout_budget(0), 0);
+    }
+
+    #[test]
     fn peaks_within_the_tie_are_decided_by_the_mean_danger() {
         let c = [
             cand(Origin::Searched, true, 0.100, 0.09, 2.0),
