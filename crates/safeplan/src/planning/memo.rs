@@ -6,31 +6,74 @@
 //! the time.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::planning::landscape::{Landscape, Sample};
 
 /// Ours: entries kept before the memory is cleared (about 30 MB of samples at most).
 pub const MEMO_CAPACITY: usize = 1 << 18;
 
+/// A multiply-rotate hash of 64-bit words (as rustc's FxHash, with a finaliser): the keys are exact bits of
+/// the planner's own configurations, no adversary, and SipHash cost more than a sample's
+/// distance query.
+#[derive(Default)]
+pub struct WordHasher(u64);
+
+impl Hasher for WordHasher {
+    fn finish(&self) -> u64 {
+        // MurmurHash3's finaliser: every bit of the state reaches the low bits the table
+        // indexes by (configurations often differ only in high bits).
+        let mut h = self.0;
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+        h ^ (h >> 33)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        // A slice of words arrives as its bytes: taken back eight at a time.
+        let mut words = bytes.chunks_exact(8);
+        for w in &mut words {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(w);
+            self.write_u64(u64::from_le_bytes(b));
+        }
+        for b in words.remainder() {
+            self.write_u64(u64::from(*b));
+        }
+    }
+    fn write_u64(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, w: usize) {
+        self.write_u64(w as u64);
+    }
+}
+
+type Map<V> = HashMap<Vec<u64>, V, BuildHasherDefault<WordHasher>>;
+
 /// `inner` with its samples and edge checks remembered, keyed by the exact bits of their
 /// arguments.
 pub struct Memo<L> {
     /// The landscape asked on a miss.
     pub inner: L,
-    samples: HashMap<Vec<u64>, Sample>,
-    edges: HashMap<Vec<u64>, bool>,
+    samples: Map<Sample>,
+    edges: Map<bool>,
+    /// The key being looked up (a buffer: a hit allocates nothing).
+    key: Vec<u64>,
     /// Questions answered from memory.
     pub hits: usize,
 }
 
-fn key(parts: &[&[f64]]) -> Vec<u64> {
-    parts.iter().flat_map(|p| p.iter().map(|v| v.to_bits())).collect()
+fn key_into(key: &mut Vec<u64>, parts: &[&[f64]]) {
+    key.clear();
+    key.extend(parts.iter().flat_map(|p| p.iter().map(|v| v.to_bits())));
 }
 
 impl<L: Landscape> Memo<L> {
     /// `inner`, with an empty memory.
     pub fn new(inner: L) -> Memo<L> {
-        Memo { inner, samples: HashMap::new(), edges: HashMap::new(), hits: 0 }
+        Memo { inner, samples: Map::default(), edges: Map::default(), key: Vec::new(), hits: 0 }
     }
 }
 
@@ -44,8 +87,8 @@ impl<L: Landscape> Landscape for Memo<L> {
     }
 
     fn sample(&mut self, q: &[f64]) -> Sample {
-        let k = key(&[q]);
-        if let Some(s) = self.samples.get(&k) {
+        key_into(&mut self.key, &[q]);
+        if let Some(s) = self.samples.get(self.key.as_slice()) {
             self.hits += 1;
             return *s;
         }
@@ -53,13 +96,13 @@ impl<L: Landscape> Landscape for Memo<L> {
         if self.samples.len() >= MEMO_CAPACITY {
             self.samples.clear();
         }
-        self.samples.insert(k, s);
+        self.samples.insert(self.key.clone(), s);
         s
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
-        let k = key(&[a, b, &[clearance_a, clearance_b]]);
-        if let Some(free) = self.edges.get(&k) {
+        key_into(&mut self.key, &[a, b, &[clearance_a, clearance_b]]);
+        if let Some(free) = self.edges.get(self.key.as_slice()) {
             self.hits += 1;
             return *free;
         }
@@ -67,7 +110,7 @@ impl<L: Landscape> Landscape for Memo<L> {
         if self.edges.len() >= MEMO_CAPACITY {
             self.edges.clear();
         }
-        self.edges.insert(k, free);
+        self.edges.insert(self.key.clone(), free);
         free
     }
 
