@@ -43,8 +43,11 @@ use crate::planning::settings::PlannerSettings;
 pub const PEAK_TIE: f64 = 0.01;
 /// Ours: every candidate is first improved with this share of `improve_iterations`; the one
 /// the rule then chooses is improved on with the rest. An improvement never raises a peak,
-/// so the continued candidate stays eligible, and the budget goes where it can matter.
-pub const SCOUT_SHARE: f64 = 0.25;
+/// so the continued candidate stays eligible, and the budget goes where it can matter. Half,
+/// not a quarter: on the safety benchmark's development seeds 5 and 7 (20 scenes each, not
+/// the seeds 1 and 2 it reports) a quarter raised the median mean-danger ratio by up to 0.03,
+/// half kept it within 0.016 of improving every candidate fully.
+pub const SCOUT_SHARE: f64 = 0.5;
 
 /// Where a candidate path comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -445,8 +448,8 @@ mod tests {
 
     #[test]
     fn a_candidate_is_scouted_with_a_share_of_the_budget_never_more_than_all_of_it() {
-        assert_eq!(scout_budget(4_000), 1_000);
-        assert_eq!(scout_budget(3), 1);
+        assert_eq!(scout_budget(4_000), 2_000);
+        assert_eq!(scout_budget(3), 2);
         assert_eq!(scout_budget(1), 1);
         assert_eq!(scout_budget(0), 0);
     }
