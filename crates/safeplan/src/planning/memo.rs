@@ -1,4 +1,4 @@
-//! A landscape that remembers what it measured (ours): the anytime improvement retries the
+//! A landscape that remembers the configurations it measured (ours): the anytime improvement retries the
 //! same moves (a refused waypoint step is tried again at the next sweep while its neighbours
 //! stay put, the same shortcut at every pass until the path changes), and the portfolio's
 //! candidates share stretches. A landscape's sample and edge check are functions of their
@@ -52,13 +52,11 @@ impl Hasher for WordHasher {
 
 type Map<V> = HashMap<Vec<u64>, V, BuildHasherDefault<WordHasher>>;
 
-/// `inner` with its samples and edge checks remembered, keyed by the exact bits of their
-/// arguments.
+/// `inner` with its samples remembered, keyed by the exact bits of the configuration.
 pub struct Memo<L> {
     /// The landscape asked on a miss.
     pub inner: L,
     samples: Map<Sample>,
-    edges: Map<bool>,
     /// The key being looked up (a buffer: a hit allocates nothing).
     key: Vec<u64>,
     /// Questions answered from memory.
@@ -73,7 +71,7 @@ fn key_into(key: &mut Vec<u64>, parts: &[&[f64]]) {
 impl<L: Landscape> Memo<L> {
     /// `inner`, with an empty memory.
     pub fn new(inner: L) -> Memo<L> {
-        Memo { inner, samples: Map::default(), edges: Map::default(), key: Vec::new(), hits: 0 }
+        Memo { inner, samples: Map::default(), key: Vec::new(), hits: 0 }
     }
 }
 
@@ -101,17 +99,9 @@ impl<L: Landscape> Landscape for Memo<L> {
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
-        key_into(&mut self.key, &[a, b, &[clearance_a, clearance_b]]);
-        if let Some(free) = self.edges.get(self.key.as_slice()) {
-            self.hits += 1;
-            return *free;
-        }
-        let free = self.inner.edge_is_free(a, b, clearance_a, clearance_b);
-        if self.edges.len() >= MEMO_CAPACITY {
-            self.edges.clear();
-        }
-        self.edges.insert(self.key.clone(), free);
-        free
+        // Not remembered: the check is a sum when the end clearances cover the motion (most
+        // edges), cheaper than a lookup, and the midpoints it samples otherwise are its own.
+        self.inner.edge_is_free(a, b, clearance_a, clearance_b)
     }
 
     fn at_goal(&self, q: &[f64], sample: &Sample) -> bool {
@@ -168,11 +158,8 @@ mod tests {
         let first = m.sample(&[0.3]);
         assert_eq!(m.sample(&[0.3]), first);
         assert_eq!((m.inner.0, m.hits), (1, 1));
-        assert!(m.edge_is_free(&[0.3], &[0.5], 0.3, 0.5));
-        assert!(m.edge_is_free(&[0.3], &[0.5], 0.3, 0.5));
-        assert_eq!((m.inner.0, m.hits), (2, 2));
-        // A different clearance is a different question.
-        assert!(!m.edge_is_free(&[0.3], &[0.5], 0.0, 0.1));
-        assert_eq!(m.inner.0, 3);
+        // A different configuration is a different question.
+        assert_ne!(m.sample(&[0.4]), first);
+        assert_eq!((m.inner.0, m.hits), (2, 1));
     }
 }
