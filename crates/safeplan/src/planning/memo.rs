@@ -1,9 +1,9 @@
-//! A landscape that remembers the configurations it measured (ours): the anytime improvement retries the
-//! same moves (a refused waypoint step is tried again at the next sweep while its neighbours
-//! stay put, the same shortcut at every pass until the path changes), and the portfolio's
-//! candidates share stretches. A landscape's sample and edge check are functions of their
-//! arguments alone, so answering a repeated question from memory changes no result, only
-//! the time.
+//! A landscape that remembers the configurations it measured (ours): the anytime
+//! improvement retries the same moves (a refused waypoint step is tried again at the next
+//! sweep while its neighbours stay put, the same shortcut at every pass until the path
+//! changes), and the portfolio's candidates share stretches. A sample is a function of the
+//! configuration alone, so answering a repeated one from memory changes no result, only the
+//! time.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
