@@ -199,9 +199,12 @@ impl<'a> SceneLandscape<'a> {
             return true;
         }
         if depth == 0 {
-            // The grid search's rule for obstacles: accepted at the deepest bisection (its
-            // samples are 2^-8 of an edge apart); self-collision: refused unless certified.
-            return self_certified;
+            // The grid search's rule, for obstacles and self pairs alike: accepted at the
+            // deepest bisection, whose samples (free, or this piece would not be checked) are
+            // 2^-8 of an edge apart. Refusing an uncertified self pair here left a robot that
+            // had reached a configuration with two links a few micrometres apart unable to
+            // move out of it (the grid's edges out were all uncertified).
+            return true;
         }
         let (mid, rest) = mids.split_at_mut(a.len());
         for ((v, x), y) in mid.iter_mut().zip(a).zip(b) {
