@@ -24,7 +24,7 @@ use crate::kinematics::{forward_kinematics_into, Frames};
 use crate::math::{add, dot, mat_mul, mat_t_vec, mat_vec, scale, sub, transpose, Mat3, Pose, Vec3};
 use crate::robot::Robot;
 
-use super::solve::IkGoal;
+use super::goal::IkGoal;
 
 /// Joints that place the point.
 const ARM_JOINTS: usize = 3;

@@ -7,6 +7,7 @@
 
 mod chain;
 pub mod closed_form;
+mod goal;
 mod numeric;
 mod solve;
 mod trig;

@@ -8,7 +8,7 @@
 //! every basin than independent random starts do (64 against the 600 random starts used
 //! before; ours); `patience` starts in a row with nothing new end the search.
 
-use super::solve::{canonical, push_distinct, IkGoal, IkSettings};
+use super::goal::{canonical, push_distinct, IkGoal, IkSettings};
 use crate::kinematics::{forward_kinematics_into, jacobian_column, Frames};
 use crate::math::{mat_mul, sub, transpose};
 use crate::robot::Robot;

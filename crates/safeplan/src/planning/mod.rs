@@ -17,6 +17,7 @@ pub mod potential_field;
 pub mod reach;
 pub mod result;
 pub mod rrt_connect;
+pub mod safe;
 pub mod scene;
 pub mod segment;
 pub mod settings;
@@ -28,12 +29,13 @@ pub use improve::{improve, ImproveSettings, Improved};
 pub use landscape::{Landscape, Sample};
 pub use orientation::hold_orientation;
 pub use path_metrics::{measure_along, measure_path, DENSE_STEP};
-pub use plan::{evaluate, plan_best_first, plan_potential_field, plan_safe, SafePlan};
+pub use plan::{evaluate, plan_best_first, plan_potential_field};
 pub use portfolio::{improve_plan, CandidateReport, ImproveReport, Origin};
 pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use reach::Reach;
 pub use result::{PathMetrics, PlanResult, Status, Waypoint};
 pub use rrt_connect::{path_objective, plan_rrt_connect, SamplingSettings};
+pub use safe::{plan_safe, SafePlan};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
     Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_IMPROVE_ITERATIONS,

@@ -1,0 +1,64 @@
+//! The safe planner's entry point, `plan_safe`: the search (`plan`, or `backwards` with the
+//! backwards search of Sec. 4), then the portfolio of improved candidates (`portfolio`). Above
+//! `plan` and `backwards`, so neither imports the other's caller.
+
+use crate::cost::Cost;
+use crate::error::Result;
+use crate::ik::IkSettings;
+use crate::planning::backwards::{plan_with_backwards, BackwardsReport};
+use crate::planning::plan::plan_best_first;
+use crate::planning::portfolio::{improve_plan, ImproveReport};
+use crate::planning::result::{PlanResult, Status};
+use crate::planning::scene::Problem;
+use crate::planning::settings::PlannerSettings;
+
+/// What the safe planner returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SafePlan {
+    /// The plan.
+    pub result: PlanResult,
+    /// What the combined backwards-forwards search did (Sec. 4), when it was asked for.
+    pub backwards: Option<BackwardsReport>,
+    /// What the portfolio of improved candidates did (`planning::portfolio`), when it ran.
+    pub improvement: Option<ImproveReport>,
+}
+
+/// The safe planner, as `SafePlanner()` plans in Python: the two-stage search (with the
+/// backwards search of Sec. 4 when `backwards`, else forwards only) and its smoother; then,
+/// when `settings.improve_iterations` > 0, the danger-blind search of the same problem and,
+/// with a relative stage-1 threshold, the two-stage search with the paper's threshold alone,
+/// each with what `max_time` leaves, and the portfolio of improved candidates (`planning::portfolio`),
+/// whose choice never has a higher dense peak danger than the danger-blind plan. With
+/// `improve_iterations` = 0 (`PlannerSettings::paper`) this is the paper's algorithm alone.
+pub fn plan_safe(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    backwards: bool,
+    ik: &IkSettings,
+) -> Result<SafePlan> {
+    let smoothing = settings.smoothing_settings();
+    let (mut result, report) = if backwards {
+        let (r, b) = plan_with_backwards(problem, start, cost, settings, smoothing.as_ref(), ik)?;
+        (r, Some(b))
+    } else {
+        (plan_best_first(problem, start, cost, settings, smoothing.as_ref())?, None)
+    };
+    if settings.improve_iterations == 0 || result.status == Status::Unreachable {
+        return Ok(SafePlan { result, backwards: report, improvement: None });
+    }
+    let left = (settings.max_time - result.nanoseconds as f64 * 1e-9).max(f64::MIN_POSITIVE);
+    let blind_settings = PlannerSettings { max_time: left, ..settings.danger_blind() };
+    let blind = plan_best_first(problem, start, cost, &blind_settings, smoothing.as_ref())?;
+    // The paper's stage 1 (absolute threshold alone): a second, often shorter, safe route.
+    let paper = if settings.two_stage && settings.relative_threshold > 0.0 {
+        let left = (left - blind.nanoseconds as f64 * 1e-9).max(f64::MIN_POSITIVE);
+        let ps = PlannerSettings { relative_threshold: 0.0, max_time: left, ..settings.clone() };
+        Some(plan_best_first(problem, start, cost, &ps, smoothing.as_ref())?)
+    } else {
+        None
+    };
+    let improvement = improve_plan(problem, cost, settings, &mut result, Some(&blind), paper.as_ref())?;
+    Ok(SafePlan { result, backwards: report, improvement })
+}
