@@ -123,6 +123,27 @@ impl EdgeStats {
     }
 }
 
+/// An edge priced by its danger alone (a trial move's first phase): its objective and peak,
+/// and the configurations between its ends, `check_step` apart, still to be certified.
+#[derive(Debug, Clone)]
+struct Priced {
+    objective: f64,
+    max_danger: f64,
+    inner: Vec<Vec<f64>>,
+}
+
+impl Priced {
+    /// As edge stats, before the clearance phase: free, with no clearance bound yet.
+    fn stats(&self) -> EdgeStats {
+        EdgeStats {
+            objective: self.objective,
+            max_danger: self.max_danger,
+            min_clearance: f64::INFINITY,
+            free: true,
+        }
+    }
+}
+
 struct Improver<'a, L: Landscape> {
     land: &'a mut L,
     cost: &'a Cost,
@@ -143,6 +164,63 @@ impl<L: Landscape> Improver<'_, L> {
         let s = self.land.sample(&q);
         let danger = danger(&self.cost.danger, s.measures.inertia, s.measures.com_distance);
         Point { q, s, danger }
+    }
+
+    fn danger_at(&mut self, q: &[f64]) -> f64 {
+        let (inertia, com_distance) = self.land.danger_inputs(q);
+        danger(&self.cost.danger, inertia, com_distance)
+    }
+
+    /// The first phase of a trial edge a -> b (each end a configuration and its danger): the
+    /// danger every `check_step`, summed into the objective as `edge` sums it, bit for bit;
+    /// `None` as soon as `limit` refuses its peak or objective. No clearance query: most
+    /// trial moves end here.
+    fn price(&mut self, a: (&[f64], f64), b: (&[f64], f64), limit: &Limit) -> Option<Priced> {
+        let len = span(a.0, b.0);
+        let n = (len / self.settings.check_step).ceil().max(1.0) as usize;
+        let sub = len / n as f64;
+        let mut out = Priced { objective: 0.0, max_danger: a.1.max(b.1), inner: Vec::with_capacity(n - 1) };
+        let mut prev = a.1;
+        for k in 1..=n {
+            let d = if k == n {
+                b.1
+            } else {
+                let q = lerp(a.0, b.0, k as f64 / n as f64);
+                let d = self.danger_at(&q);
+                out.inner.push(q);
+                d
+            };
+            out.objective += sub * (0.5 * (prev + d) + self.length_cost);
+            out.max_danger = out.max_danger.max(d);
+            if out.max_danger > limit.max_danger || out.objective > limit.objective {
+                return None;
+            }
+            prev = d;
+        }
+        Some(out)
+    }
+
+    /// The second phase of a priced edge a -> b: every configuration `inner` between its ends
+    /// sampled, each collision-free with a clearance of at least `floor`, each step between
+    /// two certified by the landscape's edge check; the least clearance, or `None` at the
+    /// first failure. With `price`, the same verdict and stats as `edge`.
+    fn certify(&mut self, a: &Point, b: &Point, inner: &[Vec<f64>], floor: f64) -> Option<f64> {
+        let mut least = a.s.measures.obstacle_distance.min(b.s.measures.obstacle_distance);
+        if a.s.collision || b.s.collision || least < floor {
+            return None;
+        }
+        let mut prev_clear = a.s.measures.obstacle_distance;
+        for k in 0..=inner.len() {
+            let (prev, q) = (if k == 0 { &a.q } else { &inner[k - 1] }, inner.get(k).unwrap_or(&b.q));
+            let s = if k == inner.len() { b.s } else { self.land.sample(q) };
+            let clear = s.measures.obstacle_distance;
+            least = least.min(clear);
+            if s.collision || least < floor || !self.land.edge_is_free(prev, q, prev_clear, clear) {
+                return None;
+            }
+            prev_clear = clear;
+        }
+        Some(least)
     }
 
     fn out_of_budget(&self) -> bool {
@@ -252,21 +330,42 @@ impl<L: Landscape> Improver<'_, L> {
         let limit = self.limit_for(i..j, &old, true);
         let (a, b) = (self.points[i].clone(), self.points[j].clone());
         let pieces = (span(&a.q, &b.q) / self.settings.output_step).ceil().max(1.0) as usize;
+        // Phase 1: the danger of every piece, refused as soon as the objective or peak is.
+        let mut priced: Vec<(Vec<f64>, Priced)> = Vec::with_capacity(pieces);
+        let mut total: Option<EdgeStats> = None;
+        let mut prev = (a.q.clone(), a.danger);
+        for k in 1..=pieces {
+            let p = if k == pieces {
+                (b.q.clone(), b.danger)
+            } else {
+                let q = lerp(&a.q, &b.q, k as f64 / pieces as f64);
+                let d = self.danger_at(&q);
+                (q, d)
+            };
+            let budget = Limit { objective: limit.objective - total.map_or(0.0, |t| t.objective), ..limit };
+            let Some(e) = self.price((&prev.0, prev.1), (&p.0, p.1), &budget) else { return false };
+            total = Some(total.map_or(e.stats(), |t| t.join(e.stats())));
+            if !Self::accepts(&limit, total.as_ref().unwrap_or(&e.stats())) {
+                return false;
+            }
+            priced.push((p.0.clone(), e));
+            prev = p;
+        }
+        // Phase 2: the clearance and the certified edges of the pieces that passed.
         let mut inner = Vec::new();
         let mut stats = Vec::new();
         let mut total: Option<EdgeStats> = None;
-        let mut prev = a.clone();
-        for k in 1..=pieces {
-            let p =
-                if k == pieces { b.clone() } else { self.point(lerp(&a.q, &b.q, k as f64 / pieces as f64)) };
-            let budget = Limit { objective: limit.objective - total.map_or(0.0, |t| t.objective), ..limit };
-            let e = self.edge(&prev, &p, &budget);
+        let mut prev = a;
+        for (k, (q, e)) in priced.into_iter().enumerate() {
+            let p = if k + 1 == pieces { b.clone() } else { self.point(q) };
+            let Some(clear) = self.certify(&prev, &p, &e.inner, limit.min_clearance) else { return false };
+            let e = EdgeStats { min_clearance: clear, ..e.stats() };
             total = Some(total.map_or(e, |t| t.join(e)));
             if !Self::accepts(&limit, total.as_ref().unwrap_or(&e)) {
                 return false;
             }
             stats.push(e);
-            if k < pieces {
+            if k + 1 < pieces {
                 inner.push(p.clone());
             }
             prev = p;
@@ -314,32 +413,60 @@ impl<L: Landscape> Improver<'_, L> {
         if q[joint] < lo || q[joint] > hi {
             return false;
         }
-        let p = self.point(q);
-        if p.s.collision {
-            return false;
-        }
         let is_end = i + 1 == self.points.len();
-        if is_end && !(self.land.at_goal(&p.q, &p.s) && p.danger < self.points[i].danger - EPS) {
-            return false;
-        }
+        // The end must stay in the goal set (a sample's question); an inner waypoint is
+        // priced by its danger first and sampled only when its edges pass.
+        let end = if is_end {
+            let p = self.point(q.clone());
+            if p.s.collision || !(self.land.at_goal(&p.q, &p.s) && p.danger < self.points[i].danger - EPS) {
+                return false;
+            }
+            Some(p)
+        } else {
+            None
+        };
+        let qd = match &end {
+            Some(p) => p.danger,
+            None => self.danger_at(&q),
+        };
         let old = if is_end { self.edges[i - 1] } else { self.edges[i - 1].join(self.edges[i]) };
         let range = if is_end { i - 1..i } else { i - 1..i + 1 };
         let limit = self.limit_for(range, &old, !is_end);
         let before = self.points[i - 1].clone();
-        let e1 = self.edge(&before, &p, &limit);
-        if !Self::accepts(&limit, &e1) {
+        let Some(p1) = self.price((&before.q, before.danger), (&q, qd), &limit) else { return false };
+        if !Self::accepts(&limit, &p1.stats()) {
             return false;
         }
-        let e2 = if is_end {
+        let second = if is_end {
             None
         } else {
             let after = self.points[i + 1].clone();
-            let rest = Limit { objective: limit.objective - e1.objective, ..limit };
-            let e2 = self.edge(&p, &after, &rest);
-            if !Self::accepts(&limit, &e1.join(e2)) {
+            let rest = Limit { objective: limit.objective - p1.objective, ..limit };
+            let Some(p2) = self.price((&q, qd), (&after.q, after.danger), &rest) else { return false };
+            if !Self::accepts(&limit, &p1.stats().join(p2.stats())) {
                 return false;
             }
-            Some(e2)
+            Some((after, p2))
+        };
+        let p = match end {
+            Some(p) => p,
+            None => self.point(q),
+        };
+        let Some(c1) = self.certify(&before, &p, &p1.inner, limit.min_clearance) else { return false };
+        let e1 = EdgeStats { min_clearance: c1, ..p1.stats() };
+        if !Self::accepts(&limit, &e1) {
+            return false;
+        }
+        let e2 = match second {
+            None => None,
+            Some((after, p2)) => {
+                let Some(c2) = self.certify(&p, &after, &p2.inner, limit.min_clearance) else { return false };
+                let e2 = EdgeStats { min_clearance: c2, ..p2.stats() };
+                if !Self::accepts(&limit, &e1.join(e2)) {
+                    return false;
+                }
+                Some(e2)
+            }
         };
         self.points[i] = p;
         self.edges[i - 1] = e1;
@@ -865,6 +992,62 @@ mod tests {
             assert_eq!(a, b);
             let i = a.anchor.expect("the anchor is kept");
             assert!(i > 0 && i < a.path.len() - 1);
+        }
+    }
+
+    /// The plane, counting its samples, answering the danger inputs without one.
+    struct Counted(Plane, usize);
+
+    impl Landscape for Counted {
+        fn dof(&self) -> usize {
+            2
+        }
+        fn limits(&self, joint: usize) -> (f64, f64) {
+            self.0.limits(joint)
+        }
+        fn sample(&mut self, q: &[f64]) -> Sample {
+            self.1 += 1;
+            self.0.sample(q)
+        }
+        fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
+            (1.0 + 0.2 * q[1].abs(), dist([q[0], q[1]], self.0.person))
+        }
+        fn edge_is_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+            self.0.edge_is_free(a, b, ca, cb)
+        }
+        fn at_goal(&self, q: &[f64], s: &Sample) -> bool {
+            self.0.at_goal(q, s)
+        }
+    }
+
+    #[test]
+    fn pricing_by_danger_first_changes_no_result_and_samples_far_fewer_configurations() {
+        for (land, path, samples) in cases() {
+            let mut full = Counted(land, 0);
+            // The default `danger_inputs` asks `sample`: every priced configuration is sampled.
+            struct Full<'a>(&'a mut Counted);
+            impl Landscape for Full<'_> {
+                fn dof(&self) -> usize {
+                    2
+                }
+                fn limits(&self, joint: usize) -> (f64, f64) {
+                    self.0.limits(joint)
+                }
+                fn sample(&mut self, q: &[f64]) -> Sample {
+                    self.0.sample(q)
+                }
+                fn edge_is_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+                    self.0.edge_is_free(a, b, ca, cb)
+                }
+                fn at_goal(&self, q: &[f64], s: &Sample) -> bool {
+                    self.0.at_goal(q, s)
+                }
+            }
+            let a = improve(&mut Full(&mut full), &cost(), &path, &samples, None, &settings(true)).unwrap();
+            let all = std::mem::take(&mut full.1);
+            let b = improve(&mut full, &cost(), &path, &samples, None, &settings(true)).unwrap();
+            assert_eq!(a, b);
+            assert!(2 * full.1 < all, "{} samples priced first, {all} sampled", full.1);
         }
     }
 

@@ -25,6 +25,14 @@ pub trait Landscape {
     fn limits(&self, joint: usize) -> (f64, f64);
     /// Measures at q.
     fn sample(&mut self, q: &[f64]) -> Sample;
+    /// The inputs of the danger criterion at q (eqs. 5-8): (inertia measure, CoM distance to
+    /// the nearest person [m]), as `sample` gives them, without the clearance query (ours: the
+    /// improvement prices a trial move by its danger first and queries clearance only for
+    /// moves that pass). The default asks `sample`.
+    fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
+        let s = self.sample(q);
+        (s.measures.inertia, s.measures.com_distance)
+    }
     /// True when the straight motion from `a` to `b` is collision-free. `clearance_a` and
     /// `clearance_b` are the obstacle distances at the ends [m], already known to the caller.
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool;

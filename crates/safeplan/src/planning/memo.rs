@@ -57,6 +57,8 @@ pub struct Memo<L> {
     /// The landscape asked on a miss.
     pub inner: L,
     samples: Map<Sample>,
+    /// Danger inputs asked for alone (`Landscape::danger_inputs`), where no sample is known.
+    dangers: Map<(f64, f64)>,
     /// The key being looked up (a buffer: a hit allocates nothing).
     key: Vec<u64>,
     /// Questions answered from memory.
@@ -71,7 +73,7 @@ fn key_into(key: &mut Vec<u64>, parts: &[&[f64]]) {
 impl<L: Landscape> Memo<L> {
     /// `inner`, with an empty memory.
     pub fn new(inner: L) -> Memo<L> {
-        Memo { inner, samples: Map::default(), key: Vec::new(), hits: 0 }
+        Memo { inner, samples: Map::default(), dangers: Map::default(), key: Vec::new(), hits: 0 }
     }
 }
 
@@ -96,6 +98,24 @@ impl<L: Landscape> Landscape for Memo<L> {
         }
         self.samples.insert(self.key.clone(), s);
         s
+    }
+
+    fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
+        key_into(&mut self.key, &[q]);
+        if let Some(s) = self.samples.get(self.key.as_slice()) {
+            self.hits += 1;
+            return (s.measures.inertia, s.measures.com_distance);
+        }
+        if let Some(d) = self.dangers.get(self.key.as_slice()) {
+            self.hits += 1;
+            return *d;
+        }
+        let d = self.inner.danger_inputs(q);
+        if self.dangers.len() >= MEMO_CAPACITY {
+            self.dangers.clear();
+        }
+        self.dangers.insert(self.key.clone(), d);
+        d
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
@@ -161,5 +181,10 @@ mod tests {
         // A different configuration is a different question.
         assert_ne!(m.sample(&[0.4]), first);
         assert_eq!((m.inner.0, m.hits), (2, 1));
+        // Danger inputs: from a known sample, else asked once and remembered.
+        assert_eq!(m.danger_inputs(&[0.3]), (1.0, 1.0));
+        assert_eq!((m.inner.0, m.hits), (2, 2));
+        assert_eq!(m.danger_inputs(&[0.5]), m.danger_inputs(&[0.5]));
+        assert_eq!((m.inner.0, m.hits), (3, 3));
     }
 }

@@ -370,6 +370,19 @@ impl Landscape for SceneLandscape<'_> {
         self.measure(q, self.problem.self_collision)
     }
 
+    fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
+        // `measure`'s FK, inertia and CoM distance, bit for bit, without the distance queries.
+        let p = self.problem;
+        forward_kinematics_into(&p.robot, q, &mut self.frames);
+        self.frames_q.clear();
+        self.frames_q.extend_from_slice(q);
+        let mp = mass_properties(&p.robot, &self.frames);
+        let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
+        let com_distance =
+            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
+        (inertia, com_distance)
+    }
+
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
         let p = self.problem;
         let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
