@@ -1,7 +1,13 @@
 //! Anytime improvement of a found path (ours; the paper stops at the search and a shortcut
 //! smoother, Sec. 3): lowers the integral of the danger criterion along the path, and with it
-//! the path's mean and peak danger, by danger-aware shortcuts and by coordinate descent of
-//! the waypoints, within a counted budget of trial moves.
+//! the path's mean and peak danger, by danger-aware shortcuts and by descent of the
+//! waypoints (steepest-descent steps against the danger gradient, then coordinate steps where
+//! those find too little), within a counted budget of trial moves.
+//!
+//! A trial move is priced in two phases: first by its danger alone along its new edges
+//! (`Landscape::danger_inputs`: FK, inertia and CoM distance, no clearance query), refused as
+//! soon as its objective or peak is; only a move that passes is sampled, certified and
+//! checked against the clearance floor. The verdict is the same as a single full pass's.
 //!
 //! The objective is the path integral of `D + length_weight * D_ref` over the joint-space
 //! arc length (the largest joint change, as a dense re-measure steps it), `D_ref` being the
@@ -37,6 +43,9 @@ pub const SHORT_LENGTH_WEIGHT: f64 = 1.0;
 /// this fraction (and not the peak) has converged at that step, and the step is halved: the
 /// last rounds at a step polish by tiny amounts at the full cost of a sweep.
 pub const CONVERGED_GAIN: f64 = 1e-3;
+/// Ours: the forward-difference step of the danger gradient [rad] (the danger is smooth in
+/// q; 1e-6 of the grid step's effect is far above rounding).
+const GRADIENT_STEP: f64 = 1e-5;
 /// Ours: the goal-set descent refines its step down to a quarter of the check step.
 const SETTLE_FINEST: f64 = 0.25;
 /// Ours: the goal-set descent tries every diagonal (3^n - 1 directions) up to this many
@@ -413,6 +422,56 @@ impl<L: Landscape> Improver<'_, L> {
         if q[joint] < lo || q[joint] > hi {
             return false;
         }
+        self.try_place(i, q)
+    }
+
+    /// One sweep of steepest descent with step `h` (ours, as CHOMP's and TrajOpt's
+    /// gradient steps, one waypoint at a time): each inner waypoint moved by `h` (max-norm)
+    /// against the gradient of the danger at it, estimated by forward differences over the
+    /// active joints (danger alone, no clearance query); a move is kept on the same test as a
+    /// coordinate step's. One trial per waypoint where a sweep of coordinates takes up to
+    /// 2 per joint.
+    fn gradient_pass(&mut self, h: f64) -> bool {
+        let mut changed = false;
+        for i in 1..self.points.len().saturating_sub(1) {
+            if self.out_of_budget() {
+                return changed;
+            }
+            let Some(q) = self.downhill(i, h) else { continue };
+            self.used += 1;
+            changed |= self.try_place(i, q);
+        }
+        changed
+    }
+
+    /// Waypoint i moved by `h` (max-norm) against its danger gradient, or None where the
+    /// danger is flat there or the step leaves the joint limits.
+    fn downhill(&mut self, i: usize, h: f64) -> Option<Vec<f64>> {
+        let (q0, d0) = (self.points[i].q.clone(), self.points[i].danger);
+        let mut g = vec![0.0; self.settings.active];
+        let mut q = q0.clone();
+        for (j, gj) in g.iter_mut().enumerate() {
+            q[j] = q0[j] + GRADIENT_STEP;
+            *gj = (self.danger_at(&q) - d0) / GRADIENT_STEP;
+            q[j] = q0[j];
+        }
+        let top = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(top > 0.0 && top.is_finite()) {
+            return None;
+        }
+        for (j, gj) in g.iter().enumerate() {
+            q[j] = q0[j] - h * gj / top;
+            let (lo, hi) = self.land.limits(j);
+            if q[j] < lo || q[j] > hi {
+                return None;
+            }
+        }
+        Some(q)
+    }
+
+    /// Waypoint i moved to `q` when the move keeps the invariants and lowers the objective of
+    /// its edges (the end: stays in the goal set at a lower danger).
+    fn try_place(&mut self, i: usize, q: Vec<f64>) -> bool {
         let is_end = i + 1 == self.points.len();
         // The end must stay in the goal set (a sample's question); an inner waypoint is
         // priced by its danger first and sampled only when its edges pass.
@@ -661,8 +720,15 @@ fn run<L: Landscape>(im: &mut Improver<'_, L>) {
     while h >= h_min && !im.out_of_budget() {
         let (objective, peak) = (im.objective(), im.peak);
         im.shortcut_pass();
-        let moved = im.descent_pass(h);
-        let gained = objective - im.objective() >= CONVERGED_GAIN * objective || im.peak < peak - EPS;
+        let gained = |im: &Improver<'_, L>| {
+            objective - im.objective() >= CONVERGED_GAIN * objective || im.peak < peak - EPS
+        };
+        // The gradient steps first; the coordinate steps where they found too little.
+        let mut moved = im.gradient_pass(h);
+        if !(moved && gained(im)) {
+            moved |= im.descent_pass(h);
+        }
+        let gained = gained(im);
         if !(moved && gained) {
             h *= 0.5;
         }
@@ -993,6 +1059,58 @@ mod tests {
             let i = a.anchor.expect("the anchor is kept");
             assert!(i > 0 && i < a.path.len() - 1);
         }
+    }
+
+    #[test]
+    fn a_gradient_step_goes_downhill_in_danger_and_a_gradient_pass_keeps_every_invariant() {
+        let mut stepped = 0;
+        for (mut land, path, samples) in cases() {
+            let c = cost();
+            let (peak0, _) = dense(&mut land, &path, 0.025);
+            let points: Vec<Point> = path
+                .iter()
+                .zip(&samples)
+                .map(|(q, s)| Point {
+                    q: q.clone(),
+                    s: *s,
+                    danger: danger(&c.danger, s.measures.inertia, s.measures.com_distance),
+                })
+                .collect();
+            let mut im = Improver {
+                land: &mut land,
+                cost: &c,
+                settings: settings(false),
+                points,
+                edges: Vec::new(),
+                anchor: None,
+                peak: f64::INFINITY,
+                length_cost: 0.0,
+                influence: c.influence_distance,
+                used: 0,
+                accepted: 0,
+                clock: Instant::now(),
+            };
+            for i in 1..im.points.len() - 1 {
+                if let Some(q) = im.downhill(i, 0.005) {
+                    assert!(im.danger_at(&q) < im.points[i].danger, "waypoint {i} went uphill");
+                    assert!((span(&q, &im.points[i].q) - 0.005).abs() < 1e-12);
+                    stepped += 1;
+                }
+            }
+            for i in 1..im.points.len() {
+                let (a, b) = (im.points[i - 1].clone(), im.points[i].clone());
+                let e = im.edge(&a, &b, &Limit::open(f64::INFINITY));
+                im.edges.push(e);
+            }
+            im.refresh_peak();
+            let before = im.objective();
+            assert!(im.gradient_pass(0.05), "a sweep of gradient steps moved nothing");
+            assert!(im.objective() < before);
+            let path: Vec<Vec<f64>> = im.points.iter().map(|p| p.q.clone()).collect();
+            let (peak1, free) = dense(&mut land, &path, 0.025);
+            assert!(free && peak1 <= peak0 + 1e-9, "peak {peak0} -> {peak1}, free {free}");
+        }
+        assert!(stepped > 20, "only {stepped} gradient steps");
     }
 
     /// The plane, counting its samples, answering the danger inputs without one.
