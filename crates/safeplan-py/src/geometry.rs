@@ -241,9 +241,11 @@ impl CoreScene {
     /// `link_radius` [m] along links without collision geometry; `link_spheres` (one list of
     /// [x, y, z, r] per link, link frame [m]) replaces the generated robot hierarchies;
     /// `floor` is the height [m] of the support plane under the base (the half-space below it
-    /// is an obstacle to the planners), None for none.
+    /// is an obstacle to the planners), None for none; `allowed_contacts` lists (obstacle,
+    /// link) names allowed to touch, never measured against each other
+    /// (`Environment::allow_contacts`: a URDF link merged into a moving link stands for it).
     #[new]
-    #[pyo3(signature = (robot, obstacles = Vec::new(), humans = Vec::new(), levels = safeplan::geometry::tree_settings::DEFAULT_LEVELS, link_radius = safeplan::geometry::tree_settings::DEFAULT_LINK_RADIUS, link_spheres = None, floor = None))]
+    #[pyo3(signature = (robot, obstacles = Vec::new(), humans = Vec::new(), levels = safeplan::geometry::tree_settings::DEFAULT_LEVELS, link_radius = safeplan::geometry::tree_settings::DEFAULT_LINK_RADIUS, link_spheres = None, floor = None, allowed_contacts = Vec::new()))]
     #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults
     fn new(
         robot: &PyRobot,
@@ -253,6 +255,7 @@ impl CoreScene {
         link_radius: f64,
         link_spheres: Option<Vec<Vec<[f64; 4]>>>,
         floor: Option<f64>,
+        allowed_contacts: Vec<(String, String)>,
     ) -> PyResult<Self> {
         guard(|| {
             let settings = TreeSettings { levels, link_radius };
@@ -263,7 +266,8 @@ impl CoreScene {
                 .map(|(name, s)| Obstacle::from_shapes(name.clone(), &shapes(s, name)?, &settings))
                 .collect::<Result<Vec<_>, Error>>()?;
             let humans = humans.iter().map(|h| human(h, &settings)).collect::<Result<Vec<_>, Error>>()?;
-            let environment = Environment::new(obstacles, humans)?;
+            let mut environment = Environment::new(obstacles, humans)?;
+            environment.allow_contacts(&robot.inner, &allowed_contacts, "allowed_contacts")?;
             let geometry = geometry(&robot.inner, &settings, link_spheres)?;
             let floor = floor.map(|z| SupportPlane::new(z, &robot.inner, &geometry)).transpose()?;
             Ok(CoreScene {
@@ -361,7 +365,14 @@ impl CoreScene {
         self.geometry.link_names.clone()
     }
 
-    /// Obstacle names.
+    /// (obstacle, link) names of the links allowed to touch each obstacle, by the robot's link
+    /// names (a merged URDF link's name is its moving link's here).
+    #[getter]
+    fn allowed_contacts(&self) -> Vec<(String, String)> {
+        self.environment.allowed_contacts(&self.robot)
+    }
+
+    /// Obstacle names, in `obstacle` index order.
     #[getter]
     fn obstacle_names(&self) -> Vec<String> {
         self.environment.obstacles.iter().map(|o| o.name.clone()).collect()

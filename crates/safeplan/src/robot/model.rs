@@ -37,6 +37,11 @@ pub struct Robot {
     /// an SRDF's `<disable_collisions>` or a MoveIt allowed collision matrix
     /// (`urdf::from_urdf_allowing`); empty otherwise.
     pub allowed_self_pairs: Vec<(usize, usize)>,
+    /// Every `<link>` of the URDF the robot was built from, by name, with the moving link it
+    /// is part of (`links[i]`, itself or merged into it by a fixed joint), None for one that
+    /// does not move (the base and what is fixed to it) or is off the chain; sorted by name,
+    /// empty for a robot not from a URDF (`link_named`).
+    pub urdf_links: Vec<(String, Option<usize>)>,
 }
 
 impl Robot {
@@ -67,6 +72,7 @@ impl Robot {
             allow_massless,
             allow_lumped_inertia,
             allowed_self_pairs: Vec::new(),
+            urdf_links: Vec::new(),
         };
         robot.check_configuration(&robot.home, "home")?;
         Ok(robot)
@@ -80,6 +86,16 @@ impl Robot {
     /// Link names, base to tip.
     pub fn link_names(&self) -> Vec<&str> {
         self.links.iter().map(|l| l.name.as_str()).collect()
+    }
+
+    /// What the link called `name` is to the robot: `Some(Some(i))` for `links[i]` (or a URDF
+    /// link merged into it), `Some(None)` for a URDF link that does not move or is off the
+    /// chain (`urdf_links`), None when the robot has no such link.
+    pub fn link_named(&self, name: &str) -> Option<Option<usize>> {
+        if let Ok(k) = self.urdf_links.binary_search_by(|(n, _)| n.as_str().cmp(name)) {
+            return Some(self.urdf_links[k].1);
+        }
+        self.links.iter().position(|l| l.name == name).map(Some)
     }
 
     /// Checks that q has `dof` finite entries (limits are not checked here).
@@ -141,6 +157,7 @@ impl Robot {
         };
         let mut robot = Robot::new(self.name.clone(), joints, self.links.clone(), options)?;
         robot.allowed_self_pairs = self.allowed_self_pairs.clone();
+        robot.urdf_links = self.urdf_links.clone();
         Ok(robot)
     }
 

@@ -148,6 +148,8 @@ pub fn from_urdf_allowing(
     }
     robot.allowed_self_pairs.sort_unstable();
     robot.allowed_self_pairs.dedup();
+    robot.urdf_links = links.keys().map(|n| (n.to_string(), owner.get(n).copied())).collect();
+    robot.urdf_links.sort_unstable();
     Ok(robot)
 }
 

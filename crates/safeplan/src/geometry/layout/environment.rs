@@ -1,5 +1,6 @@
 //! What the robot must keep away from: obstacles and people, in the world (= robot base)
-//! frame, and which parts of a person are not obstacles in the current task segment.
+//! frame, which links may touch which obstacle (a MoveIt allowed collision matrix's link-object
+//! entries), and which parts of a person are not obstacles in the current task segment.
 
 use super::tree_layout::TreeLayout;
 use crate::error::{Error, Result};
@@ -8,6 +9,58 @@ use crate::geometry::build::sphere_tree::SphereTree;
 use crate::geometry::build::tree_settings::TreeSettings;
 use crate::limits;
 use crate::math::Vec3;
+use crate::robot::model::Robot;
+
+/// Bits per word of a `LinkMask`.
+const WORD_BITS: usize = u64::BITS as usize;
+
+/// A set of robot links (0-based as in `Robot::links`), one bit each: the links an obstacle
+/// lets touch it. Empty for most obstacles, which then cost the queries nothing.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct LinkMask {
+    words: Vec<u64>,
+}
+
+impl LinkMask {
+    /// True when no link is in the set.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.words.is_empty()
+    }
+
+    /// True when link `link` is in the set.
+    #[inline]
+    pub fn contains(&self, link: usize) -> bool {
+        contains(&self.words, link)
+    }
+
+    /// Adds link `link`.
+    pub fn insert(&mut self, link: usize) {
+        let word = link / WORD_BITS;
+        if self.words.len() <= word {
+            self.words.resize(word + 1, 0);
+        }
+        self.words[word] |= 1 << (link % WORD_BITS);
+    }
+
+    /// The links in the set, in increasing order.
+    pub fn links(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.words.len() * WORD_BITS).filter(|&l| self.contains(l))
+    }
+
+    /// The set's words, bit `l % 64` of word `l / 64` for link `l` (for the root stage, which
+    /// keeps them flat).
+    #[inline]
+    pub(crate) fn words(&self) -> &[u64] {
+        &self.words
+    }
+}
+
+/// True when bit `link` of the mask `words` is set.
+#[inline]
+pub(crate) fn contains(words: &[u64], link: usize) -> bool {
+    words.get(link / WORD_BITS).is_some_and(|w| w >> (link % WORD_BITS) & 1 == 1)
+}
 
 /// A static obstacle (a table, a wall, a box) as a sphere hierarchy in the world frame, whose
 /// primitives are measured exactly (`layout::solid`): the hierarchy only bounds them.
@@ -19,6 +72,10 @@ pub struct Obstacle {
     pub tree: SphereTree,
     /// The layout of `tree` for queries, built with it (replace an obstacle whole).
     pub(crate) layout: TreeLayout,
+    /// The robot links allowed to touch it (a gripper and the object it grasps, a base link
+    /// and the table it stands on): the robot-environment queries never measure them against
+    /// it, as MoveIt's allowed collision matrix says. Empty by default.
+    pub allowed_links: LinkMask,
 }
 
 impl Obstacle {
@@ -35,7 +92,18 @@ impl Obstacle {
 
     /// An obstacle whose hierarchy (world frame) is `tree`.
     pub fn from_tree(name: impl Into<String>, tree: SphereTree) -> Obstacle {
-        Obstacle { name: name.into(), layout: TreeLayout::exact(&tree), tree }
+        Obstacle {
+            name: name.into(),
+            layout: TreeLayout::exact(&tree),
+            tree,
+            allowed_links: LinkMask::default(),
+        }
+    }
+
+    /// True when link `link` is measured against this obstacle (not allowed to touch it).
+    #[inline]
+    pub fn measured_with(&self, link: usize) -> bool {
+        self.allowed_links.is_empty() || !self.allowed_links.contains(link)
     }
 }
 
@@ -142,6 +210,61 @@ impl Environment {
             }
         }
         Ok(())
+    }
+
+    /// Lets each (obstacle, link) of `contacts`, by name, touch: the link is added to the
+    /// obstacle's `allowed_links`. A link name is one of `robot`'s links or, for a robot from
+    /// a URDF, any `<link>` of it: one merged into a moving link stands for that link (its whole
+    /// geometry), one that does not move (the base and what is fixed to it) or is off the chain
+    /// allows nothing, as no query measures it. An obstacle that is not in this environment, or
+    /// a link the robot does not know, is an error under `field[i]` naming the pair.
+    pub fn allow_contacts(
+        &mut self,
+        robot: &Robot,
+        contacts: &[(String, String)],
+        field: &str,
+    ) -> Result<()> {
+        for (i, (object, link)) in contacts.iter().enumerate() {
+            let pair = format!("({object}, {link})");
+            let Some(o) = self.obstacles.iter().position(|o| &o.name == object) else {
+                let known: Vec<&str> = self.obstacles.iter().map(|o| o.name.as_str()).collect();
+                return Err(Error::scene(
+                    format!("{field}[{i}]"),
+                    pair,
+                    format!("no obstacle '{object}'; known: {known:?}"),
+                ));
+            };
+            match robot.link_named(link) {
+                None => {
+                    return Err(Error::scene(
+                        format!("{field}[{i}]"),
+                        pair,
+                        format!(
+                            "no link '{link}' in robot '{}'; known: {:?}",
+                            robot.name,
+                            robot.link_names()
+                        ),
+                    ))
+                }
+                Some(Some(l)) => self.obstacles[o].allowed_links.insert(l),
+                Some(None) => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// The (obstacle, link) names of every link allowed to touch an obstacle, obstacle by
+    /// obstacle, links in order (the robot's link names).
+    pub fn allowed_contacts(&self, robot: &Robot) -> Vec<(String, String)> {
+        let names = robot.link_names();
+        let mut out = Vec::new();
+        for o in &self.obstacles {
+            for l in o.allowed_links.links() {
+                let link = names.get(l).map_or_else(|| format!("link[{l}]"), |n| n.to_string());
+                out.push((o.name.clone(), link));
+            }
+        }
+        out
     }
 
     /// The hierarchy of `object`, if it names one of this environment.

@@ -15,13 +15,21 @@ use crate::geometry::layout::environment::{Environment, Excluded, ObjectRef};
 use crate::geometry::layout::robot_geometry::RobotGeometry;
 use crate::math::Pose;
 
-/// Calls `f` for every object that counts as an obstacle, with whether its primitives are
-/// measured exactly: every obstacle (exactly), and every region of every person that
-/// `excluded` does not leave out (by its finest balls).
+/// Calls `f` for every object that counts as an obstacle to link `link`, with whether its
+/// primitives are measured exactly: every obstacle that does not let the link touch it
+/// (exactly), and every region of every person that `excluded` does not leave out (by its
+/// finest balls).
 #[inline]
-fn for_each_object(env: &Environment, excluded: &Excluded, mut f: impl FnMut(ObjectRef, &SphereTree, bool)) {
+fn for_each_object(
+    env: &Environment,
+    excluded: &Excluded,
+    link: usize,
+    mut f: impl FnMut(ObjectRef, &SphereTree, bool),
+) {
     for (i, o) in env.obstacles.iter().enumerate() {
-        f(ObjectRef::Obstacle(i), &o.tree, true);
+        if o.measured_with(link) {
+            f(ObjectRef::Obstacle(i), &o.tree, true);
+        }
     }
     for (h, person) in env.humans.iter().enumerate() {
         for (r, region) in person.regions.iter().enumerate() {
@@ -69,7 +77,8 @@ fn keep_closer(
 }
 
 /// The same query by brute force: every finest ball of the robot against every primitive of
-/// every obstacle (exactly) and every finest ball of every person's regions. The reference that `robot_distance` must equal; `level` is the closest
+/// every obstacle (exactly; an obstacle's `allowed_links` left out) and every finest ball of
+/// every person's regions. The reference that `robot_distance` must equal; `level` is the closest
 /// pair's.
 pub fn robot_distance_brute_force(
     geometry: &RobotGeometry,
@@ -94,7 +103,7 @@ pub fn robot_distance_brute_force(
         );
         for (i, leaf) in tree.nodes().iter().enumerate().filter(|(_, n)| n.is_leaf()) {
             let ball = Ball::new(view.center(i), leaf.radius);
-            for_each_object(env, excluded, |object, t, exact| {
+            for_each_object(env, excluded, l, |object, t, exact| {
                 for_each_part(t, exact, &ball, |d, level| {
                     keep_closer(&mut search, &mut closest, d, leaf.level.max(level), l, object);
                 });

@@ -14,7 +14,7 @@
 //! the distance of every leaf pair below them.
 
 use crate::geometry::build::sphere_tree::SphereTree;
-use crate::geometry::layout::environment::{Environment, Excluded, ObjectRef};
+use crate::geometry::layout::environment::{contains, Environment, Excluded, LinkMask, ObjectRef};
 use crate::geometry::layout::link_capsule::LinkCapsule;
 use crate::math::{add, sub, Pose, Vec3};
 use std::ops::Range;
@@ -88,6 +88,9 @@ struct Group {
     lo: Vec3,
     hi: Vec3,
     radius: f64,
+    /// The links allowed to touch the group's one obstacle: a run of
+    /// `ObjectRoots::allowed_words` (a `LinkMask`'s words); empty for most groups.
+    allowed: Range<usize>,
 }
 
 /// A link root against a group box, with their surface distance [m] (a lower bound).
@@ -121,6 +124,11 @@ pub(crate) struct ObjectRoots {
     /// The objects, group by group.
     objects: Vec<ObjectRoot>,
     groups: Vec<Group>,
+    /// How many groups come first that no link may touch; the others (each an obstacle
+    /// with `allowed_links`) follow.
+    plain: usize,
+    /// The `LinkMask` words of the groups that have one, group after group.
+    allowed_words: Vec<u64>,
 }
 
 impl ObjectRoots {
@@ -135,9 +143,12 @@ impl ObjectRoots {
     pub fn collect(&mut self, env: &Environment, excluded: &Excluded) {
         self.objects.clear();
         self.groups.clear();
+        self.allowed_words.clear();
         let start = self.objects.len();
         for (i, o) in env.obstacles.iter().enumerate() {
-            self.push_object(ObjectRef::Obstacle(i), &o.tree);
+            if o.allowed_links.is_empty() {
+                self.push_object(ObjectRef::Obstacle(i), &o.tree);
+            }
         }
         self.close_group(start);
         for (h, person) in env.humans.iter().enumerate() {
@@ -149,6 +160,12 @@ impl ObjectRoots {
             }
             self.close_group(start);
         }
+        self.plain = self.groups.len();
+        for (i, o) in env.obstacles.iter().enumerate() {
+            if !o.allowed_links.is_empty() {
+                self.push_alone(ObjectRef::Obstacle(i), &o.tree, &o.allowed_links);
+            }
+        }
     }
 
     #[inline]
@@ -156,6 +173,18 @@ impl ObjectRoots {
         let (lo, hi) = tree.leaf_box();
         let (center_lo, center_hi, radius) = tree.center_box();
         self.objects.push(ObjectRoot { object, lo, hi, center_lo, center_hi, radius });
+    }
+
+    /// One object as a group of its own, whose links `allowed` are never paired with it.
+    fn push_alone(&mut self, object: ObjectRef, tree: &SphereTree, allowed: &LinkMask) {
+        let start = self.objects.len();
+        self.push_object(object, tree);
+        self.close_group(start);
+        let words = self.allowed_words.len();
+        self.allowed_words.extend_from_slice(allowed.words());
+        if let Some(group) = self.groups.last_mut() {
+            group.allowed = words..self.allowed_words.len();
+        }
     }
 
     /// Ends the group of the objects from `start` on: the box around their leaf balls; for a
@@ -168,7 +197,7 @@ impl ObjectRoots {
         if end == start + 1 {
             let o = self.objects[start];
             let (lo, hi, radius) = (o.center_lo, o.center_hi, o.radius);
-            self.groups.push(Group { objects: start..end, lo, hi, radius });
+            self.groups.push(Group { objects: start..end, lo, hi, radius, allowed: 0..0 });
             return;
         }
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
@@ -178,7 +207,7 @@ impl ObjectRoots {
                 hi[k] = hi[k].max(o.hi[k]);
             }
         }
-        self.groups.push(Group { objects: start..end, lo, hi, radius: 0.0 });
+        self.groups.push(Group { objects: start..end, lo, hi, radius: 0.0, allowed: 0..0 });
     }
 }
 
@@ -220,13 +249,27 @@ impl RootStage {
             return;
         }
         let (mut nearest, mut nearest_bound) = (0, f64::INFINITY);
-        for ((l, link), pairs) in self.links.iter().enumerate().zip(self.group_pairs.chunks_exact_mut(groups))
-        {
-            for ((g, group), pair) in objects.groups.iter().enumerate().zip(pairs) {
-                let lower_bound = link.box_distance(group.lo, group.hi) - group.radius;
-                *pair = GroupPair { lower_bound, link: l as u32, group: g as u32 };
-                if lower_bound < nearest_bound {
-                    (nearest, nearest_bound) = (l * groups + g, lower_bound);
+        let mut keep = |pair: &mut GroupPair, lower_bound: f64, l: usize, g: usize| {
+            *pair = GroupPair { lower_bound, link: l as u32, group: g as u32 };
+            if lower_bound < nearest_bound {
+                (nearest, nearest_bound) = (l * groups + g, lower_bound);
+            }
+        };
+        let (plain, masked) = objects.groups.split_at(objects.plain);
+        let links = self.links.iter().enumerate();
+        for ((l, link), pairs) in links.clone().zip(self.group_pairs.chunks_exact_mut(groups)) {
+            // `zip` stops at the plain groups, the first of each chunk.
+            for ((g, group), pair) in plain.iter().enumerate().zip(pairs) {
+                keep(pair, link.box_distance(group.lo, group.hi) - group.radius, l, g);
+            }
+        }
+        if !masked.is_empty() {
+            // A link the obstacle lets touch it is never paired with it.
+            for ((l, link), pairs) in links.zip(self.group_pairs.chunks_exact_mut(groups)) {
+                for ((g, group), pair) in masked.iter().enumerate().zip(&mut pairs[plain.len()..]) {
+                    let allowed = contains(&objects.allowed_words[group.allowed.clone()], link.link);
+                    let bound = link.box_distance(group.lo, group.hi) - group.radius;
+                    keep(pair, if allowed { f64::INFINITY } else { bound }, l, plain.len() + g);
                 }
             }
         }
