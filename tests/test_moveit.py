@@ -205,11 +205,9 @@ def test_the_allowed_collision_matrix_lets_its_link_pairs_touch(tmp_path):
     from safeplan.scene import load_scene
 
     (tmp_path / "acm.yaml").write_text(ACM_SCENE)
-    with pytest.warns(
-        UserWarning, match=r"acm\.yaml.*object 'crate' with 'panda_hand'.*not applied"
-    ):
-        ms = moveit.read_scene(tmp_path / "acm.yaml")
+    ms = moveit.read_scene(tmp_path / "acm.yaml")
     assert ms.link_pairs == [("panda_hand", "panda_link1")]
+    assert ms.contacts() == [("crate", "panda_hand")]
     plain, allowed = panda(), robots.from_urdf(
         MBM / "panda_spherized.urdf", "panda_link0", "panda_grasptarget",
         allow_massless=True, allowed_pairs=ms.link_pairs,
@@ -220,33 +218,21 @@ def test_the_allowed_collision_matrix_lets_its_link_pairs_touch(tmp_path):
     text = f'start = {SELF_TOUCHING}\n[robot]\nurdf = "{MBM / "panda_spherized.urdf"}"\n'
     text += 'base = "panda_link0"\ntip = "panda_grasptarget"\n[moveit]\nscene = "acm.yaml"\n'
     (tmp_path / "s.toml").write_text(text)
-    with pytest.warns(UserWarning, match="crate"):
-        sf = load_scene(tmp_path / "s.toml")
+    sf = load_scene(tmp_path / "s.toml")
     assert not bool(sf.scene.self_distance(SELF_TOUCHING).collision)
+    assert sf.scene.allowed_contacts == [("crate", "panda_hand")]
     # One order allowing is not enough (the matrix must be symmetric to allow).
     (tmp_path / "half.yaml").write_text(
         ACM_SCENE.replace(
             "- [false, true, false]\n    - [true", "- [false, false, false]\n    - [true", 1
         )
     )
-    with pytest.warns(UserWarning):
-        assert moveit.read_scene(tmp_path / "half.yaml").link_pairs == []
+    assert moveit.read_scene(tmp_path / "half.yaml").link_pairs == []
     # An entry that is neither an object nor a link of the URDF names the file and the entry.
     (tmp_path / "ghost.yaml").write_text(ACM_SCENE.replace("panda_link1,", "ghost_link,"))
     (tmp_path / "g.toml").write_text(text.replace("acm.yaml", "ghost.yaml"))
-    with (
-        pytest.warns(UserWarning),
-        pytest.raises(SceneError, match=r"g\.toml.*moveit\.scene.*ghost\.yaml.*ghost_link"),
-    ):
+    with pytest.raises(SceneError, match=r"g\.toml.*moveit\.scene.*ghost\.yaml.*ghost_link"):
         load_scene(tmp_path / "g.toml")
-
-
-def test_a_default_entry_that_allows_is_not_applied_and_warned(tmp_path):
-    text = "allowed_collision_matrix:\n  entry_names: [a]\n  entry_values: [[false]]\n"
-    text += "  default_entry_names: [a]\n  default_entry_values: [true]\n"
-    (tmp_path / "d.yaml").write_text(text)
-    with pytest.warns(UserWarning, match=r"d\.yaml.*default_entry_values.*'a'.*not applied"):
-        assert moveit.read_scene(tmp_path / "d.yaml").link_pairs == []
 
 
 def _world(*objects) -> dict:

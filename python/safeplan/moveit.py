@@ -3,19 +3,25 @@
 ``read_scene`` reads a ``moveit_msgs/PlanningScene``: ``world.collision_objects`` (box,
 sphere and cylinder primitives, each at its ``primitive_poses`` entry within the object's
 optional ``pose``; quaternions ``[x, y, z, w]`` or ``{x, y, z, w}``) and the
-``allowed_collision_matrix``. Of the matrix, the pairs of robot links it allows
-(``MoveItScene.link_pairs``: entries that are no collision object, allowed in both orders)
-are applied as an SRDF's ``<disable_collisions>`` are (``robots.from_urdf(allowed_pairs=...)``:
-never checked for self-collision); a link allowed to touch an object, and a default entry
-that allows, are not applied (the engine's environment query has no per-link exceptions:
-every object stays an obstacle to every link) and read with a warning naming them. A
+``allowed_collision_matrix``, with its default entries. The matrix is read as MoveIt reads
+it (``MoveItScene.allows``): a pair's own entry decides (both orders, where both are given,
+must allow); a pair without one takes its names' default entries (``default_entry_names`` /
+``default_entry_values``: a name whose default is true may touch everything it has no entry
+against), false when both have a default and either is false, not allowed when neither has
+one. Of what it allows, the pairs of robot links (``MoveItScene.link_pairs``) are applied as an
+SRDF's ``<disable_collisions>`` are (``robots.from_urdf(allowed_pairs=...)``: never checked for
+self-collision), and the (collision object, link) pairs (``MoveItScene.contacts``, e.g. a
+gripper and the object it grasps) as ``Scene(allowed_contacts=...)``: the distance query never
+measures that link against that object (a URDF link merged into a moving link stands for its
+whole geometry). A
 cylinder's ``dimensions`` are ``[height, radius]`` along its local z axis and it becomes an
 exact :class:`~safeplan.shapes.Cylinder`. Meshes, planes and
 cones are refused with an error naming the file and the object. ``read_request`` reads a
 ``moveit_msgs/MotionPlanRequest``: ``start_state.joint_state``, the joint
 ``goal_constraints`` and ``group_name``, mapped onto a robot's joints by name. ``write_scene``
 and ``write_request`` write the same YAML (a capsule, which MoveIt lacks, is written as a
-cylinder and two end spheres: the same points). Every frame is the robot's base frame.
+cylinder and two end spheres: the same points), the matrix and its default entries included.
+Every frame is the robot's base frame.
 """
 
 from __future__ import annotations
@@ -57,26 +63,53 @@ class Obstacle:
 @dataclass
 class MoveItScene:
     """A planning scene's obstacles (one per collision object, named by its ``id``) and its
-    allowed collision matrix: ``allowed[(a, b)]`` for each pair of entry names (both orders).
-    The matrix is kept and written back; ``link_pairs`` is what of it the engine applies."""
+    allowed collision matrix: ``allowed[(a, b)]`` for each pair of entry names (both orders)
+    and ``defaults[name]``, its default entries. The matrix is kept and written back;
+    ``link_pairs`` and ``contacts`` are what of it the engine applies."""
 
     obstacles: list[Obstacle]
     allowed: dict[tuple[str, str], bool] = field(default_factory=dict)
     name: str = ""
     #: Every collision object id of the file (removed ones included).
     object_ids: tuple[str, ...] = ()
+    #: The default entries: a name whose value is true may touch what it has no entry against.
+    defaults: dict[str, bool] = field(default_factory=dict)
+
+    def allows(self, a: str, b: str) -> bool:
+        """Whether ``a`` and ``b`` may touch, as MoveIt's ``getAllowedCollision`` reads the
+        matrix: their entry (every order given must allow), else their default entries."""
+        given = [self.allowed[k] for k in ((a, b), (b, a)) if k in self.allowed]
+        if given:
+            return all(given)
+        found = [self.defaults[n] for n in (a, b) if n in self.defaults]
+        return bool(found) and all(found)
+
+    def _objects(self) -> set[str]:
+        return set(self.object_ids) | {o.name for o in self.obstacles}
+
+    def _names(self) -> set[str]:
+        return {n for pair in self.allowed for n in pair} | set(self.defaults)
 
     @property
     def link_pairs(self) -> list[tuple[str, str]]:
-        """The pairs of distinct entries that are no collision object and that the matrix
-        allows in both orders (robot links, to be checked by ``robots.from_urdf``), each
-        once, sorted."""
-        objects = set(self.object_ids) | {o.name for o in self.obstacles}
-        return sorted(
-            (a, b)
-            for (a, b), v in self.allowed.items()
-            if v and a < b and self.allowed.get((b, a), False) and not {a, b} & objects
-        )
+        """The pairs of distinct names of the matrix (entries and default entries) that are no
+        collision object and that it allows (``allows``): robot links, to be checked by
+        ``robots.from_urdf``; each once, sorted."""
+        links = sorted(self._names() - self._objects())
+        return [(a, b) for i, a in enumerate(links) for b in links[i + 1 :] if self.allows(a, b)]
+
+    def contacts(self, links: Iterable[str] = ()) -> list[tuple[str, str]]:
+        """The (obstacle, link) pairs the matrix allows (``allows``), for ``Scene``'s
+        ``allowed_contacts``: every obstacle of the scene against every name of the matrix that
+        is no collision object and every name of ``links`` (the robot's links, which a default
+        entry of an object reaches though the matrix does not name them), sorted."""
+        names = sorted((self._names() | set(links)) - self._objects())
+        return [
+            (o.name, link)
+            for o in sorted(self.obstacles, key=lambda o: o.name)
+            for link in names
+            if self.allows(o.name, link)
+        ]
 
 
 @dataclass
@@ -252,35 +285,22 @@ def read_scene(path: str | Path) -> MoveItScene:
         if shapes:
             obstacles.append(Obstacle(oid, tuple(shapes)))
     acm = data.get("allowed_collision_matrix")
-    allowed = _matrix(path, acm)
-    _warn_not_applied(path, allowed, seen, acm)
-    return MoveItScene(obstacles, allowed, _name(data), tuple(sorted(seen)))
+    allowed, defaults = _matrix(path, acm), _defaults(path, acm)
+    return MoveItScene(obstacles, allowed, _name(data), tuple(sorted(seen)), defaults)
 
 
-def _warn_not_applied(path, allowed: dict, objects: set, acm) -> None:
-    """One warning naming each (object, link) pair the matrix allows and each default entry
-    that allows: neither is applied (every object stays an obstacle to every link)."""
-    pairs = sorted(
-        (a, b) for (a, b), v in allowed.items() if v and a in objects and b not in objects
-    )
-    defaults = []
-    if isinstance(acm, dict):
-        names, values = acm.get("default_entry_names") or [], acm.get("default_entry_values")
-        if isinstance(names, list) and isinstance(values, list) and len(values) == len(names):
-            defaults = [str(n) for n, v in zip(names, values, strict=True) if v is True]
-    if pairs:
-        listed = ", ".join(f"object '{o}' with '{link}'" for o, link in pairs)
-        warnings.warn(
-            f"{Path(path).name}: allowed_collision_matrix allows {listed}: not applied (every "
-            "collision object stays an obstacle to every robot link)",
-            stacklevel=3,
-        )
-    if defaults:
-        warnings.warn(
-            f"{Path(path).name}: allowed_collision_matrix.default_entry_values allow "
-            f"{defaults}: not applied (only the matrix's pairs of robot links are)",
-            stacklevel=3,
-        )
+def _defaults(path, acm) -> dict[str, bool]:
+    """The matrix's default entries, ``{name: allowed}``."""
+    if not acm:
+        return {}
+    key = "allowed_collision_matrix.default_entry"
+    names, values = acm.get("default_entry_names") or [], acm.get("default_entry_values") or []
+    if not isinstance(names, list) or not isinstance(values, list) or len(values) != len(names):
+        raise _fail(path, f"{key}_values", values, f"expected {len(names)} booleans")
+    for j, v in enumerate(values):
+        if not isinstance(v, bool):
+            raise _fail(path, f"{key}_values[{j}]", v, "expected true or false")
+    return {str(n): v for n, v in zip(names, values, strict=True)}
 
 
 def _name(data: dict) -> str:
@@ -292,6 +312,8 @@ def _matrix(path, acm) -> dict[tuple[str, str], bool]:
     if not acm:
         return {}
     key = "allowed_collision_matrix"
+    if not isinstance(acm, dict):
+        raise _fail(path, key, acm, "expected a mapping {entry_names, entry_values}")
     names, rows = acm.get("entry_names") or [], acm.get("entry_values") or []
     if not isinstance(names, list) or not isinstance(rows, list) or len(rows) != len(names):
         raise _fail(path, f"{key}.entry_values", len(rows), f"expected {len(names)} rows")
@@ -389,10 +411,28 @@ def _primitives(shape) -> list[tuple[dict, dict]]:
     raise invalid(SceneError, "shape", shape, "expected a Sphere, Box, Capsule or Cylinder")
 
 
-def scene_yaml(obstacles: Sequence, allowed=None, name: str = "") -> str:
+def _matrix_yaml(allowed, defaults) -> dict:
+    """The ``allowed_collision_matrix`` of ``allowed`` (a ``{(a, b): bool}`` matrix, or pairs
+    allowed in both orders) and ``defaults`` (``{name: bool}``)."""
+    if allowed and not isinstance(allowed, dict):
+        allowed = {k: True for a, b in allowed for k in ((a, b), (b, a))}
+    allowed = allowed or {}
+    out: dict = {}
+    if allowed:
+        names = sorted({a for a, _ in allowed} | {b for _, b in allowed})
+        out["entry_names"] = names
+        out["entry_values"] = [[bool(allowed.get((a, b), False)) for b in names] for a in names]
+    if defaults:
+        out["default_entry_names"] = list(defaults)
+        out["default_entry_values"] = [bool(v) for v in defaults.values()]
+    return out
+
+
+def scene_yaml(obstacles: Sequence, allowed=None, name: str = "", defaults=None) -> str:
     """The ``moveit_msgs/PlanningScene`` YAML text of ``obstacles`` (each with a ``name`` and
-    ``shapes``, written as an object whose ``id`` is its name) and an allowed collision
-    matrix."""
+    ``shapes``, written as an object whose ``id`` is its name), an allowed collision matrix
+    (``MoveItScene.allowed``, or name pairs allowed in both orders, such as a ``Scene``'s
+    ``allowed_contacts``) and its default entries (``MoveItScene.defaults``)."""
     objects = []
     for o in obstacles:
         pairs = [p for s in o.shapes for p in _primitives(s)]
@@ -404,18 +444,15 @@ def scene_yaml(obstacles: Sequence, allowed=None, name: str = "") -> str:
             }
         )
     data: dict = {"name": name, "world": {"collision_objects": objects}}
-    if allowed:
-        names = sorted({a for a, _ in allowed} | {b for _, b in allowed})
-        data["allowed_collision_matrix"] = {
-            "entry_names": names,
-            "entry_values": [[bool(allowed.get((a, b), False)) for b in names] for a in names],
-        }
+    matrix = _matrix_yaml(allowed, defaults)
+    if matrix:
+        data["allowed_collision_matrix"] = matrix
     return yaml.safe_dump(data, sort_keys=False, default_flow_style=None)
 
 
-def write_scene(path: str | Path, obstacles: Sequence, allowed=None, name="") -> None:
-    """Writes ``scene_yaml(obstacles, allowed, name)`` to ``path`` atomically."""
-    write_text(Path(path), scene_yaml(obstacles, allowed, name))
+def write_scene(path: str | Path, obstacles: Sequence, allowed=None, name="", defaults=None):
+    """Writes ``scene_yaml(obstacles, allowed, name, defaults)`` to ``path`` atomically."""
+    write_text(Path(path), scene_yaml(obstacles, allowed, name, defaults))
 
 
 def write_request(path: str | Path, robot: Robot, start, goal, group: str = "") -> None:

@@ -106,6 +106,15 @@ def _named(objs, kind: str) -> list[Obstacle]:
     return out
 
 
+def _contacts(pairs) -> list[tuple[str, str]]:
+    out = []
+    for i, p in enumerate(pairs):
+        if not (isinstance(p, list | tuple) and len(p) == 2 and all(isinstance(n, str) for n in p)):
+            raise invalid(SceneError, f"allowed_contacts[{i}]", p, "expected (obstacle, link)")
+        out.append((p[0], p[1]))
+    return out
+
+
 class Scene:
     """A robot, people and obstacles, with the engine's sphere hierarchies in ``core``.
 
@@ -119,7 +128,11 @@ class Scene:
     floor: height [m] of the support plane the base stands on (base frame z): the half-space
     below it is an obstacle to the planners (exact, not balls; ``planning/scene.rs``), except
     for links whose height no joint changes; None (the default here): no floor. Scene files
-    have one by default (``[floor]``).
+    have one by default (``[floor]``). allowed_contacts: (obstacle name, link name) pairs
+    allowed to touch (a gripper and the object it grasps, as a MoveIt allowed collision
+    matrix's ``MoveItScene.contacts``): the distance query, the planners and their metrics never
+    measure that link against that obstacle; a URDF link merged into a moving link stands for
+    it. Kept as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
     """
 
     def __init__(
@@ -134,6 +147,7 @@ class Scene:
         objects: Sequence[Thing] = (),
         people: Mapping[str, PersonPlaces] | None = None,
         floor: float | None = None,
+        allowed_contacts: Sequence[tuple[str, str]] = (),
     ):
         self.robot = robot
         self.floor = None if floor is None else float(floor)
@@ -145,6 +159,7 @@ class Scene:
         }
         self.humans = list(humans)
         self.obstacles = _named(obstacles, "obstacle")
+        self.allowed_contacts = _contacts(allowed_contacts)
         names = [o.name for o in self.obstacles]
         spheres = None
         if link_spheres is not None:
@@ -167,6 +182,7 @@ class Scene:
             link_radius,
             spheres,
             self.floor,
+            self.allowed_contacts,
         )
         self.objects: list[Thing] = list(objects)
         people = dict(people or {})
@@ -178,7 +194,10 @@ class Scene:
     def with_humans(self, humans: Sequence[Human]) -> Scene:
         """The same robot, obstacles, hierarchies and support plane with ``humans`` instead
         (a person who moved, or none): what the online loop replans and checks in."""
-        return Scene(self.robot, humans, self.obstacles, floor=self.floor, **self._geometry)
+        return Scene(
+            self.robot, humans, self.obstacles, floor=self.floor,
+            allowed_contacts=self.allowed_contacts, **self._geometry,
+        )  # fmt: skip
 
     def human(self, name: str) -> tuple[int, Human]:
         """Index and model of the person called ``name``."""
@@ -1052,11 +1071,18 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     moveit_world = model.moveit is not None and model.moveit.scene is not None
     wanted = "floor" in model.model_fields_set or not moveit_world
     floor = _floor_height(model) if model.floor.enabled and wanted else None
-    scene = _guard(
-        "robot", model.robot.builtin, Scene, robot, humans, obstacles,
-        levels=model.robot.levels, link_radius=model.robot.link_radius, link_spheres=spheres,
-        floor=floor,
-    )  # fmt: skip
+    contacts = [] if moveit_scene is None else moveit_scene.contacts(robot.link_names)
+    try:
+        scene = _guard(
+            "robot", model.robot.builtin, Scene, robot, humans, obstacles,
+            levels=model.robot.levels, link_radius=model.robot.link_radius,
+            link_spheres=spheres, floor=floor, allowed_contacts=contacts,
+        )  # fmt: skip
+    except _Fail as e:
+        if not e.key.startswith("robot.allowed_contacts"):
+            raise
+        reason = f"allowed_collision_matrix entry {e.value}: {e.reason}"
+        raise _Fail("moveit.scene", moveit_file, reason) from None
     _things(model, scene)
     start = _configuration(robot, model.start, "start")
     goals = [_goal(scene, k, s) for k, s in enumerate(model.task.segments)] if model.task else []
