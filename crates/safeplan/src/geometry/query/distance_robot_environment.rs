@@ -34,6 +34,7 @@ use crate::math::{Pose, Vec3};
 /// let d = robot_distance(&geometry, &frames.links[1..], &env, &Excluded::none(), &mut scratch);
 /// assert!(d.distance > 1.0 && !d.collision);
 /// ```
+#[inline]
 pub fn robot_distance(
     geometry: &RobotGeometry,
     link_poses: &[Pose],

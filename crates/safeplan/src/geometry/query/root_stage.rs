@@ -145,9 +145,12 @@ impl ObjectRoots {
         self.groups.clear();
         self.allowed_words.clear();
         let start = self.objects.len();
+        let mut any_allowed = false;
         for (i, o) in env.obstacles.iter().enumerate() {
             if o.allowed_links.is_empty() {
                 self.push_object(ObjectRef::Obstacle(i), &o.tree);
+            } else {
+                any_allowed = true;
             }
         }
         self.close_group(start);
@@ -161,6 +164,9 @@ impl ObjectRoots {
             self.close_group(start);
         }
         self.plain = self.groups.len();
+        if !any_allowed {
+            return;
+        }
         for (i, o) in env.obstacles.iter().enumerate() {
             if !o.allowed_links.is_empty() {
                 self.push_alone(ObjectRef::Obstacle(i), &o.tree, &o.allowed_links);
