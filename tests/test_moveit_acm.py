@@ -118,8 +118,12 @@ def test_a_plan_to_a_goal_the_gripper_touches_succeeds_when_the_matrix_allows_it
     result = planner.plan(scene, start, {"configuration": goal})
     assert result.status == "solved"
     np.testing.assert_allclose(result.path[-1], goal)
-    # Its metrics and the dense re-measure skip the pair too: the path is clear of the rest.
+    # Its metrics, evaluate and the dense re-measure skip the pair too (unmasked: touching).
     assert result.min_clearance > 0.0
+    ends = np.stack([start, goal])
+    blind = planner.evaluate(Scene(robot, obstacles=[target]), ends, {"configuration": goal})
+    seen = planner.evaluate(scene, ends, {"configuration": goal})
+    assert blind["obstacle_distance"][1] == 0.0 < seen["obstacle_distance"][1]
     steps = np.linspace(0, 1, 50)[:, None]
     legs = zip(result.path[:-1], result.path[1:], strict=True)
     dense = np.concatenate([a + steps * (b - a) for a, b in legs])
