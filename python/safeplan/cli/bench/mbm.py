@@ -135,7 +135,10 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                 ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
                 robot = robot_for(ms)
                 req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
-                scene = Scene(robot, obstacles=ms.obstacles, levels=levels)
+                contacts = ms.contacts(robot.link_names)
+                scene = Scene(
+                    robot, obstacles=ms.obstacles, levels=levels, allowed_contacts=contacts
+                )
                 # Our planner checks self-collision by default: an end touching itself is not
                 # a problem we can plan, as one touching the scene.
                 ends = np.stack([req.start, req.goal])
@@ -342,7 +345,8 @@ def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, 
     ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
     robot = robot_for(ms)
     req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
-    plain = Scene(robot, obstacles=ms.obstacles, levels=levels)
+    contacts = ms.contacts(robot.link_names)
+    plain = Scene(robot, obstacles=ms.obstacles, levels=levels, allowed_contacts=contacts)
     ends = np.stack([req.start, req.goal])
     if bool(np.any(plain.distance(ends).collision)) or bool(
         np.any(plain.self_distance(ends).collision)
@@ -355,9 +359,18 @@ def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, 
     fam.placed += 1
     fam.seated += int(placed.seated)
     person = placed.person
-    aware_scene = Scene(robot, humans=[person], obstacles=ms.obstacles, levels=levels)
+    aware_scene = Scene(
+        robot,
+        humans=[person],
+        obstacles=ms.obstacles,
+        levels=levels,
+        allowed_contacts=contacts,
+    )
     blind_scene = Scene(
-        robot, obstacles=[*ms.obstacles, mbm_person.person_obstacle(person)], levels=levels
+        robot,
+        obstacles=[*ms.obstacles, mbm_person.person_obstacle(person)],
+        levels=levels,
+        allowed_contacts=contacts,
     )
     bench = mbm_person.PersonScene(aware_scene)
     dense = {}
