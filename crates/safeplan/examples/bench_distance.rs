@@ -12,7 +12,7 @@
 //! printed by `Human._core_args()`, rounded to 0.1 mm); the table is the bench's box.
 
 mod common;
-use common::{machine, time};
+use common::{configurations, machine, time};
 use safeplan::geometry::{
     distance_batch, robot_distance, robot_distance_brute_force, Distance, DistanceQuery, DistanceScratch,
     Environment, Excluded, Human, HumanRegion, Obstacle, RobotGeometry, Shape, TreeSettings,
@@ -36,7 +36,7 @@ fn main() {
     let settings = TreeSettings::default();
     let geometry = RobotGeometry::from_robot(&robot, &settings).expect("valid geometry");
     let env = scene(&settings);
-    let q = configurations(&robot, N);
+    let q = configurations(&robot, N, SEED);
     let mut out = Vec::with_capacity(N);
     let args: Vec<String> = std::env::args().collect();
     let batched = || {
@@ -129,25 +129,4 @@ fn scene(settings: &TreeSettings) -> Environment {
     ];
     let person = Human { name: "person".into(), regions, com: [1.0368, 0.1017, 0.0424], points: Vec::new() };
     Environment::new(vec![table], vec![person]).expect("valid scene")
-}
-
-/// `n` configurations uniform within the joint limits (SplitMix64, seeded).
-fn configurations(robot: &Robot, n: usize) -> Vec<f64> {
-    let mut state = SEED;
-    let mut unit = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..n)
-        .flat_map(|_| {
-            robot
-                .joints
-                .iter()
-                .map(|j| j.limits.lower + (j.limits.upper - j.limits.lower) * unit())
-                .collect::<Vec<_>>()
-        })
-        .collect()
 }
