@@ -1,14 +1,14 @@
 //! Self-distance: the minimum distance between non-adjacent links of the robot (a separate
 //! query with its own switch in the planner).
 
-use super::descend::{descend, Posed, View};
+use super::descend::{descend, Posed, Task, View};
 use super::distance::{finish, Distance};
 use super::scratch::{posed_link, DistanceScratch};
 use super::search::Search;
 use crate::geometry::build::distance_ball_ball::ball_distance;
 use crate::geometry::layout::environment::ObjectRef;
 use crate::geometry::layout::robot_geometry::RobotGeometry;
-use crate::math::Pose;
+use crate::math::{Pose, Vec3};
 
 /// Minimum distance between the link pairs of `geometry.self_pairs`, posed at `link_poses`
 /// (`&frames.links[1..]`). `link` is the lower link of the pair, `object` is
@@ -36,13 +36,12 @@ fn self_distance_below(
 ) -> Distance {
     scratch.begin(geometry);
     let DistanceScratch { posed, stamp, epoch, pairs, buffers, .. } = scratch;
-    let epoch = *epoch;
+    let mut query =
+        PairQuery { geometry, poses: link_poses, posed, stamp, epoch: *epoch, stack: &mut buffers.stack };
     for &(i, j) in &geometry.self_pairs {
-        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
-        let ci = posed_link(geometry, ti, i, &link_poses[i], posed, stamp, epoch).center(0);
-        let cj = posed_link(geometry, tj, j, &link_poses[j], posed, stamp, epoch).center(0);
-        let bound = ball_distance(ci, ti.root().radius, cj, tj.root().radius);
-        pairs.push((bound, i, j));
+        if let Some(bound) = query.root_bound((i, j)) {
+            pairs.push((bound, i, j));
+        }
     }
     pairs.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
     let mut search = Search::below(cap);
@@ -51,21 +50,7 @@ fn self_distance_below(
         if bound >= search.best {
             break;
         }
-        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
-        // Link i < j: their node ranges are disjoint, with i's below j's.
-        let split = geometry.offset(j);
-        let (posed_lo, posed_hi) = posed.split_at_mut(split);
-        let (stamp_lo, stamp_hi) = stamp.split_at_mut(split);
-        let mut a = posed_link(geometry, ti, i, &link_poses[i], posed_lo, stamp_lo, epoch);
-        let end = tj.nodes().len();
-        let mut b = Posed {
-            nodes: tj.nodes(),
-            pose: &link_poses[j],
-            posed: &mut posed_hi[..end],
-            stamp: &mut stamp_hi[..end],
-            epoch,
-        };
-        if descend(&mut a, &mut b, bound, &mut search, &mut buffers.stack) {
+        if query.descend((i, j), bound, &mut search) == Some(true) {
             closest.link = i;
             closest.object = ObjectRef::Link(j);
         }
@@ -94,15 +79,13 @@ pub fn self_clearance_scaled(
 ) -> f64 {
     scratch.begin(geometry);
     let DistanceScratch { posed, stamp, epoch, scaled, buffers, .. } = scratch;
-    let epoch = *epoch;
-    for (p, (&(i, j), &s)) in geometry.self_pairs.iter().zip(scale).enumerate() {
+    let mut query =
+        PairQuery { geometry, poses: link_poses, posed, stamp, epoch: *epoch, stack: &mut buffers.stack };
+    for (p, (&pair, &s)) in geometry.self_pairs.iter().zip(scale).enumerate() {
         if s <= 0.0 {
             continue;
         }
-        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
-        let ci = posed_link(geometry, ti, i, &link_poses[i], posed, stamp, epoch).center(0);
-        let cj = posed_link(geometry, tj, j, &link_poses[j], posed, stamp, epoch).center(0);
-        let bound = ball_distance(ci, ti.root().radius, cj, tj.root().radius);
+        let Some(bound) = query.root_bound(pair) else { continue };
         if bound < cap * s {
             scaled.push((bound / s, bound, p));
         }
@@ -113,22 +96,8 @@ pub fn self_clearance_scaled(
         if ratio >= best {
             break;
         }
-        let (i, j) = geometry.self_pairs[p];
-        let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { continue };
-        let split = geometry.offset(j);
-        let (posed_lo, posed_hi) = posed.split_at_mut(split);
-        let (stamp_lo, stamp_hi) = stamp.split_at_mut(split);
-        let mut a = posed_link(geometry, ti, i, &link_poses[i], posed_lo, stamp_lo, epoch);
-        let end = tj.nodes().len();
-        let mut b = Posed {
-            nodes: tj.nodes(),
-            pose: &link_poses[j],
-            posed: &mut posed_hi[..end],
-            stamp: &mut stamp_hi[..end],
-            epoch,
-        };
         let mut search = Search::below(best * scale[p]);
-        descend(&mut a, &mut b, bound, &mut search, &mut buffers.stack);
+        query.descend(geometry.self_pairs[p], bound, &mut search);
         if search.collided() {
             return -1.0;
         }
@@ -200,35 +169,70 @@ fn root_centres(geometry: &RobotGeometry, poses: &[Pose], scratch: &mut Distance
 }
 
 /// The finest-ball distance of links i < j [m], below `cap` only (at most `cap`; negative when
-/// they overlap), within the current query; `root` is their roots' `root_bound`.
+/// they overlap), within the current query; `root` is their `PairQuery::root_bound`.
 fn pair_distance(
     geometry: &RobotGeometry,
     poses: &[Pose],
-    (i, j): (usize, usize),
+    pair: (usize, usize),
     root: f64,
     cap: f64,
     scratch: &mut DistanceScratch,
 ) -> f64 {
-    let (Some(ti), Some(tj)) = (&geometry.links[i], &geometry.links[j]) else { return f64::INFINITY };
     let DistanceScratch { posed, stamp, epoch, buffers, .. } = scratch;
-    let epoch = *epoch;
-    let split = geometry.offset(j);
-    let (posed_lo, posed_hi) = posed.split_at_mut(split);
-    let (stamp_lo, stamp_hi) = stamp.split_at_mut(split);
-    let mut a = posed_link(geometry, ti, i, &poses[i], posed_lo, stamp_lo, epoch);
-    let end = tj.nodes().len();
-    let mut b = Posed {
-        nodes: tj.nodes(),
-        pose: &poses[j],
-        posed: &mut posed_hi[..end],
-        stamp: &mut stamp_hi[..end],
-        epoch,
-    };
+    let mut query = PairQuery { geometry, poses, posed, stamp, epoch: *epoch, stack: &mut buffers.stack };
     let mut search = Search::below(cap);
-    descend(&mut a, &mut b, root, &mut search, &mut buffers.stack);
-    if search.collided() {
-        -1.0
-    } else {
-        search.best
+    match query.descend(pair, root, &mut search) {
+        None => f64::INFINITY,
+        Some(_) if search.collided() => -1.0,
+        Some(_) => search.best,
+    }
+}
+
+/// The posed link hierarchies of one query (the scratch's posed centres, borrowed apart from
+/// its pair lists) and its descent stack: how every self query bounds and descends a pair.
+/// Its two steps are inlined: as calls they cost 3% more instructions over the self queries
+/// (`examples/bench_self_distance.rs` under callgrind).
+struct PairQuery<'a> {
+    geometry: &'a RobotGeometry,
+    /// `&frames.links[1..]`.
+    poses: &'a [Pose],
+    posed: &'a mut [Vec3],
+    stamp: &'a mut [u32],
+    epoch: u32,
+    stack: &'a mut Vec<Task>,
+}
+
+impl PairQuery<'_> {
+    /// The bound [m] that the root balls of links i and j give on their finest-ball distance
+    /// (posing the two roots); `None` when either link has no geometry.
+    #[inline(always)]
+    fn root_bound(&mut self, (i, j): (usize, usize)) -> Option<f64> {
+        let g = self.geometry;
+        let (Some(ti), Some(tj)) = (&g.links[i], &g.links[j]) else { return None };
+        let ci = posed_link(g, ti, i, &self.poses[i], self.posed, self.stamp, self.epoch).center(0);
+        let cj = posed_link(g, tj, j, &self.poses[j], self.posed, self.stamp, self.epoch).center(0);
+        Some(ball_distance(ci, ti.root().radius, cj, tj.root().radius))
+    }
+
+    /// Descends the hierarchies of links i < j from `root` (their `root_bound`) within
+    /// `search`: whether it improved `search.best`; `None` when either link has no geometry.
+    #[inline(always)]
+    fn descend(&mut self, (i, j): (usize, usize), root: f64, search: &mut Search) -> Option<bool> {
+        let g = self.geometry;
+        let (Some(ti), Some(tj)) = (&g.links[i], &g.links[j]) else { return None };
+        // Link i < j: their node ranges are disjoint, with i's below j's.
+        let split = g.offset(j);
+        let (posed_lo, posed_hi) = self.posed.split_at_mut(split);
+        let (stamp_lo, stamp_hi) = self.stamp.split_at_mut(split);
+        let mut a = posed_link(g, ti, i, &self.poses[i], posed_lo, stamp_lo, self.epoch);
+        let end = tj.nodes().len();
+        let mut b = Posed {
+            nodes: tj.nodes(),
+            pose: &self.poses[j],
+            posed: &mut posed_hi[..end],
+            stamp: &mut stamp_hi[..end],
+            epoch: self.epoch,
+        };
+        Some(descend(&mut a, &mut b, root, search, self.stack))
     }
 }
