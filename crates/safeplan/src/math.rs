@@ -53,6 +53,40 @@ pub fn distance(a: Vec3, b: Vec3) -> f64 {
     norm(sub(a, b))
 }
 
+/// The parameter t in [0, 1] of the point `a + t ab` of a segment nearest a point `p`, from
+/// `ap = p - a` and `ab = b - a`: the projection onto the line, clamped to the ends; 0 for a
+/// segment of zero length.
+#[inline]
+pub fn segment_parameter(ap: Vec3, ab: Vec3) -> f64 {
+    let length2 = dot(ab, ab);
+    if length2 > 0.0 {
+        (dot(ap, ab) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The point of segment `a`-`b` nearest `p`.
+#[inline]
+pub fn segment_point(p: Vec3, a: Vec3, b: Vec3) -> Vec3 {
+    let ab = sub(b, a);
+    add(a, scale(segment_parameter(sub(p, a), ab), ab))
+}
+
+/// Distance [m] from `p` to segment `a`-`b`.
+///
+/// ```
+/// use safeplan::math::point_segment_distance;
+/// let (a, b) = ([0.0; 3], [1.0, 0.0, 0.0]);
+/// assert_eq!(point_segment_distance([0.5, 2.0, 0.0], a, b), 2.0);
+/// assert_eq!(point_segment_distance([3.0, 0.0, 0.0], a, b), 2.0);
+/// ```
+#[inline]
+pub fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f64 {
+    let (ap, ab) = (sub(p, a), sub(b, a));
+    norm(sub(ap, scale(segment_parameter(ap, ab), ab)))
+}
+
 /// m v
 #[inline(always)]
 pub fn mat_vec(m: &Mat3, v: Vec3) -> Vec3 {
@@ -264,6 +298,16 @@ impl Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_segment_distance_clamps_to_the_ends() {
+        let (a, b) = ([0.0; 3], [1.0, 0.0, 0.0]);
+        assert_eq!(point_segment_distance([0.5, 2.0, 0.0], a, b), 2.0);
+        assert_eq!(point_segment_distance([3.0, 0.0, 0.0], a, b), 2.0);
+        assert_eq!(point_segment_distance([0.0, 0.0, 1.0], a, a), 1.0);
+        assert_eq!(segment_point([0.5, 2.0, 0.0], a, b), [0.5, 0.0, 0.0]);
+        assert_eq!(segment_point([-1.0, 0.0, 0.0], a, b), a);
+    }
 
     #[test]
     fn eigenvalues_of_a_rotated_diagonal_are_the_diagonal() {

@@ -1,7 +1,7 @@
 //! A person as capsules and boxes (the body regions of the Python `Human`), and the smallest
 //! surface distance from a set of balls to them: exact for a ball against a capsule or a box.
 
-use crate::math::{dot, norm, sub, Mat3, Vec3};
+use crate::math::{point_segment_distance, segment_point, sub, Mat3, Vec3};
 
 /// A capsule: segment `a`-`b` swept by `radius` [m] (a sphere when `a == b`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,14 +40,6 @@ pub struct Nearest {
     pub closest: Vec3,
 }
 
-/// The point of segment `a`-`b` nearest `p`.
-pub fn segment_point(p: Vec3, a: Vec3, b: Vec3) -> Vec3 {
-    let ab = sub(b, a);
-    let len2 = dot(ab, ab);
-    let u = if len2 > 1e-18 { (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    [a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]]
-}
-
 /// The point of the box nearest `p` (`p` itself inside).
 pub fn box_point(p: Vec3, b: &BodyBox) -> Vec3 {
     let d = sub(p, b.center);
@@ -60,15 +52,6 @@ pub fn box_point(p: Vec3, b: &BodyBox) -> Vec3 {
         }
     }
     out
-}
-
-/// Distance from point `p` to segment `a`-`b` [m].
-pub fn point_segment(p: Vec3, a: Vec3, b: Vec3) -> f64 {
-    let ab = sub(b, a);
-    let ap = sub(p, a);
-    let len2 = dot(ab, ab);
-    let u = if len2 > 1e-18 { (dot(ap, ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    norm([ap[0] - u * ab[0], ap[1] - u * ab[1], ap[2] - u * ab[2]])
 }
 
 /// Signed distance from point `p` to the box surface [m] (negative inside).
@@ -104,7 +87,7 @@ pub fn person_distance(
             if !capsule_on.get(k).copied().unwrap_or(true) {
                 continue;
             }
-            let d = point_segment(p, c.a, c.b) - r - c.radius;
+            let d = point_segment_distance(p, c.a, c.b) - r - c.radius;
             if d < best.distance {
                 best = Nearest { distance: d, ball: i, primitive: k, closest: segment_point(p, c.a, c.b) };
             }

@@ -4,7 +4,7 @@
 
 use super::distance_ball_ball::ball_distance;
 use super::shape::Shape;
-use crate::math::{dot, mat_t_vec, scale, sub, Vec3};
+use crate::math::{mat_t_vec, point_segment_distance, sub, Vec3};
 
 /// Signed surface distance [m] between the ball (`center` [m], `radius` [m]) and `shape`
 /// (same frame): the distance from the centre to the shape's surface, negative inside it, less
@@ -22,14 +22,7 @@ use crate::math::{dot, mat_t_vec, scale, sub, Vec3};
 pub fn ball_shape_distance(center: Vec3, radius: f64, shape: &Shape) -> f64 {
     match shape {
         Shape::Sphere { center: c, radius: r } => ball_distance(center, radius, *c, *r),
-        Shape::Capsule { a, b, radius: r } => {
-            let axis = sub(*b, *a);
-            let length2 = dot(axis, axis);
-            let offset = sub(center, *a);
-            let t = if length2 > 0.0 { (dot(offset, axis) / length2).clamp(0.0, 1.0) } else { 0.0 };
-            let nearest = sub(offset, scale(t, axis));
-            dot(nearest, nearest).sqrt() - r - radius
-        }
+        Shape::Capsule { a, b, radius: r } => point_segment_distance(center, *a, *b) - r - radius,
         Shape::Cuboid { pose, half_extents } => {
             let p = mat_t_vec(&pose.rotation, sub(center, pose.translation));
             let q = [0, 1, 2].map(|k| p[k].abs() - half_extents[k]);

@@ -61,8 +61,11 @@ impl LinkCapsule {
             hi = hi.max(t);
         }
         let (a, b) = (add(a, scale(lo, axis)), add(a, scale(hi, axis)));
+        // Measured as the queries measure it (`axis_distance2`, with their rounding), not by
+        // `math::point_segment_distance`, so that every leaf lies within the radius they see.
+        let axis_only = LinkCapsule::from_ends(a, b, 0.0);
         let reach =
-            tree.leaves().map(|n| point_segment_distance(n.center, a, b) + n.radius).fold(0.0, f64::max);
+            tree.leaves().map(|n| axis_only.axis_distance2(n.center).sqrt() + n.radius).fold(0.0, f64::max);
         LinkCapsule::from_ends(a, b, reach + CONTAINMENT_SLACK)
     }
 
@@ -77,11 +80,6 @@ impl LinkCapsule {
         let d = [ap[0] - t * self.axis[0], ap[1] - t * self.axis[1], ap[2] - t * self.axis[2]];
         dot(d, d)
     }
-}
-
-/// Distance [m] from point `p` to the segment `a`–`b` [m].
-pub(crate) fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f64 {
-    LinkCapsule::from_ends(a, b, 0.0).axis_distance2(p).sqrt()
 }
 
 #[cfg(test)]
@@ -116,13 +114,5 @@ mod tests {
         let tree = SphereTree::from_shape(&arm, &TreeSettings::default()).unwrap();
         let capsule = LinkCapsule::enclosing(&tree);
         assert!(capsule.radius < 0.5 * tree.root().radius, "{capsule:?} vs {:?}", tree.root());
-    }
-
-    #[test]
-    fn point_segment_distance_clamps_to_the_ends() {
-        let (a, b) = ([0.0; 3], [1.0, 0.0, 0.0]);
-        assert_eq!(point_segment_distance([0.5, 2.0, 0.0], a, b), 2.0);
-        assert_eq!(point_segment_distance([3.0, 0.0, 0.0], a, b), 2.0);
-        assert_eq!(point_segment_distance([0.0, 0.0, 1.0], a, a), 1.0);
     }
 }
