@@ -295,6 +295,43 @@ impl Pose {
     }
 }
 
+/// A 64-bit linear congruential generator (Knuth's MMIX multiplier and increment): the
+/// seeded draws of the engine's sampled checks, the same numbers on every platform.
+#[derive(Debug, Clone)]
+pub(crate) struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next draw, uniform in [0, 1) (the state's top 53 bits).
+    #[inline]
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// SplitMix64 (Steele, Lea and Flood 2014): the generator of the searches and solvers whose
+/// settings give a seed, the same numbers on every platform.
+#[derive(Debug, Clone)]
+pub(crate) struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    #[inline]
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// The next draw, uniform in [0, 1) (the top 53 bits).
+    #[inline]
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -506,10 +543,9 @@ pub fn sin_cos_is_fast(x: f64) -> bool {
 mod sin_cos_tests {
     #[test]
     fn fast_sin_cos_matches_the_standard_library_to_1e_15() {
-        let mut state = 99u64;
+        let mut rng = super::Lcg(99);
         for i in 0..200_000 {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = rng.unit();
             let x = if i % 2 == 0 { (u - 0.5) * 20.0 } else { (u - 0.5) * 2.0e5 };
             let (s, c) = super::sin_cos(x);
             let (ws, wc) = x.sin_cos();
@@ -520,12 +556,11 @@ mod sin_cos_tests {
 
     #[test]
     fn lane_sin_cos_equals_scalar_sin_cos_bit_for_bit() {
-        let mut state = 7u64;
+        let mut rng = super::Lcg(7);
         for i in 0..50_000 {
             let mut x = [0.0; 4];
             for v in x.iter_mut() {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                let u = rng.unit();
                 *v = if i % 2 == 0 { (u - 0.5) * 20.0 } else { (u - 0.5) * 4.0e5 };
             }
             if i == 0 {

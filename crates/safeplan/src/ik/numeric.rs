@@ -10,7 +10,7 @@
 
 use super::goal::{canonical, push_distinct, IkGoal, IkSettings};
 use crate::kinematics::{forward_kinematics_into, jacobian_column, Frames};
-use crate::math::{mat_mul, sub, transpose};
+use crate::math::{mat_mul, sub, transpose, SplitMix64};
 use crate::robot::Robot;
 
 /// The first primes: one Halton base per joint (joints past them draw from the seed alone).
@@ -53,18 +53,16 @@ fn starts<'a>(
 ) -> impl Iterator<Item = Vec<f64>> + 'a {
     let mut home = reference.to_vec();
     home[..joints].copy_from_slice(&robot.home[..joints]);
-    let mut state = s.seed;
-    let shift: Vec<f64> = (0..joints).map(|_| unit(splitmix(&mut state))).collect();
+    let mut rng = SplitMix64(s.seed);
+    let shift: Vec<f64> = (0..joints).map(|_| rng.unit()).collect();
     let halton = (1..=s.starts).map(move |k| {
         let mut q = reference.to_vec();
         for (i, j) in robot.joints.iter().enumerate().take(joints) {
             let u = match HALTON_BASES.get(i) {
                 Some(&b) => (radical_inverse(k as u64, b) + shift[i]).fract(),
-                None => unit(splitmix(&mut state)),
+                None => rng.unit(),
             };
-            let (lo, hi) =
-                (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
-            q[i] = lo + u * (hi - lo);
+            q[i] = j.limits.within_one_turn(u);
         }
         q
     });
@@ -81,18 +79,6 @@ fn radical_inverse(mut k: u64, base: u32) -> f64 {
         f /= b;
     }
     x
-}
-
-fn splitmix(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-fn unit(x: u64) -> f64 {
-    (x >> 11) as f64 / (1u64 << 53) as f64
 }
 
 fn error(goal: &IkGoal, frames: &Frames) -> Vec<f64> {

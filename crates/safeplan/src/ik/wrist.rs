@@ -3,7 +3,7 @@
 //! configurations, and no two neighbouring wrist axes are parallel.
 
 use crate::kinematics::{forward_kinematics_into, Frames};
-use crate::math::{add, cross, dot, mat_vec, norm, scale, sub, Vec3};
+use crate::math::{add, cross, dot, mat_vec, norm, scale, sub, Lcg, Vec3};
 use crate::robot::{JointKind, Robot};
 
 /// Largest distance between the wrist axes and their common point [m] (ours: far above the
@@ -52,21 +52,10 @@ pub fn spherical_wrist(robot: &Robot) -> Option<SphericalWrist> {
 
 /// The home configuration and three seeded ones within the limits.
 fn probe_configurations(robot: &Robot) -> Vec<Vec<f64>> {
-    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut rng = Lcg(0x2545_F491_4F6C_DD1D);
     let mut out = vec![robot.home.clone()];
     for _ in 0..3 {
-        let q = robot
-            .joints
-            .iter()
-            .map(|j| {
-                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                let (lo, hi) =
-                    (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
-                lo + u * (hi - lo)
-            })
-            .collect();
-        out.push(q);
+        out.push(robot.joints.iter().map(|j| j.limits.within_one_turn(rng.unit())).collect());
     }
     out
 }

@@ -53,14 +53,12 @@ mod tests {
             let robot = crate::robot::builtin::by_name(name).expect("built-in");
             let reach = Reach::of(&robot);
             let mut frames = Frames::new(&robot);
-            let mut state = 7u64;
+            let mut rng = crate::math::Lcg(7);
             let mut q = robot.home.clone();
             let mut farthest: f64 = 0.0;
             for _ in 0..2000 {
                 for (v, j) in q.iter_mut().zip(&robot.joints) {
-                    state =
-                        state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-                    let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                    let u = rng.unit();
                     *v = j.limits.lower + u * (j.limits.upper - j.limits.lower);
                 }
                 forward_kinematics_into(&robot, &q, &mut frames);

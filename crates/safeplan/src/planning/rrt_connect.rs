@@ -22,6 +22,7 @@ use crate::geometry::{
     DistanceScratch, ObjectRoots,
 };
 use crate::kinematics::{forward_kinematics_into, Frames};
+use crate::math::SplitMix64;
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::{measure_path, DENSE_STEP};
 use crate::planning::result::{PlanResult, Status, Waypoint};
@@ -102,22 +103,6 @@ impl SamplingSettings {
             return Err(Error::input("edge_depth", self.edge_depth, "must be in [1, 20]"));
         }
         Ok(())
-    }
-}
-
-/// SplitMix64: a small seeded generator, the same on every platform.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
@@ -443,7 +428,7 @@ pub fn plan_rrt_connect(
             (j.limits.lower.max(-8.0 * std::f64::consts::PI), j.limits.upper.min(8.0 * std::f64::consts::PI))
         })
         .collect();
-    let mut rng = Rng(settings.seed ^ 0x5AFE_B1A5);
+    let mut rng = SplitMix64(settings.seed ^ 0x5AFE_B1A5);
     let mut trees = [Tree::new(start, cs), Tree::new(goal, cg)];
     let mut found: Option<Vec<Vec<f64>>> = None;
     let mut iterations = 0;
@@ -582,7 +567,7 @@ impl Local<'_, '_> {
         path: &mut Vec<Vec<f64>>,
         step: f64,
         bounds: &[(f64, f64)],
-        rng: &mut Rng,
+        rng: &mut SplitMix64,
         budget: Budget,
     ) {
         // Waypoints at most `step` apart, so that there is something to move: the pieces of a
@@ -605,7 +590,7 @@ impl Local<'_, '_> {
         while tries < budget.tries && Instant::now() < budget.until && path.len() >= 3 {
             tries += 1;
             let peak = edges.iter().map(|e| e.1).fold(0.0, f64::max);
-            let k = 1 + (rng.next() % (path.len() as u64 - 2)) as usize;
+            let k = 1 + (rng.next_u64() % (path.len() as u64 - 2)) as usize;
             let moved: Vec<f64> = path[k]
                 .iter()
                 .zip(bounds)
@@ -659,7 +644,7 @@ fn shortcut(
     cost: &Cost,
     settings: &SamplingSettings,
     check_step: f64,
-    rng: &mut Rng,
+    rng: &mut SplitMix64,
     deadline: Instant,
 ) {
     let danger_matters = !checker.problem.environment.humans.is_empty();
@@ -673,8 +658,8 @@ fn shortcut(
         if n < 3 || failed.all(n) || Instant::now() >= deadline {
             return;
         }
-        let i = (rng.next() % n as u64) as usize;
-        let j = (rng.next() % n as u64) as usize;
+        let i = (rng.next_u64() % n as u64) as usize;
+        let j = (rng.next_u64() % n as u64) as usize;
         let (i, j) = (i.min(j), i.max(j));
         if j < i + 2 || failed.contains(n, i, j) {
             continue;

@@ -11,7 +11,7 @@ use crate::geometry::{
 };
 use crate::inertia::{inertia_measure, mass_properties};
 use crate::kinematics::{forward_kinematics_into, Frames};
-use crate::math::{distance, norm, Vec3};
+use crate::math::{distance, norm, Lcg, Vec3};
 use crate::planning::landscape::{Landscape, Sample};
 use crate::robot::{JointKind, Robot};
 
@@ -443,17 +443,13 @@ impl Landscape for SceneLandscape<'_> {
 /// the I_max of eq. 5 that the paper's simulations use ("the maximum robot inertia").
 pub fn max_inertia(robot: &Robot, samples: usize) -> f64 {
     let mut frames = Frames::new(robot);
-    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut rng = Lcg(0x9E37_79B9_7F4A_7C15);
     let mut q = robot.home.clone();
     let mut best: f64 = 0.0;
     for k in 0..=samples {
         if k > 0 {
             for (v, j) in q.iter_mut().zip(&robot.joints) {
-                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                let (lo, hi) =
-                    (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
-                *v = lo + u * (hi - lo);
+                *v = j.limits.within_one_turn(rng.unit());
             }
         }
         forward_kinematics_into(robot, &q, &mut frames);

@@ -26,6 +26,16 @@ pub struct JointLimits {
     pub max_jerk: f64,
 }
 
+impl JointLimits {
+    /// The position [rad] or [m] a fraction `u` in [0, 1] of the way through the limits
+    /// clipped to one turn, [-π, π]: where the seeded samples of the joint ranges draw, so that
+    /// a joint free to turn many times is sampled over one turn (ours).
+    pub fn within_one_turn(&self, u: f64) -> f64 {
+        let (lo, hi) = (self.lower.max(-std::f64::consts::PI), self.upper.min(std::f64::consts::PI));
+        lo + u * (hi - lo)
+    }
+}
+
 /// One joint: `parent_link_from_child_link = pre * motion(q + offset) * post`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {

@@ -379,13 +379,10 @@ mod tests {
         };
         let tree = SphereTree::from_shape(&s, &TreeSettings::default()).unwrap();
         let lattice = LeafLattice::detect(&s, &leaves(&tree)).unwrap();
-        let mut state = 7u64;
-        let mut unit = move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::math::Lcg(7);
         for _ in 0..2000 {
-            let p = [0.5 + 2.0 * unit() - 1.0, -0.6 + 2.0 * unit() - 1.0, -0.4 + 2.0 * unit() - 1.0];
+            let p =
+                [0.5 + 2.0 * rng.unit() - 1.0, -0.6 + 2.0 * rng.unit() - 1.0, -0.4 + 2.0 * rng.unit() - 1.0];
             let brute = tree
                 .leaves()
                 .map(|n| ball_distance(p, 0.05, n.center, n.radius))

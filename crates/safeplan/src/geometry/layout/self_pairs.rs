@@ -9,7 +9,7 @@ use crate::geometry::build::ball::Ball;
 use crate::geometry::build::distance_ball_ball::ball_distance;
 use crate::geometry::build::sphere_tree::SphereTree;
 use crate::kinematics::{forward_kinematics_into, Frames};
-use crate::math::Pose;
+use crate::math::{Lcg, Pose};
 use crate::robot::model::Robot;
 
 /// Ours: seeded samples of the joint ranges that decide which pairs are always in contact.
@@ -26,15 +26,11 @@ pub(crate) fn checked_pairs(links: &[Option<SphereTree>], robot: &Robot) -> Vec<
         .collect();
     let mut contacts = vec![0usize; candidates.len()];
     let mut frames = Frames::new(robot);
-    let mut state = 0x2545_F491_4F6C_DD1Du64;
+    let mut rng = Lcg(0x2545_F491_4F6C_DD1D);
     let mut q = robot.home.clone();
     for _ in 0..CONTACT_SAMPLES {
         for (v, j) in q.iter_mut().zip(&robot.joints) {
-            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-            let (lo, hi) =
-                (j.limits.lower.max(-std::f64::consts::PI), j.limits.upper.min(std::f64::consts::PI));
-            *v = lo + u * (hi - lo);
+            *v = j.limits.within_one_turn(rng.unit());
         }
         forward_kinematics_into(robot, &q, &mut frames);
         let poses = &frames.links[1..];
