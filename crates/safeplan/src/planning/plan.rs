@@ -57,15 +57,30 @@ pub fn plan_best_first(
     settings: &PlannerSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
+    on_scene(problem, start, cost, |land| {
+        let mut result = best_first(land, start, cost, settings, problem.active_joints)?;
+        if let Some(sm) = smoothing {
+            smooth_result(land, cost, settings, sm, &mut result)?;
+        }
+        Ok(result)
+    })
+}
+
+/// How each planner of this file runs: the result `unreachable` when the goal is out of
+/// reach; else `plan` on the scene's landscape once the start is checked, with the
+/// landscape's evaluations and the measures along the returned path.
+fn on_scene(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    plan: impl FnOnce(&mut SceneLandscape) -> Result<PlanResult>,
+) -> Result<PlanResult> {
     if let Some(r) = unreachable(problem, start, cost)? {
         return Ok(r);
     }
     let mut land = SceneLandscape::new(problem);
     check_start(problem, &mut land, start)?;
-    let mut result = best_first(&mut land, start, cost, settings, problem.active_joints)?;
-    if let Some(sm) = smoothing {
-        smooth_result(&mut land, cost, settings, sm, &mut result)?;
-    }
+    let mut result = plan(&mut land)?;
     result.evaluations = land.samples;
     result.along_path = measure_path(&mut land, cost, &result.path, DENSE_STEP);
     Ok(result)
@@ -119,24 +134,19 @@ pub fn plan_potential_field(
     settings: &PotentialFieldSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
-    if let Some(r) = unreachable(problem, start, cost)? {
-        return Ok(r);
-    }
-    let mut land = SceneLandscape::new(problem);
-    check_start(problem, &mut land, start)?;
-    let mut r = potential_field(&mut land, start, cost, settings, problem.active_joints)?;
-    if let Some(sm) = smoothing {
-        let clock = std::time::Instant::now();
-        let samples: Vec<Sample> = r.waypoints.iter().map(|w| w.sample).collect();
-        let (path, all) = smooth(&mut land, cost, &r.path, &samples, sm)?;
-        let weights = Weights::new(settings.attractive_gain, settings.repulsive_gain, 0.0);
-        r.waypoints = all.iter().map(|s| Waypoint::new(cost, &weights, *s)).collect();
-        r.path = path;
-        r.nanoseconds += clock.elapsed().as_nanos() as u64;
-    }
-    r.evaluations = land.samples;
-    r.along_path = measure_path(&mut land, cost, &r.path, DENSE_STEP);
-    Ok(r)
+    on_scene(problem, start, cost, |land| {
+        let mut r = potential_field(land, start, cost, settings, problem.active_joints)?;
+        if let Some(sm) = smoothing {
+            let clock = std::time::Instant::now();
+            let samples: Vec<Sample> = r.waypoints.iter().map(|w| w.sample).collect();
+            let (path, all) = smooth(land, cost, &r.path, &samples, sm)?;
+            let weights = Weights::new(settings.attractive_gain, settings.repulsive_gain, 0.0);
+            r.waypoints = all.iter().map(|s| Waypoint::new(cost, &weights, *s)).collect();
+            r.path = path;
+            r.nanoseconds += clock.elapsed().as_nanos() as u64;
+        }
+        Ok(r)
+    })
 }
 
 /// Every measure and term at each configuration of `qs` (rows of `dof` values), for plots.
