@@ -53,6 +53,40 @@ pub fn distance(a: Vec3, b: Vec3) -> f64 {
     norm(sub(a, b))
 }
 
+/// The parameter t in [0, 1] of the point `a + t ab` of a segment nearest a point `p`, from
+/// `ap = p - a` and `ab = b - a`: the projection onto the line, clamped to the ends; 0 for a
+/// segment of zero length.
+#[inline]
+pub fn segment_parameter(ap: Vec3, ab: Vec3) -> f64 {
+    let length2 = dot(ab, ab);
+    if length2 > 0.0 {
+        (dot(ap, ab) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The point of segment `a`-`b` nearest `p`.
+#[inline]
+pub fn segment_point(p: Vec3, a: Vec3, b: Vec3) -> Vec3 {
+    let ab = sub(b, a);
+    add(a, scale(segment_parameter(sub(p, a), ab), ab))
+}
+
+/// Distance [m] from `p` to segment `a`-`b`.
+///
+/// ```
+/// use safeplan::math::point_segment_distance;
+/// let (a, b) = ([0.0; 3], [1.0, 0.0, 0.0]);
+/// assert_eq!(point_segment_distance([0.5, 2.0, 0.0], a, b), 2.0);
+/// assert_eq!(point_segment_distance([3.0, 0.0, 0.0], a, b), 2.0);
+/// ```
+#[inline]
+pub fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f64 {
+    let (ap, ab) = (sub(p, a), sub(b, a));
+    norm(sub(ap, scale(segment_parameter(ap, ab), ab)))
+}
+
 /// m v
 #[inline(always)]
 pub fn mat_vec(m: &Mat3, v: Vec3) -> Vec3 {
@@ -261,9 +295,56 @@ impl Pose {
     }
 }
 
+/// A 64-bit linear congruential generator (Knuth's MMIX multiplier and increment): the
+/// seeded draws of the engine's sampled checks, the same numbers on every platform.
+#[derive(Debug, Clone)]
+pub(crate) struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next draw, uniform in [0, 1) (the state's top 53 bits).
+    #[inline]
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// SplitMix64 (Steele, Lea and Flood 2014): the generator of the searches and solvers whose
+/// settings give a seed, the same numbers on every platform.
+#[derive(Debug, Clone)]
+pub(crate) struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    #[inline]
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// The next draw, uniform in [0, 1) (the top 53 bits).
+    #[inline]
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_segment_distance_clamps_to_the_ends() {
+        let (a, b) = ([0.0; 3], [1.0, 0.0, 0.0]);
+        assert_eq!(point_segment_distance([0.5, 2.0, 0.0], a, b), 2.0);
+        assert_eq!(point_segment_distance([3.0, 0.0, 0.0], a, b), 2.0);
+        assert_eq!(point_segment_distance([0.0, 0.0, 1.0], a, a), 1.0);
+        assert_eq!(segment_point([0.5, 2.0, 0.0], a, b), [0.5, 0.0, 0.0]);
+        assert_eq!(segment_point([-1.0, 0.0, 0.0], a, b), a);
+    }
 
     #[test]
     fn eigenvalues_of_a_rotated_diagonal_are_the_diagonal() {
@@ -462,10 +543,9 @@ pub fn sin_cos_is_fast(x: f64) -> bool {
 mod sin_cos_tests {
     #[test]
     fn fast_sin_cos_matches_the_standard_library_to_1e_15() {
-        let mut state = 99u64;
+        let mut rng = super::Lcg(99);
         for i in 0..200_000 {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = rng.unit();
             let x = if i % 2 == 0 { (u - 0.5) * 20.0 } else { (u - 0.5) * 2.0e5 };
             let (s, c) = super::sin_cos(x);
             let (ws, wc) = x.sin_cos();
@@ -476,12 +556,11 @@ mod sin_cos_tests {
 
     #[test]
     fn lane_sin_cos_equals_scalar_sin_cos_bit_for_bit() {
-        let mut state = 7u64;
+        let mut rng = super::Lcg(7);
         for i in 0..50_000 {
             let mut x = [0.0; 4];
             for v in x.iter_mut() {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                let u = rng.unit();
                 *v = if i % 2 == 0 { (u - 0.5) * 20.0 } else { (u - 0.5) * 4.0e5 };
             }
             if i == 0 {
