@@ -140,7 +140,16 @@ def run_episode(
         replanner = Replanner(plan_function(plan, stream, safety.settings.separation))
     safety.set_motion(prims)
     safety.stepper.reset()
-    ex = Executive(executive, plan.paths, robot, safety, _masks(plan, prims), replanner, dt)
+    ex = Executive(
+        executive,
+        plan.paths,
+        robot,
+        safety,
+        _masks(plan, prims),
+        replanner,
+        dt,
+        interactive=plan.interactive,
+    )
     cols = {
         k: []
         for k in (
@@ -157,6 +166,7 @@ def run_episode(
             "approval",
             "stale",
             "segment",
+            "pfl",
         )
     }
     actions, done_at = [], None
@@ -182,6 +192,7 @@ def run_episode(
                 ("approval", a_val),
                 ("stale", float(stale[i])),
                 ("segment", float(ex.segment)),
+                ("pfl", float(ex.in_pfl)),
             ):
                 cols[k].append(v)
             actions.append(out.action)
@@ -206,6 +217,7 @@ def _events(mask: np.ndarray) -> int:
 def _summary(log, ex, done_at, executive, motion) -> dict:
     contact = log["distance"] <= 0.0
     moving = contact & (log["robot_speed"] > STOPPED_SPEED)
+    pfl = log["pfl"] > 0
     return {
         "executive": executive,
         "motion": motion,
@@ -216,6 +228,10 @@ def _summary(log, ex, done_at, executive, motion) -> dict:
         "contacts": _events(contact),
         "contacts_moving": _events(moving),
         "contacts_above_iso": _events(moving & (log["iso_margin"] < 0)),
+        # of those, the contacts power and force limiting let in (``Executive.in_pfl``)
+        "contacts_pfl": _events(moving & pfl),
+        "contacts_pfl_above_iso": _events(moving & pfl & (log["iso_margin"] < 0)),
+        "pfl_steps": int(pfl.sum()),
         "protective_stops": ex.stops,
         "aborted": ex.aborted,
         "deviations": ex.deviations,

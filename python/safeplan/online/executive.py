@@ -28,6 +28,28 @@ the standard's remedies include "an alternative path which does not violate S_p"
 the person keeps still (``SafetySettings.still_speed``: a person walking into a robot that
 moves away would meet it moving) and never in contact (distance <= 0).
 
+**Power and force limiting inside S_p** (the full loop only; ``SafetySettings.pfl``, the
+rule ours). ISO/TS 15066 knows two collaborative operations for a person near a moving robot:
+speed and separation monitoring (5.5.4: keep S_p) and power and force limiting (5.5.5 with
+Annex A: contact allowed, a transient contact at a relative speed of at most v_max =
+F_T / sqrt(mu k), A.3.2, with F_T, k and m_H of the body region from Tables A.2 and A.3 as
+``safeplan.iso`` holds them). A hand-over needs the second where the goal lies inside S_p:
+puma_person's is 0.037 m from the seated person's thigh, S_p at rest 0.072 m. So where the
+person keeps still (measured speed <= ``SafetySettings.still_speed``), is not touched, and
+the segment is interactive ("interactive", the default; "always": every segment), a speed
+factor whose stop does not keep S_p is still allowed when (1) at that factor the fastest link
+ball over the path ahead the stop covers moves no faster than v_max of the nearest body region
+(m_R the effective mass at the nearest ball toward it, as ``SafetySettings.robot_mass`` says),
+and (2) the stop still lands with the path's balls farther than v_h (T_r + T_s) + Z_r from the
+person: their measured travel while the robot reacts and stops, and the robot's position
+error. Left out are Z_d, C and the floor of the measured speed: where the person may be beyond
+what the tracker sees, which a contact at most v_max now covers. A person moving faster than
+``still_speed`` gets the SSM verdict, a protective stop inside S_p. From the step whose verdict
+needed PFL until a stop from the current state keeps S_p again or the robot rests, the robot
+is "in PFL" (``Executive.in_pfl``, logged as ``pfl``), and the episode summary counts the
+contacts there apart (``contacts_pfl``, ``contacts_pfl_above_iso``); they are contacts while
+moving all the same.
+
 Every motion is a :class:`~.follower.PathFollower` started at rest where the robot rests, so
 switching paths never jumps in q or qd (tests/test_online.py checks both).
 """
@@ -102,6 +124,9 @@ class Lookahead:
         self.step = np.concatenate([steps.max(axis=1), [0.0]]) if len(steps) else np.zeros(1)
         zero = np.zeros((1, self.centres.shape[1]))
         self.travel = np.vstack([zero, np.cumsum(steps, axis=0)]) if len(steps) else zero
+        # the fastest ball's speed from each sample to the next at rate 1 [m/s]
+        dt = np.diff(self.t) if len(self.t) > 1 else np.ones(0)
+        self.speed = np.concatenate([self.step[:-1] / np.maximum(dt, 1e-12), [0.0]])
 
 
 @dataclass
@@ -113,6 +138,10 @@ class Guard:
     keep: bool
     approaches: bool
     margin: float  # closest ahead less the standing distance, at the fastest rate [m]
+    #: The verdict needs power and force limiting: the rate's stop does not keep S_p.
+    pfl: bool = False
+    #: The current state's stop keeps S_p (or its exceptions): nothing left to PFL.
+    separated: bool = True
 
 
 class Executive:
@@ -131,10 +160,18 @@ class Executive:
         replanner=None,
         dt: float = 0.01,
         settings: ExecutiveSettings | None = None,
+        interactive=None,
     ):
         self.kind, self.robot, self.safety, self.dt = kind, robot, safety, dt
         self.xs = settings or ExecutiveSettings()
         self.masks = masks or (lambda segment: None)
+        #: Per segment: interactive (``SafetySettings.pfl`` = "interactive"); None: none is.
+        self.interactive = [bool(x) for x in interactive] if interactive is not None else []
+        #: Inside S_p because power and force limiting let the robot in: set by a step whose
+        #: verdict needed PFL, cleared once a stop from the current state keeps S_p again or
+        #: the robot rests (logged, so that contacts it admits are counted apart).
+        self.in_pfl = False
+        self.pfl_steps = 0
         self.paths = [np.asarray(p, float) for p in paths]
         self.replanner = replanner if kind == "full" else None
         self.segment = 0
@@ -183,6 +220,10 @@ class Executive:
         self.safety.count(self.masks(self.segment))
         a = self.safety.assess(q, inp.index, self.dt, f.stop_time(), f.stop_fraction())
         g = self.guard(inp, a) if self.kind != "open_loop" else None
+        if g is not None:
+            resting = f.rate == 0.0 and f.rate_dot == 0.0
+            self.in_pfl = g.pfl or (self.in_pfl and not g.separated and not resting)
+            self.pfl_steps += int(g.pfl)
         clear = g is not None and g.rate > 0.0
         self._clear_since = (
             (self._clear_since if self._clear_since is not None else inp.t) if clear else None
@@ -265,9 +306,34 @@ class Executive:
         if not approaches and still and a.distance > 0.0:  # moving away: allowed inside S_p
             return Guard(xs.rates[0], True, False, closest[0] - need[0])
         ok = [c > s for c, s in zip(closest, need, strict=True)]
-        rate = next((r for r, o in zip(xs.rates, ok, strict=False) if o), 0.0)
-        keep_on = r_now == 0.0 or ok[-1]
-        return Guard(rate, keep_on, True, closest[0] - need[0])
+        if self._pfl_applies(a, still):  # power and force limiting (see the module)
+            fastest = [float(look.speed[i0:e].max()) for e in ends]
+            speeds = [*xs.rates, r_now]
+            pfl_need = [
+                a.human_speed * (sep.reaction_time + w[1]) + sep.robot_uncertainty for w in wins
+            ]
+            pfl_ok = [
+                c > s and r * v <= a.v_max
+                for c, s, r, v in zip(closest, pfl_need, speeds, fastest, strict=True)
+            ]
+            allowed = [o or p for o, p in zip(ok, pfl_ok, strict=True)]
+        else:
+            allowed = ok
+        k = next((k for k, o in enumerate(allowed[:-1]) if o), None)
+        rate = xs.rates[k] if k is not None else 0.0
+        keep_on = r_now == 0.0 or allowed[-1]
+        pfl = (k is not None and not ok[k]) or (r_now > 0.0 and not ok[-1] and keep_on)
+        return Guard(rate, keep_on, True, closest[0] - need[0], pfl, r_now == 0.0 or ok[-1])
+
+    def _pfl_applies(self, a, still: bool) -> bool:
+        """Power and force limiting may stand in for the S_p stop here: the full loop, the
+        segment as ``SafetySettings.pfl`` says, the person keeping still, no contact now."""
+        mode = self.safety.settings.pfl
+        if self.kind != "full" or mode == "off" or not still or not a.distance > 0.0:
+            return False
+        if mode == "interactive":
+            return self.segment < len(self.interactive) and self.interactive[self.segment]
+        return True
 
     # ----- policies ----------------------------------------------------------------------------
 

@@ -32,7 +32,10 @@ from ..errors import InputError, invalid
 from ..planner import _max_inertia
 from .separation import SeparationSettings, protective_distance
 
-__all__ = ["Assessment", "SafetyModule", "SafetySettings"]
+__all__ = ["PFL_MODES", "Assessment", "SafetyModule", "SafetySettings"]
+
+#: Where the full loop limits power and force inside S_p instead of stopping (``pfl``).
+PFL_MODES = ("interactive", "always", "off")
 
 
 @dataclass(frozen=True)
@@ -63,13 +66,18 @@ class SafetySettings:
     payload: float = 0.0
     #: The skull and face held to their quasi-static force (``iso.ALLOW_HEAD_CONTACT``).
     allow_head_contact: bool = iso.ALLOW_HEAD_CONTACT
+    #: Power and force limiting inside S_p in the full loop (``executive``'s module docstring):
+    #: "interactive" (the default: in interactive segments only), "always", or "off" (pure
+    #: speed and separation monitoring, as the ``separation`` executive always is). Ours.
+    pfl: str = "interactive"
     separation: SeparationSettings = field(default_factory=SeparationSettings)
 
 
 @dataclass
 class Assessment:
     """One step's view: distance [m], danger, S_p [m], ISO margin [m/s], robot and person
-    speeds [m/s], the nearest region, and the speed factor the zone allows."""
+    speeds [m/s], the nearest region, the speed factor the zone allows, and the nearest
+    region's permissible transient-contact speed v_max [m/s] (A.3.2; inf: none named)."""
 
     distance: float
     danger: float
@@ -80,6 +88,7 @@ class Assessment:
     region: str
     zone_speed: float
     danger_speed: float
+    v_max: float = math.inf
 
 
 class SafetyModule:
@@ -94,6 +103,8 @@ class SafetyModule:
         self.d_min, self.d_max = cost.min_distance, cost.max_distance
         self.i_max = cost.max_inertia or _max_inertia(scene.robot)
         s = self.settings
+        if s.pfl not in PFL_MODES:
+            raise invalid(InputError, "pfl", s.pfl, f"expected one of {list(PFL_MODES)}")
         if s.robot_mass not in iso.ROBOT_MASS_MODES:
             raise invalid(InputError, "robot_mass", s.robot_mass,
                           f"expected one of {list(iso.ROBOT_MASS_MODES)}")  # fmt: skip
@@ -173,8 +184,8 @@ class SafetyModule:
         region = self.regions[p] if p >= 0 else ""
         zone = min(max((d - s_p) / s.warning_width, s.zone_floor), 1.0)
         dz = min(max(1 - (danger - s.danger_low) / (s.danger_high - s.danger_low), 0.0), 1.0)
-        margin = self.v_max(region, m_r) - v_r if region else float("inf")
-        return Assessment(d, danger, s_p, margin, v_r, v_h, region, zone, dz)
+        v_max = self.v_max(region, m_r) if region else float("inf")
+        return Assessment(d, danger, s_p, v_max - v_r, v_r, v_h, region, zone, dz, v_max)
 
 
 def _contact_constants(scene, allow_head_contact: bool) -> dict:
