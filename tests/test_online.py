@@ -345,12 +345,14 @@ def test_a_robot_at_rest_inside_sp_whose_path_ahead_moves_away_resumes(handover)
 
 def test_a_stop_keeps_the_standing_distance_along_the_path_ahead(handover):
     """Against a person who keeps still, the guarded executives never come closer than
-    the standing part of S_p (S_h + C + Z_d + Z_r at the measured speed's floor)."""
+    the standing part of S_p (S_h + C + Z_d + Z_r at the measured speed's floor); the full
+    loop without power and force limiting, which enters S_p (tests/test_online_pfl.py)."""
     from safeplan.online.separation import standing_distance
 
     sf = handover.scene_file
     stream = _still(sf.scene.humans[0], 30.0)
-    settings = SafetySettings(separation=SeparationSettings(human_uncertainty=0.08))
+    separation = SeparationSettings(human_uncertainty=0.08)
+    settings = SafetySettings(pfl="off", separation=separation)
     floor = standing_distance(settings.separation, 0.02, 0.0)
     for executive in ("separation", "full"):
         ep = run_episode(handover, stream, executive, settings=settings, max_time=25.0)
