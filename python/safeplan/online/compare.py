@@ -60,8 +60,9 @@ def compare(seeds: int = 5, workers=None, backend="process", **kw) -> list[dict]
 def table(rows: list[dict]) -> list[dict]:
     """Per executive (and v_h source): episodes, completion rate, mean completion time of
     the completed, min and median of the episodes' minimum distance, episodes with a contact
-    (any; with the robot moving; moving above the ISO/TS 15066 permissible speed), mean
-    protective stops, episodes aborted (``ExecutiveSettings.abort_after``)."""
+    (any; with the robot moving; moving above the ISO/TS 15066 permissible speed; of the
+    moving ones, those power and force limiting admitted, and of those above the ISO limit),
+    mean protective stops, episodes aborted (``ExecutiveSettings.abort_after``)."""
     out = []
     keys = sorted(
         {(r["executive"], r["source"]) for r in rows}, key=lambda k: (EXECUTIVES.index(k[0]), k[1])
@@ -82,6 +83,8 @@ def table(rows: list[dict]) -> list[dict]:
                 "contact": sum(r["contacts"] > 0 for r in rs),
                 "contact_moving": sum(r["contacts_moving"] > 0 for r in rs),
                 "contact_above_iso": sum(r["contacts_above_iso"] > 0 for r in rs),
+                "contact_pfl": sum(r.get("contacts_pfl", 0) > 0 for r in rs),
+                "contact_pfl_above_iso": sum(r.get("contacts_pfl_above_iso", 0) > 0 for r in rs),
                 "stops": float(np.mean([r["protective_stops"] for r in rs])),
                 "aborted": sum(bool(r.get("aborted")) for r in rs),
             }

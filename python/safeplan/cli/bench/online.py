@@ -148,8 +148,8 @@ def main(argv: list[str]) -> int:
     n = len({(r["scene"], r["motion"], r["seed"]) for r in rows})
     note = f"{n} episodes per executive ({len(rows)} runs, {wall:.0f} s wall)"
     print(f"\n{note}")
-    cols = ("done", "time s", "min d", "med d", "contact", "moving", ">ISO", "stops")
-    widths = (5, 7, 6, 6, 7, 6, 5, 6)
+    cols = ("done", "time s", "min d", "med d", "contact", "moving", ">ISO", "PFL", ">ISO", "stops")
+    widths = (5, 7, 6, 6, 7, 6, 5, 4, 5, 6)
     print(
         f"{'executive':<11} {'v_h':<9} "
         + " ".join(f"{c:>{w}}" for c, w in zip(cols, widths, strict=True))
@@ -160,7 +160,8 @@ def main(argv: list[str]) -> int:
         print(
             f"{r['executive']:<11} {r['v_h']:<9} {r['completed']:5.0%} {t:>7} "
             f"{r['min_distance']:6.3f} {r['median_min_distance']:6.3f} {r['contact']:7d} "
-            f"{r['contact_moving']:6d} {r['contact_above_iso']:5d} {r['stops']:6.1f}"
+            f"{r['contact_moving']:6d} {r['contact_above_iso']:5d} {r['contact_pfl']:4d} "
+            f"{r['contact_pfl_above_iso']:5d} {r['stops']:6.1f}"
         )
     if args.report is not None:
         _write_report(args.report, head, steps, compared, note)
