@@ -71,3 +71,36 @@ def test_a_person_approaching_fast_inside_pfl_still_gets_a_protective_stop(puma,
     after = ep.log["t"] > t0 + 0.05  # one camera frame and a control step
     assert ep.actions[int(np.argmax(after))] == "stop"
     assert ep.summary["protective_stops"] >= 1 and ep.summary["contacts_moving"] == 0
+
+
+# ----- the moving contact of planar_handover, walk_past, seed 1 ------------------------------
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_scripted_walk_never_jumps(seed):
+    """The walk went from the person's place to the start of its pass in one frame (a jump
+    of about 1 m, tens of m/s: no S_p covers it); now it is walked, at most ISO 13855's
+    1.6 m/s."""
+    from safeplan.online.motion import scripted_motion
+
+    plan = _plan("planar_handover")
+    stream = scripted_motion("walk_past", plan.scene_file.scene.humans[0], seed, 12.0)
+    prims, _ = stream.at(np.arange(1200) * 0.01)
+    ends = prims.capsules[:, :, :6].reshape(1200, -1, 3)
+    speed = np.linalg.norm(np.diff(ends, axis=0), axis=-1).max(axis=1) / 0.01
+    assert 0.5 < speed.max() <= 1.6 + 1e-6
+
+
+@pytest.mark.parametrize("executive", ["separation", "full"])
+def test_the_walk_that_touched_a_moving_robot_meets_it_stopped(executive):
+    """planar_handover, walk_past, seed 1: main's run touched the robot while it moved (the
+    jump above, straight into its path); walked, the person still meets the robot (the target
+    allows a person walking into a stopped robot), but never while it moves."""
+    from safeplan.online.episode import SLACK
+    from safeplan.online.motion import scripted_motion
+
+    plan = _plan("planar_handover")
+    person = plan.scene_file.scene.humans[0]
+    stream = scripted_motion("walk_past", person, 1, 3 * plan.nominal_duration + SLACK + 1.0)
+    s = run_episode(plan, stream, executive).summary
+    assert s["completed"] and s["contacts_moving"] == 0 and s["contacts_pfl"] == 0

@@ -421,7 +421,8 @@ def scripted_motion(
     ``toward``: the robot point people move to (its base). The seed draws the onset (0.5 to
     4 s), the speed and the extent of each motion (ours; ranges in the code below). A reach,
     a lean and a withdrawn hand last 1 to 4 s and go back; a walk passes by (0.8 to 1.6 m/s,
-    ISO 13855's 1.6 m/s at most, 10 to 35 % nearer the robot); standing up stays up."""
+    ISO 13855's 1.6 m/s at most, 1.5 to 2.5 m along a line 10 to 35 % nearer the robot,
+    walked to from where the person is); standing up stays up."""
     if kind not in MOTIONS:
         raise invalid(InputError, "motion", kind, f"expected one of {list(MOTIONS)}")
     rng = np.random.default_rng(seed)
@@ -467,8 +468,12 @@ def scripted_motion(
         closer = rng.uniform(0.1, 0.35) * dist
         length = rng.uniform(1.5, 2.5)
         start = -side_dir * length / 2 + dir_ * closer
-        pos = np.clip((t - onset) * speed / length, 0, 1)[:, None]
-        kp = kp + (start + side_dir * length * pos)[:, None, :] * (t >= onset)[:, None, None]
+        # walked to, from where the person is (a jump there in one frame is no walk), then
+        # the pass along the side, at ``speed`` throughout
+        lead = float(np.linalg.norm(start)) / speed
+        to_start = np.clip((t - onset) / lead, 0, 1)[:, None]
+        pos = np.clip((t - onset - lead) * speed / length, 0, 1)[:, None]
+        kp = kp + (start * to_start + side_dir * length * pos)[:, None, :]
     elif kind == "stand_up":
         span = rng.uniform(1.0, 2.0)
         x = _ease((t - onset) / span)[:, None, None]
