@@ -27,7 +27,7 @@ from .approval import ApprovalModel
 from .executive import EXECUTIVES, Executive, StepInput
 from .follower import NOMINAL_SPEED, PathFollower
 from .motion import KeypointStream, read_motion, scripted_motion
-from .replan import Replanner, plan_function
+from .replan import LOCKSTEP_MAX_TIME, Replanner, plan_function
 from .safety import SafetyModule, SafetySettings
 
 __all__ = ["CONTROL_PERIOD", "Episode", "GlobalPlan", "global_plan", "run", "run_episode"]
@@ -137,7 +137,8 @@ def run_episode(
     times = np.arange(steps) * dt
     prims, stale = stream.at(times)
     if replanner is None and executive == "full":
-        replanner = Replanner(plan_function(plan, stream, safety.settings.separation))
+        fn = plan_function(plan, stream, safety.settings.separation, max_time=LOCKSTEP_MAX_TIME)
+        replanner = Replanner(fn)
     safety.set_motion(prims)
     safety.stepper.reset()
     ex = Executive(

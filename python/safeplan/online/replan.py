@@ -32,6 +32,11 @@ __all__ = ["Replanner", "ReplanRequest", "grown", "plan_function"]
 #: cores) and seconds (a backstop).
 MAX_EXPANSIONS = 100_000
 MAX_TIME = 2.0
+#: The seconds backstop in lockstep simulation (``run_episode``), where the simulated world
+#: waits for the thread: there the expansions alone bound a replan, so that an episode does
+#: not depend on the machine's load (with 2 s, loaded cores left replans unsolved that a
+#: quiet machine solved: the same seed completed or aborted by the load). Ours.
+LOCKSTEP_MAX_TIME = 60.0
 #: In simulation, a replan's answer is taken this long after the request [s] (ours).
 LATENCY = 1.0
 #: Added to the standing part of S_p when growing the person for a replan, tried in turn
@@ -63,7 +68,14 @@ def grown(human, margin: float):
     return g
 
 
-def plan_function(plan, stream, separation=None, rate: float | None = None, level: int = 2):
+def plan_function(
+    plan,
+    stream,
+    separation=None,
+    rate: float | None = None,
+    level: int = 2,
+    max_time: float = MAX_TIME,
+):
     """``plan_fn(start, (segment, StepInput))`` for a :class:`Replanner`: the segment from
     ``start`` to its goal configuration, the person at the input's time grown by the
     standing part of S_p for a stop from the executive's slowest speed factor ``rate``
@@ -72,7 +84,8 @@ def plan_function(plan, stream, separation=None, rate: float | None = None, leve
     returned only where its link balls (sphere-tree ``level``, the safety module's) keep
     that standing distance from the person at every control-period sample, checked here:
     the planner measures the exact surfaces, the balls enclose them, so the growth is
-    raised by ``GROW_STEPS`` until the balls keep it too."""
+    raised by ``GROW_STEPS`` until the balls keep it too. ``max_time``: the planner's seconds
+    backstop (``LOCKSTEP_MAX_TIME`` in simulation)."""
     from ..planner import SafePlanner
     from .executive import ExecutiveSettings
     from .follower import PathFollower
@@ -83,7 +96,7 @@ def plan_function(plan, stream, separation=None, rate: float | None = None, leve
     f = PathFollower.along(plan.paths[0], plan.scene_file.scene.robot)
     need = standing_distance(sep, f.stop_time_at(rate, 0.0), 0.0)  # moving at ``rate``
     sf = plan.scene_file
-    settings = sf.settings.replace(max_expansions=MAX_EXPANSIONS, max_time=MAX_TIME)
+    settings = sf.settings.replace(max_expansions=MAX_EXPANSIONS, max_time=max_time)
     planner = SafePlanner(None, sf.stages, settings, sf.cost)
     scene = sf.scene
     core = scene.with_humans([]).core
