@@ -286,13 +286,13 @@ def test_episodes_are_deterministic_per_seed(handover):
 
 def test_switching_paths_never_jumps_in_q_or_qd():
     """Replanned paths, a deviation and the hold there (puma_person, a seated person whose
-    handover goal is inside S_p: the full loop replans and deviates), each a new follower
-    from rest."""
+    handover goal is inside S_p: the full loop without power and force limiting replans and
+    deviates), each a new follower from rest."""
     plan = _plan("puma_person")
     robot = plan.scene_file.scene.robot
     lim = robot.limits
     stream = online.scripted_motion("reach", plan.scene_file.scene.humans[0], 0, 40.0)
-    ep = run_episode(plan, stream, "full", max_time=33.0)
+    ep = run_episode(plan, stream, "full", settings=SafetySettings(pfl="off"), max_time=33.0)
     assert {"deviate", "hold"} <= set(ep.actions) and ep.summary["switches"] >= 1
     q, qd = ep.log["q"], ep.log["qd"]
     assert (np.abs(np.diff(q, axis=0)) <= np.array(lim["max_velocity"]) * 0.01 * 1.01).all()
