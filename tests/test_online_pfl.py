@@ -104,3 +104,12 @@ def test_the_walk_that_touched_a_moving_robot_meets_it_stopped(executive):
     stream = scripted_motion("walk_past", person, 1, 3 * plan.nominal_duration + SLACK + 1.0)
     s = run_episode(plan, stream, executive).summary
     assert s["completed"] and s["contacts_moving"] == 0 and s["contacts_pfl"] == 0
+
+
+def test_a_pfl_mode_that_does_not_exist_is_refused(puma):
+    from safeplan.errors import InputError
+    from safeplan.online.safety import SafetyModule
+
+    sf = puma.scene_file
+    with pytest.raises(InputError, match="pfl"):
+        SafetyModule(sf.scene, sf.cost, SafetySettings(pfl="sometimes"))
