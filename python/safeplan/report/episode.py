@@ -51,6 +51,9 @@ SUMMARY_FIELDS = (
     ("contacts", "contacts"),
     ("contacts_moving", "contacts, robot moving"),
     ("contacts_above_iso", "contacts above ISO"),
+    ("contacts_pfl", "contacts in power and force limiting"),
+    ("contacts_pfl_above_iso", "of those above ISO"),
+    ("pfl_steps", "steps in power and force limiting"),
     ("protective_stops", "protective stops"),
     ("deviations", "deviations"),
     ("replans", "replans"),
@@ -162,6 +165,8 @@ COMPARISON_COLUMNS = (
     ("contact", "contact episodes"),
     ("contact_moving", "robot moving"),
     ("contact_above_iso", "above ISO"),
+    ("contact_pfl", "in power and force limiting"),
+    ("contact_pfl_above_iso", "of those above ISO"),
     ("stops", "stops per episode"),
 )
 
