@@ -6,74 +6,106 @@
 //! time.
 
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 
 use crate::planning::landscape::{Landscape, Sample};
 
-/// Ours: entries kept before the memory is cleared (about 30 MB of samples at most).
+/// Ours: entries kept before the memory is cleared (about 45 MB at most).
 pub const MEMO_CAPACITY: usize = 1 << 18;
+/// Ours: the memory's room at the start (a plan of the PUMA hand-over keeps some 10^4-10^5
+/// configurations: growing from nothing rehashed them a dozen times).
+const INITIAL_CAPACITY: usize = 1 << 14;
+/// Joints a key holds inline; a landscape with more is not remembered (asked every time).
+pub const KEY_JOINTS: usize = 8;
 
-/// A multiply-rotate hash of 64-bit words (as rustc's FxHash, with a finaliser): the keys are exact bits of
-/// the planner's own configurations, no adversary, and SipHash cost more than a sample's
-/// distance query.
-#[derive(Default)]
-pub struct WordHasher(u64);
+/// The exact bits of a configuration (unused joints 0) and their hash, computed once: the
+/// table compares keys without following a pointer, rehashes without hashing again, and a
+/// key costs no allocation.
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct Key {
+    hash: u64,
+    words: [u64; KEY_JOINTS],
+}
 
-impl Hasher for WordHasher {
-    fn finish(&self) -> u64 {
-        // MurmurHash3's finaliser: every bit of the state reaches the low bits the table
-        // indexes by (configurations often differ only in high bits).
-        let mut h = self.0;
+impl Key {
+    /// The key of q, or `None` past `KEY_JOINTS` joints.
+    fn of(q: &[f64]) -> Option<Key> {
+        if q.len() > KEY_JOINTS {
+            return None;
+        }
+        let mut words = [0u64; KEY_JOINTS];
+        // A multiply-rotate hash of the words (as rustc's FxHash), then MurmurHash3's
+        // finaliser: every bit of the state reaches the low bits the table indexes by
+        // (configurations often differ only in high bits). The keys are exact bits of the
+        // planner's own configurations: no adversary.
+        let mut h = 0u64;
+        for (w, v) in words.iter_mut().zip(q) {
+            *w = v.to_bits();
+            h = (h.rotate_left(5) ^ *w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
         h ^= h >> 33;
         h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
         h ^= h >> 33;
         h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
-        h ^ (h >> 33)
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        // A slice of words arrives as its bytes: taken back eight at a time.
-        let mut words = bytes.chunks_exact(8);
-        for w in &mut words {
-            let mut b = [0u8; 8];
-            b.copy_from_slice(w);
-            self.write_u64(u64::from_le_bytes(b));
-        }
-        for b in words.remainder() {
-            self.write_u64(u64::from(*b));
-        }
-    }
-    fn write_u64(&mut self, w: u64) {
-        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_usize(&mut self, w: usize) {
-        self.write_u64(w as u64);
+        Some(Key { hash: h ^ (h >> 33), words })
     }
 }
 
-type Map<V> = HashMap<Vec<u64>, V, BuildHasherDefault<WordHasher>>;
+impl Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u64(self.hash);
+    }
+}
+
+/// Passes a key's own hash through.
+#[derive(Default)]
+pub struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        // Only `Key` is hashed, through `write_u64`; any other input still hashes.
+        for b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(*b)).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+    }
+    fn write_u64(&mut self, w: u64) {
+        self.0 = w;
+    }
+}
+
+/// What is known of a configuration.
+#[derive(Clone, Copy)]
+enum Known {
+    /// Its danger inputs alone (`Landscape::danger_inputs`).
+    Danger(f64, f64),
+    /// Its sample.
+    Sample(Sample),
+}
 
 /// `inner` with its samples remembered, keyed by the exact bits of the configuration.
 pub struct Memo<L> {
     /// The landscape asked on a miss.
     pub inner: L,
-    samples: Map<Sample>,
-    /// Danger inputs asked for alone (`Landscape::danger_inputs`), where no sample is known.
-    dangers: Map<(f64, f64)>,
-    /// The key being looked up (a buffer: a hit allocates nothing).
-    key: Vec<u64>,
+    known: HashMap<Key, Known, BuildHasherDefault<KeyHasher>>,
     /// Questions answered from memory.
     pub hits: usize,
-}
-
-fn key_into(key: &mut Vec<u64>, parts: &[&[f64]]) {
-    key.clear();
-    key.extend(parts.iter().flat_map(|p| p.iter().map(|v| v.to_bits())));
 }
 
 impl<L: Landscape> Memo<L> {
     /// `inner`, with an empty memory.
     pub fn new(inner: L) -> Memo<L> {
-        Memo { inner, samples: Map::default(), dangers: Map::default(), key: Vec::new(), hits: 0 }
+        let known = HashMap::with_capacity_and_hasher(INITIAL_CAPACITY, Default::default());
+        Memo { inner, known, hits: 0 }
+    }
+
+    fn remember(&mut self, key: Key, k: Known) {
+        if self.known.len() >= MEMO_CAPACITY {
+            self.known.clear();
+        }
+        self.known.insert(key, k);
     }
 }
 
@@ -87,35 +119,34 @@ impl<L: Landscape> Landscape for Memo<L> {
     }
 
     fn sample(&mut self, q: &[f64]) -> Sample {
-        key_into(&mut self.key, &[q]);
-        if let Some(s) = self.samples.get(self.key.as_slice()) {
+        let Some(key) = Key::of(q) else { return self.inner.sample(q) };
+        if let Some(Known::Sample(s)) = self.known.get(&key) {
             self.hits += 1;
             return *s;
         }
+        // Unknown, or known by its danger alone: sampled (the danger inputs agree bit for bit).
         let s = self.inner.sample(q);
-        if self.samples.len() >= MEMO_CAPACITY {
-            self.samples.clear();
-        }
-        self.samples.insert(self.key.clone(), s);
+        self.remember(key, Known::Sample(s));
         s
     }
 
     fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
-        key_into(&mut self.key, &[q]);
-        if let Some(s) = self.samples.get(self.key.as_slice()) {
-            self.hits += 1;
-            return (s.measures.inertia, s.measures.com_distance);
+        let Some(key) = Key::of(q) else { return self.inner.danger_inputs(q) };
+        match self.known.get(&key) {
+            Some(Known::Sample(s)) => {
+                self.hits += 1;
+                (s.measures.inertia, s.measures.com_distance)
+            }
+            Some(Known::Danger(inertia, com)) => {
+                self.hits += 1;
+                (*inertia, *com)
+            }
+            None => {
+                let d = self.inner.danger_inputs(q);
+                self.remember(key, Known::Danger(d.0, d.1));
+                d
+            }
         }
-        if let Some(d) = self.dangers.get(self.key.as_slice()) {
-            self.hits += 1;
-            return *d;
-        }
-        let d = self.inner.danger_inputs(q);
-        if self.dangers.len() >= MEMO_CAPACITY {
-            self.dangers.clear();
-        }
-        self.dangers.insert(self.key.clone(), d);
-        d
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
@@ -186,5 +217,43 @@ mod tests {
         assert_eq!((m.inner.0, m.hits), (2, 2));
         assert_eq!(m.danger_inputs(&[0.5]), m.danger_inputs(&[0.5]));
         assert_eq!((m.inner.0, m.hits), (3, 3));
+        // A configuration known by its danger alone is sampled when its sample is asked for.
+        assert_eq!(m.sample(&[0.5]).measures.obstacle_distance, 0.5);
+        assert_eq!((m.inner.0, m.hits), (4, 3));
+        assert_eq!(m.sample(&[0.5]).measures.obstacle_distance, 0.5);
+        assert_eq!((m.inner.0, m.hits), (4, 4));
+        // -0.0 and 0.0 are different bits: different questions (exactness over reach).
+        m.sample(&[0.0]);
+        m.sample(&[-0.0]);
+        assert_eq!((m.inner.0, m.hits), (6, 4));
+    }
+
+    /// `Line` over more joints than a key holds.
+    struct Wide(Line);
+
+    impl Landscape for Wide {
+        fn dof(&self) -> usize {
+            KEY_JOINTS + 1
+        }
+        fn limits(&self, j: usize) -> (f64, f64) {
+            self.0.limits(j)
+        }
+        fn sample(&mut self, q: &[f64]) -> Sample {
+            self.0.sample(q)
+        }
+        fn edge_is_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+            self.0.edge_is_free(a, b, ca, cb)
+        }
+        fn at_goal(&self, q: &[f64], s: &Sample) -> bool {
+            self.0.at_goal(q, s)
+        }
+    }
+
+    #[test]
+    fn a_configuration_longer_than_a_key_is_asked_every_time_with_the_same_answer() {
+        let mut m = Memo::new(Wide(Line(0)));
+        let q = vec![0.25; KEY_JOINTS + 1];
+        assert_eq!(m.sample(&q), m.sample(&q));
+        assert_eq!((m.inner.0 .0, m.hits), (2, 0));
     }
 }
