@@ -109,6 +109,10 @@ pub struct SceneLandscape<'a> {
     frames: Frames,
     /// The configuration `frames` were computed at (NaN before the first).
     frames_q: Vec<f64>,
+    /// The frames `frames` held before (`prev_frames_q`): an edge's first end was usually
+    /// the configuration measured before its second.
+    prev_frames: Frames,
+    prev_frames_q: Vec<f64>,
     scratch: DistanceScratch,
     /// The problem's obstacles (the environment less the excluded regions), gathered once.
     objects: ObjectRoots,
@@ -138,6 +142,8 @@ impl<'a> SceneLandscape<'a> {
             problem,
             frames: Frames::new(&problem.robot),
             frames_q: vec![f64::NAN; n],
+            prev_frames: Frames::new(&problem.robot),
+            prev_frames_q: vec![f64::NAN; n],
             scratch: DistanceScratch::new(&problem.geometry),
             objects: ObjectRoots::gathered(&problem.environment, &problem.excluded),
             reach: reach_bounds(&problem.robot, &problem.geometry),
@@ -148,6 +154,21 @@ impl<'a> SceneLandscape<'a> {
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             mids: vec![0.0; n * EDGE_DEPTH as usize],
             samples: 0,
+        }
+    }
+
+    /// `frames` at q, the frames they held kept in `prev_frames`; FK only where neither
+    /// holds q (FK is a function of q: the frames are the same bit for bit).
+    fn load_frames(&mut self, q: &[f64]) {
+        if self.frames_q.as_slice() == q {
+            return;
+        }
+        std::mem::swap(&mut self.frames, &mut self.prev_frames);
+        std::mem::swap(&mut self.frames_q, &mut self.prev_frames_q);
+        if self.frames_q.as_slice() != q {
+            forward_kinematics_into(&self.problem.robot, q, &mut self.frames);
+            self.frames_q.clear();
+            self.frames_q.extend_from_slice(q);
         }
     }
 
@@ -238,9 +259,7 @@ impl<'a> SceneLandscape<'a> {
     fn measure(&mut self, q: &[f64], self_collision: bool) -> Sample {
         self.samples += 1;
         let p = self.problem;
-        forward_kinematics_into(&p.robot, q, &mut self.frames);
-        self.frames_q.clear();
-        self.frames_q.extend_from_slice(q);
+        self.load_frames(q);
         let mp = mass_properties(&p.robot, &self.frames);
         let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
         let com_distance =
@@ -373,9 +392,7 @@ impl Landscape for SceneLandscape<'_> {
     fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
         // `measure`'s FK, inertia and CoM distance, bit for bit, without the distance queries.
         let p = self.problem;
-        forward_kinematics_into(&p.robot, q, &mut self.frames);
-        self.frames_q.clear();
-        self.frames_q.extend_from_slice(q);
+        self.load_frames(q);
         let mp = mass_properties(&p.robot, &self.frames);
         let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
         let com_distance =
@@ -389,16 +406,18 @@ impl Landscape for SceneLandscape<'_> {
         if p.self_collision {
             pair_motion_bounds(&p.geometry.self_pairs, &self.link_reach, a, b, &mut self.pair_bounds);
             // b was usually just measured: its frames are still at hand; a's are kept for the
-            // next edge from the same node.
-            if self.frames_q.as_slice() != b {
-                forward_kinematics_into(&p.robot, b, &mut self.frames);
-                self.frames_q.clear();
-                self.frames_q.extend_from_slice(b);
-            }
+            // next edge from the same node (the grid search), or were b's of the edge before
+            // (a path's edges in a row: the frames measured before b's).
+            self.load_frames(b);
             if self.edge_frames_q.as_slice() != a {
-                forward_kinematics_into(&p.robot, a, &mut self.edge_frames);
-                self.edge_frames_q.clear();
-                self.edge_frames_q.extend_from_slice(a);
+                if self.prev_frames_q.as_slice() == a {
+                    std::mem::swap(&mut self.edge_frames, &mut self.prev_frames);
+                    std::mem::swap(&mut self.edge_frames_q, &mut self.prev_frames_q);
+                } else {
+                    forward_kinematics_into(&p.robot, a, &mut self.edge_frames);
+                    self.edge_frames_q.clear();
+                    self.edge_frames_q.extend_from_slice(a);
+                }
             }
             // Pairs certified by their ends alone get a bound of 0: the midpoints skip them.
             let ends = self_motion_ends(
