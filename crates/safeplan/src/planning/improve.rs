@@ -28,6 +28,7 @@ use std::time::Instant;
 use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
+use crate::planning::path_metrics::lerp_into;
 use crate::planning::scene::{Problem, SceneLandscape};
 use crate::planning::segment::{clearance_floor, lerp, span, EPS};
 use crate::planning::settings::PlannerSettings;
@@ -133,12 +134,13 @@ impl EdgeStats {
 }
 
 /// An edge priced by its danger alone (a trial move's first phase): its objective and peak,
-/// and the configurations between its ends, `check_step` apart, still to be certified.
+/// and the configurations between its ends, `check_step` apart, still to be certified (one
+/// after another in one buffer: a trial allocates once per edge, not once per configuration).
 #[derive(Debug, Clone)]
 struct Priced {
     objective: f64,
     max_danger: f64,
-    inner: Vec<Vec<f64>>,
+    inner: Vec<f64>,
 }
 
 impl Priced {
@@ -188,16 +190,19 @@ impl<L: Landscape> Improver<'_, L> {
         let len = span(a.0, b.0);
         let n = (len / self.settings.check_step).ceil().max(1.0) as usize;
         let sub = len / n as f64;
-        let mut out = Priced { objective: 0.0, max_danger: a.1.max(b.1), inner: Vec::with_capacity(n - 1) };
+        let dof = a.0.len();
+        let mut out =
+            Priced { objective: 0.0, max_danger: a.1.max(b.1), inner: Vec::with_capacity((n - 1) * dof) };
         let mut prev = a.1;
         for k in 1..=n {
             let d = if k == n {
                 b.1
             } else {
-                let q = lerp(a.0, b.0, k as f64 / n as f64);
-                let d = self.danger_at(&q);
-                out.inner.push(q);
-                d
+                let at = out.inner.len();
+                out.inner.resize(at + dof, 0.0);
+                // `lerp`'s expression, bit for bit.
+                lerp_into(a.0, b.0, k as f64 / n as f64, &mut out.inner[at..]);
+                self.danger_at(&out.inner[at..])
             };
             out.objective += sub * (0.5 * (prev + d) + self.length_cost);
             out.max_danger = out.max_danger.max(d);
@@ -213,14 +218,16 @@ impl<L: Landscape> Improver<'_, L> {
     /// sampled, each collision-free with a clearance of at least `floor`, each step between
     /// two certified by the landscape's edge check; the least clearance, or `None` at the
     /// first failure. With `price`, the same verdict and stats as `edge`.
-    fn certify(&mut self, a: &Point, b: &Point, inner: &[Vec<f64>], floor: f64) -> Option<f64> {
+    fn certify(&mut self, a: &Point, b: &Point, inner: &[f64], floor: f64) -> Option<f64> {
+        let inner: Vec<&[f64]> = inner.chunks_exact(a.q.len()).collect();
         let mut least = a.s.measures.obstacle_distance.min(b.s.measures.obstacle_distance);
         if a.s.collision || b.s.collision || least < floor {
             return None;
         }
         let mut prev_clear = a.s.measures.obstacle_distance;
         for k in 0..=inner.len() {
-            let (prev, q) = (if k == 0 { &a.q } else { &inner[k - 1] }, inner.get(k).unwrap_or(&b.q));
+            let (prev, q) =
+                (if k == 0 { &a.q[..] } else { inner[k - 1] }, inner.get(k).copied().unwrap_or(&b.q));
             let s = if k == inner.len() { b.s } else { self.land.sample(q) };
             let clear = s.measures.obstacle_distance;
             least = least.min(clear);
