@@ -83,7 +83,7 @@ class PlanResult:
     #: not run: ``iterations`` (trial moves, all candidates), ``accepted``,
     #: ``objective_before`` and ``objective_after`` (the chosen candidate's danger integral
     #: with its length term, ``planning/improve.rs``), ``candidates`` (each a dict: ``origin``
-    #: "searched", "danger_blind", "paper_stages" or "straight", ``improved``,
+    #: "searched", "danger_blind", "paper_stages", "straight" or "goal_posture", ``improved``,
     #: ``length_weight``, ``max_danger``, ``mean_danger``, ``length`` [rad]), ``chosen`` (its
     #: index) and ``origin`` (the chosen one's).
     improvement: dict | None = None

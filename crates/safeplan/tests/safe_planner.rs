@@ -3,8 +3,11 @@
 //! the paper preset, the paper's algorithm alone.
 
 use safeplan::ik::IkSettings;
+use safeplan::planning::backwards::{goal_postures, lowest_danger};
 use safeplan::planning::portfolio::SCOUT_SHARE;
-use safeplan::planning::{plan_best_first, plan_safe, plan_with_backwards, Origin, PlannerSettings, Status};
+use safeplan::planning::{
+    plan_best_first, plan_safe, plan_with_backwards, Goal, Origin, PlannerSettings, Problem, Status,
+};
 
 mod common;
 use common::handover::{cost, problem, START};
@@ -51,4 +54,27 @@ fn the_safe_planner_with_the_paper_preset_is_the_papers_search_alone() {
     assert!(safe.improvement.is_none());
     assert_eq!(safe.result.path, alone.path);
     assert_eq!(safe.result.stage2_index, alone.stage2_index);
+}
+
+#[test]
+fn the_goal_posture_candidate_ends_on_the_least_danger_free_goal_posture() {
+    let (p, s) = (problem(), settings());
+    let c = cost(&p);
+    let ik = IkSettings::default();
+    let postures = goal_postures(&p, &START, &c, &s, &ik).unwrap();
+    let best = lowest_danger(&postures).expect("the hand-over has a free IK solution");
+    assert!(!postures[best].collision);
+    for q in postures.iter().filter(|q| !q.collision) {
+        assert!(postures[best].danger <= q.danger);
+    }
+    // The danger-blind search to it ends exactly on it (a configuration goal's final edge).
+    let goal = Goal::Configuration(postures[best].q.clone());
+    let to = Problem { goal_tolerance: s.tolerance_for(&goal), goal, ..p.clone() };
+    let r = plan_best_first(&to, &START, &c, &s.danger_blind(), s.smoothing_settings().as_ref()).unwrap();
+    assert_eq!(r.status, Status::Solved);
+    assert_eq!(r.path.last(), Some(&postures[best].q));
+    // The safe planner compares it with the others, under the same peak rule.
+    let safe = plan_safe(&p, &START, &c, &s, false, &ik).unwrap();
+    let im = safe.improvement.expect("the default safe planner improves");
+    assert!(im.candidates.iter().any(|c| c.origin == Origin::GoalPosture && c.improved));
 }

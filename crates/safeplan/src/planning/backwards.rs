@@ -73,6 +73,30 @@ fn candidates(problem: &Problem, start: &[f64], cost: &Cost, ik: &IkSettings) ->
         .collect())
 }
 
+/// The IK solutions of a position goal (none for other goals); with the improvement on
+/// (`improve_iterations` > 0), each settled in the goal set first (the improved planner's goal
+/// postures: the lowest danger the goal-set descent reaches from each branch).
+pub fn goal_postures(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    ik: &IkSettings,
+) -> Result<Vec<Candidate>> {
+    let mut cands = candidates(problem, start, cost, ik)?;
+    if settings.improve_iterations > 0 {
+        crate::planning::improve::settle_candidates(problem, cost, settings, &mut cands);
+    }
+    Ok(cands)
+}
+
+/// The index of the collision-free candidate with the lowest danger.
+pub fn lowest_danger(cands: &[Candidate]) -> Option<usize> {
+    (0..cands.len())
+        .filter(|&i| !cands[i].collision)
+        .min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger))
+}
+
 fn forward_only(
     problem: &Problem,
     start: &[f64],
@@ -103,14 +127,8 @@ pub fn plan_with_backwards(
             BackwardsReport { reason: "the goal is beyond the arm's reach".into(), ..Default::default() };
         return Ok((r, report));
     }
-    let mut cands = candidates(problem, start, cost, ik)?;
-    if settings.improve_iterations > 0 {
-        // The improved planner's goal posture: each solution settled in the goal set first.
-        crate::planning::improve::settle_candidates(problem, cost, settings, &mut cands);
-    }
-    let chosen = (0..cands.len())
-        .filter(|&i| !cands[i].collision)
-        .min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger));
+    let cands = goal_postures(problem, start, cost, settings, ik)?;
+    let chosen = lowest_danger(&cands);
     let mut report = BackwardsReport {
         used: false,
         reason: String::new(),

@@ -10,9 +10,16 @@
 //!   improved with the default length weight and with the length priced at its peak
 //!   (`SHORT_LENGTH_WEIGHT`: the shortest route made safer, a short low-danger candidate);
 //! - `straight`: the straight motion from the start through the searched path's stage switch
-//!   (when it has one) to its end, and the straight motion to the danger-blind path's end,
-//!   each only when every leg is collision-free, certified, and keeps the clearance of the
-//!   path it is drawn from (at least min(its least clearance, D_Omin), the smoother's rule).
+//!   (when it has one) to its end, and the straight motions to the danger-blind path's end
+//!   and to the goal posture (below), each only when every leg is collision-free, certified,
+//!   and keeps the clearance of the path it is drawn from (at least min(its least clearance,
+//!   D_Omin), the smoother's rule);
+//! - `goal_posture`: for a position goal, the danger-blind search (improved with both length
+//!   weights) and the two-stage search to the goal posture of least danger (every IK branch
+//!   settled in the goal set, `backwards::goal_postures`), and the straight motion to it. The
+//!   other searches end in whatever posture their route arrives in, and on the safety
+//!   benchmark the peak danger of most paths is their last configuration: a route to the
+//!   least-danger posture lowers the peak where the others cannot.
 //!
 //! Each candidate is improved with `SCOUT_SHARE` of the budget (one improved from the same
 //! input as an earlier one is that one's copy: the improvement is deterministic), the rule
@@ -60,6 +67,8 @@ pub enum Origin {
     PaperStages,
     /// A straight motion to a searched path's end.
     Straight,
+    /// The danger-blind search to the goal posture of least danger.
+    GoalPosture,
 }
 
 impl Origin {
@@ -70,6 +79,7 @@ impl Origin {
             Origin::DangerBlind => "danger_blind",
             Origin::PaperStages => "paper_stages",
             Origin::Straight => "straight",
+            Origin::GoalPosture => "goal_posture",
         }
     }
 }
@@ -308,6 +318,19 @@ fn scout_budget(iterations: usize) -> usize {
     ((iterations as f64 * SCOUT_SHARE).ceil() as usize).clamp(iterations.min(1), iterations)
 }
 
+/// The searches beside the two-stage one, each of the same problem and settings unless said.
+#[derive(Clone, Copy, Default)]
+pub struct Others<'a> {
+    /// The danger-blind search (its peak bounds every choice).
+    pub blind: Option<&'a PlanResult>,
+    /// The two-stage search with the paper's absolute threshold alone.
+    pub paper: Option<&'a PlanResult>,
+    /// The danger-blind search to the goal posture of least danger (a configuration goal).
+    pub posture: Option<&'a PlanResult>,
+    /// The two-stage search to that goal posture.
+    pub staged_posture: Option<&'a PlanResult>,
+}
+
 /// What `max_time` [s] leaves after the search (`spent_ns`) and this pass so far: the plan's
 /// whole wall time stays within it (a positive floor: the improvement then stops at once).
 fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
@@ -315,20 +338,21 @@ fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
 }
 
 /// The portfolio of the module doc, in place: `result` (the two-stage search's plan) becomes
-/// the chosen candidate; `blind` is the danger-blind search's plan of the same problem. Does
-/// nothing (and returns `None`) when `settings.improve_iterations` is 0 (the paper preset) or
-/// neither search solved.
+/// the chosen candidate; `others` are the other searches of the same problem. Does nothing
+/// (and returns `None`) when `settings.improve_iterations` is 0 (the paper preset) or neither
+/// the two-stage nor the danger-blind search solved.
 pub fn improve_plan(
     problem: &Problem,
     cost: &Cost,
     settings: &PlannerSettings,
     result: &mut PlanResult,
-    blind: Option<&PlanResult>,
-    paper: Option<&PlanResult>,
+    others: Others,
 ) -> Result<Option<ImproveReport>> {
     let solved = |r: &PlanResult| r.status == Status::Solved && r.path.len() >= 2;
-    let blind = blind.filter(|b| solved(b));
-    let paper = paper.filter(|b| solved(b));
+    let blind = others.blind.filter(|b| solved(b));
+    let paper = others.paper.filter(|b| solved(b));
+    let posture = others.posture.filter(|b| solved(b));
+    let staged_posture = others.staged_posture.filter(|b| solved(b));
     let searched = solved(result).then_some(&*result);
     if settings.improve_iterations == 0 || (searched.is_none() && blind.is_none()) {
         return Ok(None);
@@ -340,8 +364,11 @@ pub fn improve_plan(
         land: Memo::new(SceneLandscape::new(problem)),
         clock: Instant::now(),
         spent_ns: result.nanoseconds
-            + blind.map_or(0, |b| b.nanoseconds)
-            + paper.map_or(0, |b| b.nanoseconds),
+            + [blind, paper, posture, staged_posture]
+                .into_iter()
+                .flatten()
+                .map(|b| b.nanoseconds)
+                .sum::<u64>(),
         iterations: 0,
         accepted: 0,
         entries: Vec::new(),
@@ -377,7 +404,14 @@ pub fn improve_plan(
         // The short low-danger candidate: the shortest route, its length priced at its peak.
         pf.add_weighted(Origin::DangerBlind, &b.path, None, false, SHORT_LENGTH_WEIGHT)?;
     }
-    for p in [searched, blind].into_iter().flatten() {
+    if let Some(p) = posture {
+        pf.add(Origin::GoalPosture, &p.path, None, false)?;
+        pf.add_weighted(Origin::GoalPosture, &p.path, None, false, SHORT_LENGTH_WEIGHT)?;
+    }
+    if let Some(p) = staged_posture {
+        pf.add(Origin::GoalPosture, &p.path, p.stage2_index, true)?;
+    }
+    for p in [searched, blind, posture].into_iter().flatten() {
         let via = p.stage2_index.filter(|&i| i > 0 && i + 1 < p.path.len()).map(|i| p.path[i].as_slice());
         let (start, end) = (&p.path[0], &p.path[p.path.len() - 1]);
         pf.straight(start, via, end, p.along_path.min_clearance)?;
@@ -406,7 +440,7 @@ pub fn improve_plan(
     result.stage2_index = entry.anchor;
     result.along_path = entry.along;
     result.status = Status::Solved;
-    for b in [blind, paper].into_iter().flatten() {
+    for b in [blind, paper, posture, staged_posture].into_iter().flatten() {
         result.expansions += b.expansions;
         result.evaluations += b.evaluations;
     }

@@ -5,11 +5,11 @@
 use crate::cost::Cost;
 use crate::error::Result;
 use crate::ik::IkSettings;
-use crate::planning::backwards::{plan_with_backwards, BackwardsReport};
+use crate::planning::backwards::{goal_postures, lowest_danger, plan_with_backwards, BackwardsReport};
 use crate::planning::plan::plan_best_first;
-use crate::planning::portfolio::{improve_plan, ImproveReport};
+use crate::planning::portfolio::{improve_plan, ImproveReport, Others};
 use crate::planning::result::{PlanResult, Status};
-use crate::planning::scene::Problem;
+use crate::planning::scene::{Goal, Problem};
 use crate::planning::settings::PlannerSettings;
 
 /// What the safe planner returns.
@@ -59,6 +59,54 @@ pub fn plan_safe(
     } else {
         None
     };
-    let improvement = improve_plan(problem, cost, settings, &mut result, Some(&blind), paper.as_ref())?;
+    // The lowest-danger goal posture (ours): the peak of most paths is at their end, where the
+    // searches arrive in whatever posture the route gives; the danger-blind route to the goal
+    // posture of least danger (every IK branch settled in the goal set) is one more candidate.
+    let spent = blind.nanoseconds + paper.as_ref().map_or(0, |p| p.nanoseconds);
+    let left = (left - spent as f64 * 1e-9).max(f64::MIN_POSITIVE);
+    let posture = posture_plan(problem, start, cost, settings, report.as_ref(), ik, left)?;
+    let others = Others {
+        blind: Some(&blind),
+        paper: paper.as_ref(),
+        posture: posture.as_ref().map(|p| &p.0),
+        staged_posture: posture.as_ref().map(|p| &p.1),
+    };
+    let improvement = improve_plan(problem, cost, settings, &mut result, others)?;
     Ok(SafePlan { result, backwards: report, improvement })
+}
+
+/// The danger-blind and the two-stage search (within `max_time` [s] together) from `start` to
+/// the collision-free goal posture of least danger of a position goal: the backwards search's
+/// settled IK solutions when it ran, else those found here. `None` for other goals or when no
+/// posture is free.
+fn posture_plan(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    backwards: Option<&BackwardsReport>,
+    ik: &IkSettings,
+    max_time: f64,
+) -> Result<Option<(PlanResult, PlanResult)>> {
+    if !matches!(problem.goal, Goal::Position(_)) {
+        return Ok(None);
+    }
+    let found;
+    let cands = match backwards {
+        Some(b) if !b.candidates.is_empty() => &b.candidates,
+        _ => {
+            found = goal_postures(problem, start, cost, settings, ik)?;
+            &found
+        }
+    };
+    let Some(i) = lowest_danger(cands) else { return Ok(None) };
+    let goal = Goal::Configuration(cands[i].q.clone());
+    let to_posture = Problem { goal_tolerance: settings.tolerance_for(&goal), goal, ..problem.clone() };
+    let smoothing = settings.smoothing_settings();
+    let blind = PlannerSettings { max_time, ..settings.danger_blind() };
+    let blind = plan_best_first(&to_posture, start, cost, &blind, smoothing.as_ref())?;
+    let left = (max_time - blind.nanoseconds as f64 * 1e-9).max(f64::MIN_POSITIVE);
+    let staged = PlannerSettings { max_time: left, ..settings.clone() };
+    let staged = plan_best_first(&to_posture, start, cost, &staged, smoothing.as_ref())?;
+    Ok(Some((blind, staged)))
 }
