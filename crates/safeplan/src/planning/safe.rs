@@ -27,7 +27,8 @@ pub struct SafePlan {
 /// backwards search of Sec. 4 when `backwards`, else forwards only) and its smoother; then,
 /// when `settings.improve_iterations` > 0, the danger-blind search of the same problem and,
 /// with a relative stage-1 threshold, the two-stage search with the paper's threshold alone,
-/// each with what `max_time` leaves, and the portfolio of improved candidates (`planning::portfolio`),
+/// and, for a position goal, the danger-blind and the two-stage search to its goal posture of
+/// least danger (`posture_plan`), each with what `max_time` leaves, and the portfolio of improved candidates (`planning::portfolio`),
 /// whose choice never has a higher dense peak danger than the danger-blind plan. With
 /// `improve_iterations` = 0 (`PlannerSettings::paper`) this is the paper's algorithm alone.
 pub fn plan_safe(
