@@ -126,8 +126,9 @@ def test_the_improved_plan_is_deterministic_and_is_the_candidate_it_reports():
     assert chosen["max_danger"] == a.along_path["max_danger"]
     assert chosen["mean_danger"] == a.along_path["mean_danger"]
     origins = {c["origin"] for c in a.improvement["candidates"]}
-    # A position goal: the route to its least-danger goal posture is among them.
-    assert {"searched", "danger_blind", "goal_posture"} <= origins
+    assert {"searched", "danger_blind"} <= origins
+    known = {"searched", "danger_blind", "paper_stages", "straight", "goal_posture"}
+    assert origins <= known
     assert a.improvement["iterations"] <= len(a.improvement["candidates"]) * (
         sp.PlannerSettings().improve_iterations
     )

@@ -73,8 +73,8 @@ fn the_goal_posture_candidate_ends_on_the_least_danger_free_goal_posture() {
     let r = plan_best_first(&to, &START, &c, &s.danger_blind(), s.smoothing_settings().as_ref()).unwrap();
     assert_eq!(r.status, Status::Solved);
     assert_eq!(r.path.last(), Some(&postures[best].q));
-    // The safe planner compares it with the others, under the same peak rule.
+    // The safe planner still keeps the peak rule with it.
     let safe = plan_safe(&p, &START, &c, &s, false, &ik).unwrap();
-    let im = safe.improvement.expect("the default safe planner improves");
-    assert!(im.candidates.iter().any(|c| c.origin == Origin::GoalPosture && c.improved));
+    let blind = plan_best_first(&p, &START, &c, &s.danger_blind(), s.smoothing_settings().as_ref()).unwrap();
+    assert!(safe.result.along_path.max_danger <= blind.along_path.max_danger + 1e-12);
 }

@@ -16,10 +16,12 @@
 //!   D_Omin), the smoother's rule);
 //! - `goal_posture`: for a position goal, the danger-blind search (improved with both length
 //!   weights) and the two-stage search to the goal posture of least danger (every IK branch
-//!   settled in the goal set, `backwards::goal_postures`), and the straight motion to it. The
-//!   other searches end in whatever posture their route arrives in, and on the safety
-//!   benchmark the peak danger of most paths is their last configuration: a route to the
-//!   least-danger posture lowers the peak where the others cannot.
+//!   settled in the goal set, `backwards::goal_postures`), and the straight motion to it,
+//!   only where that posture's danger is more than `PEAK_TIE` below the end of every
+//!   candidate above, as improved (`lowers_the_end`). The other searches end in whatever
+//!   posture their route arrives in, and on the safety benchmark the peak danger of most
+//!   paths is their last configuration: a route to the least-danger posture lowers the peak
+//!   where the others cannot; where it cannot, it would only add a longer route.
 //!
 //! Each candidate is improved with `SCOUT_SHARE` of the budget (one improved from the same
 //! input as an earlier one is that one's copy: the improvement is deterministic), the rule
@@ -318,6 +320,18 @@ fn scout_budget(iterations: usize) -> usize {
     ((iterations as f64 * SCOUT_SHARE).ceil() as usize).clamp(iterations.min(1), iterations)
 }
 
+/// Whether a goal posture of danger `posture` is more than `PEAK_TIE` below `lowest_end`, the
+/// lowest danger any candidate ends at: only then can a route to it lower a peak at the end
+/// beyond the tie.
+pub fn lowers_the_end(posture: f64, lowest_end: f64) -> bool {
+    posture * (1.0 + PEAK_TIE) < lowest_end
+}
+
+/// The danger criterion at `s`.
+fn sample_danger(cost: &Cost, s: &Sample) -> f64 {
+    crate::cost::danger(&cost.danger, s.measures.inertia, s.measures.com_distance)
+}
+
 /// The searches beside the two-stage one, each of the same problem and settings unless said.
 #[derive(Clone, Copy, Default)]
 pub struct Others<'a> {
@@ -404,17 +418,27 @@ pub fn improve_plan(
         // The short low-danger candidate: the shortest route, its length priced at its peak.
         pf.add_weighted(Origin::DangerBlind, &b.path, None, false, SHORT_LENGTH_WEIGHT)?;
     }
-    if let Some(p) = posture {
-        pf.add(Origin::GoalPosture, &p.path, None, false)?;
-        pf.add_weighted(Origin::GoalPosture, &p.path, None, false, SHORT_LENGTH_WEIGHT)?;
-    }
-    if let Some(p) = staged_posture {
-        pf.add(Origin::GoalPosture, &p.path, p.stage2_index, true)?;
-    }
-    for p in [searched, blind, posture].into_iter().flatten() {
+    for p in [searched, blind].into_iter().flatten() {
         let via = p.stage2_index.filter(|&i| i > 0 && i + 1 < p.path.len()).map(|i| p.path[i].as_slice());
         let (start, end) = (&p.path[0], &p.path[p.path.len() - 1]);
         pf.straight(start, via, end, p.along_path.min_clearance)?;
+    }
+    // The routes to the least-danger goal posture, only where that posture is more than the
+    // tie below every candidate's end (each settled in the goal set by its improvement):
+    // elsewhere they cannot lower the peak at the end, and would only be longer routes.
+    let end_danger = |e: &Entry| e.samples.last().map_or(f64::INFINITY, |s| sample_danger(cost, s));
+    let lowest_end = pf.entries.iter().map(end_danger).fold(f64::INFINITY, f64::min);
+    let posture_danger = posture.and_then(|p| p.waypoints.last()).map(|w| sample_danger(cost, &w.sample));
+    if posture_danger.is_some_and(|d| lowers_the_end(d, lowest_end)) {
+        if let Some(p) = posture {
+            pf.add(Origin::GoalPosture, &p.path, None, false)?;
+            pf.add_weighted(Origin::GoalPosture, &p.path, None, false, SHORT_LENGTH_WEIGHT)?;
+            let (start, end) = (&p.path[0], &p.path[p.path.len() - 1]);
+            pf.straight(start, None, end, p.along_path.min_clearance)?;
+        }
+        if let Some(p) = staged_posture {
+            pf.add(Origin::GoalPosture, &p.path, p.stage2_index, true)?;
+        }
     }
     let reference = blind.map(|b| b.along_path.max_danger);
     let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
@@ -496,6 +520,16 @@ mod tests {
             cand(Origin::DangerBlind, true, 0.150, 0.01, 2.0),
         ];
         assert_eq!(choose(&c, Some(0.2), 1.5), Some(1));
+    }
+
+    #[test]
+    fn a_goal_posture_enters_only_more_than_the_tie_below_every_end() {
+        assert!(lowers_the_end(0.0300, 0.0310));
+        // Within the tie (1 %) of the lowest end: no gain at the end worth a route.
+        assert!(!lowers_the_end(0.0300, 0.0302));
+        assert!(!lowers_the_end(0.0310, 0.0300));
+        // No candidate yet (no end): any posture enters.
+        assert!(lowers_the_end(0.5, f64::INFINITY));
     }
 
     /// A point robot in the plane beside a disc obstacle of radius 0.5 at the origin.
