@@ -284,16 +284,23 @@ def test_episodes_are_deterministic_per_seed(handover):
     assert a.actions == b.actions and a.summary == b.summary
 
 
-def test_switching_paths_never_jumps_in_q_or_qd():
-    """Replanned paths, a deviation and the hold there (puma_person, a seated person whose
-    handover goal is inside S_p: the full loop without power and force limiting replans and
-    deviates), each a new follower from rest."""
+@pytest.mark.parametrize("replans", ["found", "never"])
+def test_switching_paths_never_jumps_in_q_or_qd(replans):
+    """puma_person, a seated person reaching, the full loop without power and force limiting
+    (its handover goal is inside S_p): with the loop's replanner it switches to replanned
+    paths; with a replanner that finds nothing it deviates, holds and returns. Each switch
+    is a new follower from rest, and none jumps in q or qd."""
     plan = _plan("puma_person")
     robot = plan.scene_file.scene.robot
     lim = robot.limits
     stream = online.scripted_motion("reach", plan.scene_file.scene.humans[0], 0, 40.0)
-    ep = run_episode(plan, stream, "full", settings=SafetySettings(pfl="off"), max_time=33.0)
-    assert {"deviate", "hold"} <= set(ep.actions) and ep.summary["switches"] >= 1
+    replanner = Replanner(lambda start, context: None) if replans == "never" else None
+    settings = SafetySettings(pfl="off")
+    ep = run_episode(plan, stream, "full", settings=settings, replanner=replanner, max_time=34.0)
+    if replans == "found":
+        assert ep.summary["switches"] >= 1
+    else:
+        assert {"deviate", "hold", "return"} <= set(ep.actions)
     q, qd = ep.log["q"], ep.log["qd"]
     assert (np.abs(np.diff(q, axis=0)) <= np.array(lim["max_velocity"]) * 0.01 * 1.01).all()
     assert (np.abs(np.diff(qd, axis=0)) <= np.array(lim["max_acceleration"]) * 0.01 * 1.01).all()
