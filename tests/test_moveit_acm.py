@@ -211,3 +211,14 @@ def test_the_matrix_and_its_defaults_round_trip(tmp_path):
     moveit.write_scene(tmp_path / "scene.yaml", scene.obstacles, scene.allowed_contacts)
     again = moveit.read_scene(tmp_path / "scene.yaml")
     assert again.contacts(robot.link_names) == scene.allowed_contacts
+
+
+def test_a_builtin_robot_warns_that_link_object_entries_are_not_applied(tmp_path):
+    """As its link pairs: a built-in robot's links are not the matrix's URDF names, so a
+    scene file loads, warns, and applies no contact (it used to load, and must still)."""
+    box = Obstacle("box", (Box([2.0, 2.0, 0.5], [0.1, 0.1, 0.1]),))
+    moveit.write_scene(tmp_path / "acm.yaml", [box], [("box", "link1")])
+    (tmp_path / "s.toml").write_text('[robot]\nbuiltin = "puma560"\n[moveit]\nscene = "acm.yaml"\n')
+    with pytest.warns(UserWarning, match=r"link-object entries \[\('box', 'link1'\)\] are not"):
+        sf = load_scene(tmp_path / "s.toml")
+    assert sf.scene.allowed_contacts == []

@@ -197,12 +197,13 @@ class SafePlanner(_BestFirstBase):
     with the backwards search of Sec. 4 for goals among obstacles, then (ours) a portfolio of
     candidate paths (``planning/portfolio.rs``): the searched one, the danger-blind search's
     (``BestFirstPlanner`` with the same settings), the two-stage search with the paper's
-    threshold alone, and free straight legs, each through the anytime improvement
-    (``settings.improve_iterations``: danger-aware shortcuts and coordinate descent that never
-    raise the peak danger, uncertify an edge or move the start). The plan returned never has a
-    higher dense peak danger than the danger-blind plan's, is at most
-    ``settings.length_bound`` times as long as the shortest candidate, and has the lowest peak
-    among those (within 1 %, then the lowest mean). ``SafePlanner.paper()`` is the paper's
+    threshold alone, free straight legs, and, for a position goal, the danger-blind and the
+    two-stage search to the goal posture of least danger, each through the anytime
+    improvement (``settings.improve_iterations``: danger-aware shortcuts, gradient and
+    coordinate descent that never raise the peak danger, uncertify an edge or move the start).
+    The plan returned never has a higher dense peak danger than the danger-blind plan's, is at
+    most ``settings.length_bound`` times as long as the shortest candidate, and has the lowest
+    peak among those (within 1 %, then the lowest mean). ``SafePlanner.paper()`` is the paper's
     algorithm exactly as published (no portfolio, no improvement).
 
     criterion: "product" (eqs. 5-8) or "sum" (eqs. 2-4); None = ``cost.criterion`` (the

@@ -1072,6 +1072,13 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     wanted = "floor" in model.model_fields_set or not moveit_world
     floor = _floor_height(model) if model.floor.enabled and wanted else None
     contacts = [] if moveit_scene is None else moveit_scene.contacts(robot.link_names)
+    if contacts and model.robot.urdf is None:  # as the link pairs (``_robot``)
+        warnings.warn(
+            f"moveit.scene: the allowed collision matrix's link-object entries {contacts} are "
+            "not applied: they are read as URDF link names and the robot is not from a URDF",
+            stacklevel=2,
+        )
+        contacts = []
     try:
         scene = _guard(
             "robot", model.robot.builtin, Scene, robot, humans, obstacles,

@@ -38,8 +38,10 @@ puma_person's is 0.037 m from the seated person's thigh, S_p at rest 0.072 m. So
 person keeps still (measured speed <= ``SafetySettings.still_speed``), is not touched, and
 the segment is interactive ("interactive", the default; "always": every segment), a speed
 factor whose stop does not keep S_p is still allowed when (1) at that factor the fastest link
-ball over the path ahead the stop covers moves no faster than v_max of the nearest body region
-(m_R the effective mass at the nearest ball toward it, as ``SafetySettings.robot_mass`` says),
+ball over the path ahead the stop covers, plus the person's measured speed (the relative
+speed of A.3.2), stays within v_max of the nearest body region (m_R the effective mass at the
+nearest ball toward it, as ``SafetySettings.robot_mass`` says; a region the body model does
+not name has no v_max, and no PFL),
 and (2) the stop still lands with the path's balls farther than v_h (T_r + T_s) + Z_r from the
 person: their measured travel while the robot reacts and stops, and the robot's position
 error. Left out are Z_d, C and the floor of the measured speed: where the person may be beyond
@@ -313,7 +315,7 @@ class Executive:
                 a.human_speed * (sep.reaction_time + w[1]) + sep.robot_uncertainty for w in wins
             ]
             pfl_ok = [
-                c > s and r * v <= a.v_max
+                c > s and r * v + a.human_speed <= a.v_max
                 for c, s, r, v in zip(closest, pfl_need, speeds, fastest, strict=True)
             ]
             allowed = [o or p for o, p in zip(ok, pfl_ok, strict=True)]
@@ -327,9 +329,12 @@ class Executive:
 
     def _pfl_applies(self, a, still: bool) -> bool:
         """Power and force limiting may stand in for the S_p stop here: the full loop, the
-        segment as ``SafetySettings.pfl`` says, the person keeping still, no contact now."""
+        segment as ``SafetySettings.pfl`` says, the person keeping still, no contact now, and
+        the nearest region one the ISO body model names (a finite v_max; else no PFL)."""
         mode = self.safety.settings.pfl
         if self.kind != "full" or mode == "off" or not still or not a.distance > 0.0:
+            return False
+        if not math.isfinite(a.v_max):
             return False
         if mode == "interactive":
             return self.segment < len(self.interactive) and self.interactive[self.segment]

@@ -8,6 +8,7 @@ use crate::cost::{danger, Cost, Weights};
 use crate::error::Result;
 use crate::ik::{solve_all, IkGoal, IkSettings};
 use crate::planning::best_first::best_first;
+pub use crate::planning::goal_candidate::Candidate;
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::measure_along;
 use crate::planning::plan::{plan_best_first, unreachable};
@@ -15,19 +16,6 @@ use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Posture, Problem, SceneLandscape};
 use crate::planning::settings::PlannerSettings;
 use crate::planning::smoothing::SmoothingSettings;
-
-/// One IK solution of the goal with what decided the choice.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Candidate {
-    /// The configuration.
-    pub q: Vec<f64>,
-    /// Its danger criterion.
-    pub danger: f64,
-    /// Its obstacle distance D_O [m].
-    pub clearance: f64,
-    /// Whether it collides (then it is never chosen).
-    pub collision: bool,
-}
 
 /// What the combined search did (Fig. 4).
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -27,6 +27,7 @@ use std::time::Instant;
 
 use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
+use crate::planning::goal_candidate::Candidate;
 use crate::planning::landscape::{Landscape, Sample};
 use crate::planning::path_metrics::lerp_into;
 use crate::planning::scene::{Problem, SceneLandscape};
@@ -855,7 +856,7 @@ pub fn settle_candidates(
     problem: &Problem,
     cost: &Cost,
     settings: &PlannerSettings,
-    cands: &mut [crate::planning::backwards::Candidate],
+    cands: &mut [Candidate],
 ) {
     let mut land = SceneLandscape::new(problem);
     for c in cands.iter_mut().filter(|c| !c.collision) {

@@ -15,7 +15,8 @@ pub const MEMO_CAPACITY: usize = 1 << 18;
 /// Ours: the memory's room at the start (a plan of the PUMA hand-over keeps some 10^4-10^5
 /// configurations: growing from nothing rehashed them a dozen times).
 const INITIAL_CAPACITY: usize = 1 << 14;
-/// Joints a key holds inline; a landscape with more is not remembered (asked every time).
+/// Ours: joints a key holds inline (the 7-DoF arms and one more); a landscape with more is not
+/// remembered (asked every time).
 pub const KEY_JOINTS: usize = 8;
 
 /// The exact bits of a configuration (unused joints 0) and their hash, computed once: the

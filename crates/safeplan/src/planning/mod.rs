@@ -6,6 +6,7 @@
 
 pub mod backwards;
 pub mod best_first;
+pub mod goal_candidate;
 pub mod improve;
 pub mod landscape;
 pub mod memo;

@@ -2,6 +2,8 @@
 //! backwards search of Sec. 4), then the portfolio of improved candidates (`portfolio`). Above
 //! `plan` and `backwards`, so neither imports the other's caller.
 
+use std::time::Instant;
+
 use crate::cost::Cost;
 use crate::error::Result;
 use crate::ik::IkSettings;
@@ -78,8 +80,8 @@ pub fn plan_safe(
 
 /// The danger-blind and the two-stage search (within `max_time` [s] together) from `start` to
 /// the collision-free goal posture of least danger of a position goal: the backwards search's
-/// settled IK solutions when it ran, else those found here. `None` for other goals or when no
-/// posture is free.
+/// settled IK solutions when it ran, else those found here (their time is in the danger-blind
+/// result's `nanoseconds`). `None` for other goals or when no posture is free.
 fn posture_plan(
     problem: &Problem,
     start: &[f64],
@@ -92,6 +94,7 @@ fn posture_plan(
     if !matches!(problem.goal, Goal::Position(_)) {
         return Ok(None);
     }
+    let clock = Instant::now();
     let found;
     let cands = match backwards {
         Some(b) if !b.candidates.is_empty() => &b.candidates,
@@ -101,11 +104,15 @@ fn posture_plan(
         }
     };
     let Some(i) = lowest_danger(cands) else { return Ok(None) };
+    // Finding the posture counts against the budget, as the danger-blind search's time.
+    let found_ns = clock.elapsed().as_nanos() as u64;
+    let max_time = (max_time - found_ns as f64 * 1e-9).max(f64::MIN_POSITIVE);
     let goal = Goal::Configuration(cands[i].q.clone());
     let to_posture = Problem { goal_tolerance: settings.tolerance_for(&goal), goal, ..problem.clone() };
     let smoothing = settings.smoothing_settings();
     let blind = PlannerSettings { max_time, ..settings.danger_blind() };
-    let blind = plan_best_first(&to_posture, start, cost, &blind, smoothing.as_ref())?;
+    let mut blind = plan_best_first(&to_posture, start, cost, &blind, smoothing.as_ref())?;
+    blind.nanoseconds += found_ns;
     let left = (max_time - blind.nanoseconds as f64 * 1e-9).max(f64::MIN_POSITIVE);
     let staged = PlannerSettings { max_time: left, ..settings.clone() };
     let staged = plan_best_first(&to_posture, start, cost, &staged, smoothing.as_ref())?;
