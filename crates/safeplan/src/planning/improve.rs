@@ -1177,6 +1177,82 @@ mod tests {
         }
     }
 
+    /// `price` then `certify` against `edge` on one landscape: random edges near the obstacle
+    /// and the person, random limits and clearance floors; the same verdict, and where both
+    /// accept, the same objective, peak and least clearance, bit for bit. Returns the
+    /// (accepted, refused) counts.
+    fn two_phases_agree_with_edge<L: Landscape>(land: &mut L, seed: u64) -> (usize, usize) {
+        let c = cost();
+        let mut im = Improver {
+            land,
+            cost: &c,
+            settings: settings(false),
+            points: Vec::new(),
+            edges: Vec::new(),
+            anchor: None,
+            peak: f64::INFINITY,
+            length_cost: LENGTH_WEIGHT * 0.7,
+            influence: c.influence_distance,
+            used: 0,
+            accepted: 0,
+            clock: Instant::now(),
+        };
+        let mut rng = crate::math::SplitMix64(seed);
+        let mut between = |lo: f64, hi: f64| lo + (hi - lo) * rng.unit();
+        let (mut accepted, mut refused) = (0, 0);
+        for _ in 0..1000 {
+            let qa = vec![between(-0.5, 2.5), between(-1.0, 1.5)];
+            let reach = between(0.0, 0.6);
+            let qb = vec![qa[0] + between(-reach, reach), qa[1] + between(-reach, reach)];
+            let (a, b) = (im.point(qa), im.point(qb));
+            let open = im.edge(&a, &b, &Limit::open(f64::INFINITY));
+            // Each bound either open or drawn around the open edge's own value.
+            let mut limit = Limit::open(f64::INFINITY);
+            if between(0.0, 1.0) < 0.5 {
+                limit.max_danger = open.max_danger * between(0.8, 1.2);
+            }
+            if between(0.0, 1.0) < 0.5 {
+                limit.objective = open.objective * between(0.8, 1.2);
+            }
+            let ends = a.s.measures.obstacle_distance.min(b.s.measures.obstacle_distance);
+            let coin = between(0.0, 1.0);
+            if coin < 0.25 {
+                limit.min_clearance = open.min_clearance * between(0.8, 1.2);
+            } else if coin < 0.5 {
+                // Below the ends' clearance: a configuration between them must decide.
+                limit.min_clearance = ends * between(0.0, 1.1);
+            }
+            let one = im.edge(&a, &b, &limit);
+            let two = im
+                .price((&a.q, a.danger), (&b.q, b.danger), &limit)
+                .and_then(|p| im.certify(&a, &b, &p.inner, limit.min_clearance).map(|c| (p, c)));
+            assert_eq!(one.free, two.is_some(), "{:?} -> {:?} under {limit:?}: {one:?}", a.q, b.q);
+            match two {
+                Some((p, clear)) => {
+                    let st = EdgeStats { min_clearance: clear, ..p.stats() };
+                    assert_eq!(one.objective.to_bits(), st.objective.to_bits());
+                    assert_eq!(one.max_danger.to_bits(), st.max_danger.to_bits());
+                    assert_eq!(one.min_clearance.to_bits(), st.min_clearance.to_bits());
+                    assert!(Improver::<L>::accepts(&limit, &one) == Improver::<L>::accepts(&limit, &st));
+                    accepted += 1;
+                }
+                None => refused += 1,
+            }
+        }
+        (accepted, refused)
+    }
+
+    #[test]
+    fn pricing_then_certifying_an_edge_gives_the_verdict_and_stats_of_one_full_pass() {
+        for seed in 0..4u64 {
+            // The plane's own `danger_inputs` (a sample), then the counted plane's (none).
+            let (a1, r1) = two_phases_agree_with_edge(&mut plane(), seed);
+            let (a2, r2) = two_phases_agree_with_edge(&mut Counted(plane(), 0), seed);
+            assert!(a1 > 40 && r1 > 40, "seed {seed}: {a1} accepted, {r1} refused");
+            assert_eq!((a1, r1), (a2, r2));
+        }
+    }
+
     #[test]
     fn a_budget_of_zero_trials_leaves_the_path_as_it_was_but_cut_at_the_grid_step() {
         let (mut land, path, samples) = cases().next().unwrap();
