@@ -255,15 +255,23 @@ impl<'a> SceneLandscape<'a> {
             && self.edge_free_at((mid, b), (cm, cb), (sm, sb), 0.5 * len, depth - 1, rest)
     }
 
-    /// Measures at q, self-collision included when `self_collision`.
-    fn measure(&mut self, q: &[f64], self_collision: bool) -> Sample {
-        self.samples += 1;
+    /// The frames at q loaded, the danger's inputs there: the inertia measure and the least
+    /// distance from the robot's CoM to a person's (`measure` and `danger_inputs` share it).
+    fn danger_measures(&mut self, q: &[f64]) -> (f64, f64) {
         let p = self.problem;
         self.load_frames(q);
         let mp = mass_properties(&p.robot, &self.frames);
         let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
         let com_distance =
             p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
+        (inertia, com_distance)
+    }
+
+    /// Measures at q, self-collision included when `self_collision`.
+    fn measure(&mut self, q: &[f64], self_collision: bool) -> Sample {
+        self.samples += 1;
+        let p = self.problem;
+        let (inertia, com_distance) = self.danger_measures(q);
         let poses = &self.frames.links[1..];
         // As `robot_distance`, with the obstacles gathered in `new`.
         let mut d =
@@ -390,14 +398,8 @@ impl Landscape for SceneLandscape<'_> {
     }
 
     fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
-        // `measure`'s FK, inertia and CoM distance, bit for bit, without the distance queries.
-        let p = self.problem;
-        self.load_frames(q);
-        let mp = mass_properties(&p.robot, &self.frames);
-        let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
-        let com_distance =
-            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
-        (inertia, com_distance)
+        // `measure`'s own FK, inertia and CoM distance, without the distance queries.
+        self.danger_measures(q)
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
