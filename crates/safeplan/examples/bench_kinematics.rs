@@ -16,13 +16,8 @@ const N: usize = 100_000;
 
 fn main() {
     let robot = puma560().expect("built-in model is valid");
-    let mut state = 12345u64;
-    let q: Vec<f64> = (0..N * 6)
-        .map(|_| {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 5.0
-        })
-        .collect();
+    let mut rng = safeplan::math::Lcg(12345);
+    let q: Vec<f64> = (0..N * 6).map(|_| (rng.unit() - 0.5) * 5.0).collect();
     let mut out = Buffers::new(N);
     if std::env::args().any(|a| a == "--callgrind") {
         kernel(&robot, &q, &mut out);

@@ -296,9 +296,11 @@ impl Pose {
 }
 
 /// A 64-bit linear congruential generator (Knuth's MMIX multiplier and increment): the
-/// seeded draws of the engine's sampled checks, the same numbers on every platform.
+/// seeded draws of the engine's sampled checks, the same numbers on every platform. Public for
+/// the crate's own tests and examples (the same draws there), not part of the API.
+#[doc(hidden)]
 #[derive(Debug, Clone)]
-pub(crate) struct Lcg(pub u64);
+pub struct Lcg(pub u64);
 
 impl Lcg {
     /// The next draw, uniform in [0, 1) (the state's top 53 bits).
@@ -310,9 +312,11 @@ impl Lcg {
 }
 
 /// SplitMix64 (Steele, Lea and Flood 2014): the generator of the searches and solvers whose
-/// settings give a seed, the same numbers on every platform.
+/// settings give a seed, the same numbers on every platform. Public for the crate's own tests
+/// and examples (the same draws there), not part of the API.
+#[doc(hidden)]
 #[derive(Debug, Clone)]
-pub(crate) struct SplitMix64(pub u64);
+pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
     /// The next 64 random bits.

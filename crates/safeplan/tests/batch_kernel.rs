@@ -19,13 +19,8 @@ const CONFIGURATIONS: usize = 2_003;
 const SPREAD: f64 = 4.0;
 
 fn random_q(dof: usize, n: usize, seed: u64) -> Vec<f64> {
-    let mut state = seed;
-    (0..n * dof)
-        .map(|_| {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * SPREAD
-        })
-        .collect()
+    let mut rng = safeplan::math::Lcg(seed);
+    (0..n * dof).map(|_| (rng.unit() * 2.0 - 1.0) * SPREAD).collect()
 }
 
 fn assert_batch_equals_scalar_path(robot: &Robot, q: &[f64]) {

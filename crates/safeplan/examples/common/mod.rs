@@ -30,20 +30,13 @@ pub fn machine() -> String {
 /// `n` configurations of `robot` uniform within its joint limits (SplitMix64 from `seed`).
 #[allow(dead_code)] // not every example draws its configurations here (bench_kinematics)
 pub fn configurations(robot: &safeplan::Robot, n: usize, seed: u64) -> Vec<f64> {
-    let mut state = seed;
-    let mut unit = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = safeplan::math::SplitMix64(seed);
     (0..n)
         .flat_map(|_| {
             robot
                 .joints
                 .iter()
-                .map(|j| j.limits.lower + (j.limits.upper - j.limits.lower) * unit())
+                .map(|j| j.limits.lower + (j.limits.upper - j.limits.lower) * rng.unit())
                 .collect::<Vec<_>>()
         })
         .collect()

@@ -4,20 +4,19 @@
 
 pub mod handover;
 
-use safeplan::math::Vec3;
+use safeplan::math::{SplitMix64, Vec3};
 use safeplan::robot::Robot;
 
-/// SplitMix64: a small seeded generator, so the cases are the same on every run and the tests
+/// The engine's SplitMix64 from a seed, so the cases are the same on every run and the tests
 /// need no crate.
 pub struct Rng(pub u64);
 
 impl Rng {
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        let mut g = SplitMix64(self.0);
+        let z = g.next_u64();
+        self.0 = g.0;
+        z
     }
     /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
