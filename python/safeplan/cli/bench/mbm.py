@@ -112,6 +112,18 @@ def _robots(build):
     return robot_for
 
 
+def _scene(ms: moveit.MoveItScene, robot, levels: int, humans=(), obstacles=None) -> Scene:
+    """Our scene of MoveIt scene ``ms`` for ``robot``: its obstacles (or ``obstacles``), with
+    the (obstacle, link) contacts its matrix allows."""
+    return Scene(
+        robot,
+        humans=humans,
+        obstacles=ms.obstacles if obstacles is None else obstacles,
+        levels=levels,
+        allowed_contacts=ms.contacts(robot.link_names),
+    )
+
+
 def run(data: Path, families, count: int, seconds: float, seed: int, levels: int, peer: bool):
     urdf = data / "panda_spherized.urdf"
     robot_for = _robots(
@@ -135,10 +147,7 @@ def run(data: Path, families, count: int, seconds: float, seed: int, levels: int
                 ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
                 robot = robot_for(ms)
                 req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
-                contacts = ms.contacts(robot.link_names)
-                scene = Scene(
-                    robot, obstacles=ms.obstacles, levels=levels, allowed_contacts=contacts
-                )
+                scene = _scene(ms, robot, levels)
                 # Our planner checks self-collision by default: an end touching itself is not
                 # a problem we can plan, as one touching the scene.
                 ends = np.stack([req.start, req.goal])
@@ -345,8 +354,7 @@ def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, 
     ms = moveit.read_scene(folder / f"scene{k:04d}.yaml")
     robot = robot_for(ms)
     req = moveit.read_request(folder / f"request{k:04d}.yaml", robot, ignore=FINGERS)
-    contacts = ms.contacts(robot.link_names)
-    plain = Scene(robot, obstacles=ms.obstacles, levels=levels, allowed_contacts=contacts)
+    plain = _scene(ms, robot, levels)
     ends = np.stack([req.start, req.goal])
     if bool(np.any(plain.distance(ends).collision)) or bool(
         np.any(plain.self_distance(ends).collision)
@@ -359,18 +367,9 @@ def _person_problem(folder, family: int, k: int, robot_for, fam: _Family, seed, 
     fam.placed += 1
     fam.seated += int(placed.seated)
     person = placed.person
-    aware_scene = Scene(
-        robot,
-        humans=[person],
-        obstacles=ms.obstacles,
-        levels=levels,
-        allowed_contacts=contacts,
-    )
-    blind_scene = Scene(
-        robot,
-        obstacles=[*ms.obstacles, mbm_person.person_obstacle(person)],
-        levels=levels,
-        allowed_contacts=contacts,
+    aware_scene = _scene(ms, robot, levels, humans=[person])
+    blind_scene = _scene(
+        ms, robot, levels, obstacles=[*ms.obstacles, mbm_person.person_obstacle(person)]
     )
     bench = mbm_person.PersonScene(aware_scene)
     dense = {}
