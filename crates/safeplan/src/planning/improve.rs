@@ -29,9 +29,8 @@ use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
 use crate::planning::goal_candidate::Candidate;
 use crate::planning::landscape::{Landscape, Sample};
-use crate::planning::path_metrics::lerp_into;
 use crate::planning::scene::{Problem, SceneLandscape};
-use crate::planning::segment::{clearance_floor, lerp, span, EPS};
+use crate::planning::segment::{clearance_floor, lerp, lerp_into, span, EPS};
 use crate::planning::settings::PlannerSettings;
 
 /// Ours: a radian of path costs as much as a radian spent at 5 % of the input's peak danger,

@@ -5,26 +5,14 @@ use crate::cost::Cost;
 use crate::planning::landscape::Landscape;
 use crate::planning::result::PathMetrics;
 use crate::planning::scene::{Problem, SceneLandscape};
+use crate::planning::segment::{lerp_into, steps};
 
 /// Ours: the largest joint step between two measured configurations of a path [rad]
 /// (max-norm), a tenth of the paper's 0.1 rad grid.
 pub const DENSE_STEP: f64 = 0.01;
 
-/// The number of equal pieces that split a -> b into steps of at most `step` (max-norm).
-pub fn pieces(a: &[f64], b: &[f64], step: f64) -> usize {
-    crate::planning::segment::steps(a, b, step)
-}
-
-/// The configuration a fraction `t` of the way from a to b: `a + t (b - a)`, joint by joint
-/// (the expression a reference resampling must use to reproduce the samples bit for bit).
-pub fn lerp_into(a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
-    for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
-        *o = x + t * (y - x);
-    }
-}
-
 /// Danger and clearance along `path`: its first configuration, then each edge i -> i+1 at
-/// `k / n` for k = 1..=n, n = `pieces(q_i, q_i+1, step)`.
+/// `k / n` for k = 1..=n, n = `segment::steps(q_i, q_i+1, step)`.
 pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], step: f64) -> PathMetrics {
     let mut m = PathMetrics {
         max_danger: f64::NEG_INFINITY,
@@ -48,7 +36,7 @@ pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], 
     };
     add(land, first);
     for edge in path.windows(2) {
-        let n = pieces(&edge[0], &edge[1], step);
+        let n = steps(&edge[0], &edge[1], step);
         for k in 1..=n {
             lerp_into(&edge[0], &edge[1], k as f64 / n as f64, &mut q);
             add(land, &q);

@@ -441,13 +441,13 @@ impl Landscape for SceneLandscape<'_> {
     fn goal_tail(&mut self, q: &[f64], sample: &Sample) -> Option<Vec<(Vec<f64>, Sample)>> {
         let Goal::Configuration(goal) = &self.problem.goal else { return Some(Vec::new()) };
         let goal = goal.clone();
-        let n = crate::planning::path_metrics::pieces(q, &goal, FINAL_STEP);
+        let n = crate::planning::segment::steps(q, &goal, FINAL_STEP);
         let mut tail = Vec::with_capacity(n);
         let (mut prev, mut prev_clear) = (q.to_vec(), sample.measures.obstacle_distance);
         for k in 1..=n {
             let mut next = goal.clone();
             if k < n {
-                crate::planning::path_metrics::lerp_into(q, &goal, k as f64 / n as f64, &mut next);
+                crate::planning::segment::lerp_into(q, &goal, k as f64 / n as f64, &mut next);
             }
             if next == prev {
                 continue;

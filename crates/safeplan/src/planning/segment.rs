@@ -19,6 +19,15 @@ pub fn lerp(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
 }
 
+/// The configuration a fraction `t` of the way from a to b: `a + t (b - a)`, joint by joint,
+/// into `out` (the expression `lerp` uses and a reference resampling must use to reproduce
+/// the samples bit for bit).
+pub fn lerp_into(a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+    for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+        *o = x + t * (y - x);
+    }
+}
+
 /// The number of equal pieces that cut a -> b into steps of at most `step` (max-norm).
 pub fn steps(a: &[f64], b: &[f64], step: f64) -> usize {
     (span(a, b) / step).ceil().max(1.0) as usize
