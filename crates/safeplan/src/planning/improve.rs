@@ -219,22 +219,23 @@ impl<L: Landscape> Improver<'_, L> {
     /// two certified by the landscape's edge check; the least clearance, or `None` at the
     /// first failure. With `price`, the same verdict and stats as `edge`.
     fn certify(&mut self, a: &Point, b: &Point, inner: &[f64], floor: f64) -> Option<f64> {
-        let inner: Vec<&[f64]> = inner.chunks_exact(a.q.len()).collect();
         let mut least = a.s.measures.obstacle_distance.min(b.s.measures.obstacle_distance);
         if a.s.collision || b.s.collision || least < floor {
             return None;
         }
-        let mut prev_clear = a.s.measures.obstacle_distance;
-        for k in 0..=inner.len() {
-            let (prev, q) =
-                (if k == 0 { &a.q[..] } else { inner[k - 1] }, inner.get(k).copied().unwrap_or(&b.q));
-            let s = if k == inner.len() { b.s } else { self.land.sample(q) };
+        let (mut prev, mut prev_clear) = (&a.q[..], a.s.measures.obstacle_distance);
+        // The inner configurations, sampled here, then b, already sampled.
+        for q in inner.chunks_exact(a.q.len()).map(Some).chain([None]) {
+            let (q, s) = match q {
+                Some(q) => (q, self.land.sample(q)),
+                None => (&b.q[..], b.s),
+            };
             let clear = s.measures.obstacle_distance;
             least = least.min(clear);
             if s.collision || least < floor || !self.land.edge_is_free(prev, q, prev_clear, clear) {
                 return None;
             }
-            prev_clear = clear;
+            (prev, prev_clear) = (q, clear);
         }
         Some(least)
     }
