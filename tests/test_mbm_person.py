@@ -84,7 +84,7 @@ def test_bench_mbm_person_prints_both_planners_and_the_danger_ratios(capsys):
     from safeplan.cli import main
 
     argv = ["bench", "mbm", "--data", str(MBM), "--families", "box", "--problems", "2"]
-    assert main([*argv, "--person", "--time-limit", "0.3"]) == 0
+    assert main([*argv, "--person", "--max-time", "0.3"]) == 0
     out = capsys.readouterr().out
     assert "person placement (ours)" in out
     planners, ratios = out.split("per-problem ratio")

@@ -23,6 +23,7 @@ from ..online.episode import OUTPUTS as LOG_OUTPUTS
 from ..online.episode import write_episode_files
 from ..report.episode import REPORT_OUTPUTS, write_episode_report
 from . import command, out_folder, plain
+from .arguments import seed
 
 #: What ``--out`` holds (a re-run into it replaces these, and only these).
 OUTPUTS = LOG_OUTPUTS + REPORT_OUTPUTS
@@ -40,7 +41,7 @@ def parser() -> argparse.ArgumentParser:
         default="full",
         help="open_loop, separation or full (default)",
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of a scripted motion (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="seed of a scripted motion (default 0)")
     p.add_argument("--approval", default=None, help="CSV with columns t, approval")
     p.add_argument(
         "--out",

@@ -20,6 +20,7 @@ import numpy as np
 from ... import robots
 from ...trajectory import Trajectory
 from .. import plain
+from ..arguments import count
 from . import machine
 from .distance import puma_scene
 from .trajectory import random_segment, ruckig_solver
@@ -115,7 +116,9 @@ def print_table(rows: list[tuple[str, float, float]]) -> None:
 
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="safeplan bench calls", description=plain(__doc__))
-    ap.add_argument("--runs", type=int, default=30, help="runs per measurement, minimum kept")
+    ap.add_argument(
+        "--runs", type=count("the run count"), default=30, help="runs per measurement, minimum kept"
+    )
     args = ap.parse_args(argv)
     print(f"single calls from Python beside the engine, one core. Machine: {machine()}")
     print(f"{CONFIGS} configurations per run, minimum of {args.runs} runs")

@@ -10,6 +10,7 @@ import time
 import numpy as np
 
 from .. import plain
+from ..arguments import count
 from . import machine
 
 #: Seed of the random configurations (ours).
@@ -56,9 +57,15 @@ def _single(fn, q: np.ndarray) -> np.ndarray:
 
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="safeplan bench distance", description=plain(__doc__))
-    ap.add_argument("--n", type=int, default=20_000, help="configurations per batch")
-    ap.add_argument("--repeats", type=int, default=15, help="batched calls timed")
-    ap.add_argument("--single", type=int, default=2_000, help="single calls timed")
+    ap.add_argument(
+        "--n", type=count("the batch size"), default=20_000, help="configurations per batch"
+    )
+    ap.add_argument(
+        "--repeats", type=count("the repeat count"), default=15, help="batched calls timed"
+    )
+    ap.add_argument(
+        "--single", type=count("the single-call count"), default=2_000, help="single calls timed"
+    )
     args = ap.parse_args(argv)
 
     scene = puma_scene()

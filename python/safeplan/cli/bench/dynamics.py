@@ -10,6 +10,7 @@ import time
 import numpy as np
 
 from safeplan import robots
+from safeplan.cli.arguments import count
 from safeplan.cli.bench import machine
 from safeplan.cli.bench.timing import stats as _stats
 from safeplan.cli.bench.timing import time_each
@@ -61,10 +62,21 @@ def _pinocchio():
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="safeplan bench dynamics")
-    parser.add_argument("--batch", type=int, default=50_000, help="configurations timed")
-    parser.add_argument("--reps", type=int, default=7, help="repetitions of the batch")
-    parser.add_argument("--singles", type=int, default=2000, help="single calls timed")
-    parser.add_argument("--chunk", type=int, default=1000, help="configurations per batched call")
+    parser.add_argument(
+        "--batch", type=count("the batch size"), default=50_000, help="configurations timed"
+    )
+    parser.add_argument(
+        "--reps", type=count("the repetition count"), default=7, help="repetitions of the batch"
+    )
+    parser.add_argument(
+        "--singles", type=count("the single-call count"), default=2000, help="single calls timed"
+    )
+    parser.add_argument(
+        "--chunk",
+        type=count("the chunk size"),
+        default=1000,
+        help="configurations per batched call",
+    )
     args = parser.parse_args(argv)
     robot = robots.panda()
     lim = robot.limits

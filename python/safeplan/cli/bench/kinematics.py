@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from safeplan import robots
+from safeplan.cli.arguments import count
 from safeplan.cli.bench import machine
 from safeplan.cli.bench.timing import stats, time_each
 
@@ -46,8 +47,12 @@ def _pinocchio():
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="safeplan bench kinematics")
-    parser.add_argument("--reps", type=int, default=15, help="repetitions of the batch")
-    parser.add_argument("--singles", type=int, default=3000, help="single calls timed")
+    parser.add_argument(
+        "--reps", type=count("the repetition count"), default=15, help="repetitions of the batch"
+    )
+    parser.add_argument(
+        "--singles", type=count("the single-call count"), default=3000, help="single calls timed"
+    )
     args = parser.parse_args(argv)
     robot = robots.puma560()
     rng = np.random.default_rng(0)

@@ -40,6 +40,7 @@ from ...benchmark import mbm_person, measure, ompl_peer
 from ...planner import RRTConnectPlanner, SamplingSettings
 from ...scene import Scene
 from .. import plain
+from ..arguments import count, positive, seed, whole
 from . import machine
 
 ARCHIVE = "panda-table_pick-box-bookshelf_small.tar.bz2"
@@ -402,10 +403,22 @@ def main(argv: list[str]) -> int:
         "(default ../shared/benchmarks/motionbenchmaker)",
     )
     parser.add_argument("--families", default=",".join(FAMILIES), help="comma-separated")
-    parser.add_argument("--problems", type=int, default=100, help="per family (default 100)")
-    parser.add_argument("--time-limit", type=float, default=1.0, help="per problem [s] (1)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of both planners (0)")
-    parser.add_argument("--levels", type=int, default=4, help="obstacle hierarchy levels (4)")
+    parser.add_argument(
+        "--problems",
+        type=whole(1, 100, "problems per family"),
+        default=100,
+        help="per family (default 100)",
+    )
+    parser.add_argument(
+        "--max-time", type=positive("the time budget [s]"), default=1.0, help="per problem [s] (1)"
+    )
+    parser.add_argument("--seed", type=seed, default=0, help="seed of both planners (0)")
+    parser.add_argument(
+        "--levels",
+        type=count("the hierarchy levels"),
+        default=4,
+        help="obstacle hierarchy levels (4)",
+    )
     parser.add_argument("--no-peer", action="store_true", help="skip OMPL")
     parser.add_argument(
         "--person",
@@ -419,11 +432,11 @@ def main(argv: list[str]) -> int:
     args = parser.parse_args(argv)
     families = [f for f in args.families.split(",") if f]
     unknown = [f for f in families if f not in FAMILIES]
-    if unknown or not 1 <= args.problems <= 100:
-        parser.error(f"families must be among {FAMILIES}; problems in [1, 100]")
+    if unknown or not families:
+        parser.error(f"argument --families: {args.families!r}: families must be among {FAMILIES}")
     if args.person:
         person_run(
-            args.data, families, args.problems, args.time_limit, args.seed, args.levels,
+            args.data, families, args.problems, args.max_time, args.seed, args.levels,
             args.per_problem,
         )  # fmt: skip
         return 0
@@ -433,5 +446,5 @@ def main(argv: list[str]) -> int:
             import ompl  # noqa: F401
         except ImportError:
             parser.error("the ompl package is not installed (pass --no-peer)")
-    run(args.data, families, args.problems, args.time_limit, args.seed, args.levels, peer)
+    run(args.data, families, args.problems, args.max_time, args.seed, args.levels, peer)
     return 0

@@ -16,6 +16,7 @@ import numpy as np
 
 from safeplan import atomic
 from safeplan.cli import out_folder, plain
+from safeplan.cli.arguments import count, workers
 from safeplan.cli.bench import machine
 from safeplan.cli.bench.timing import stats
 from safeplan.online.compare import SCENES, _plan, compare, table
@@ -112,9 +113,12 @@ def _write_report(out, head: str, steps: list[dict], compared: list[dict], note:
 def main(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="safeplan bench online", description=plain(__doc__))
     p.add_argument(
-        "--seeds", type=int, default=5, help="seeds per motion and scene (5: 100 episodes)"
+        "--seeds",
+        type=count("the seed count"),
+        default=5,
+        help="seeds per motion and scene (5: 100 episodes)",
     )
-    p.add_argument("--workers", type=int, default=None, help="processes (default: the cores)")
+    p.add_argument("--workers", type=workers, default=None, help="processes (default: the cores)")
     p.add_argument("--backend", choices=BACKENDS, default="process", help="serial, process or ray")
     p.add_argument(
         "--iso13855", action="store_true", help="also run with v_h = 1.6 m/s (ISO 13855)"

@@ -19,6 +19,7 @@ import numpy as np
 import safeplan as sp
 from safeplan import _core
 from safeplan.benchmark import ompl_peer
+from safeplan.cli.arguments import count, positive
 from safeplan.cli.bench import machine
 
 START = np.array([0.0, 0.2, -0.4, 0.0, 0.0, 0.0])
@@ -143,11 +144,22 @@ def _our_row(name, label, planner, scene, start, goal, runs) -> float:
     return med
 
 
+_factor = positive("an OMPL time factor")
+
+
+def _factors(text: str) -> list[float]:
+    """--ompl-factors: comma-separated multiples, each finite and > 0."""
+    return [_factor(f) for f in text.split(",")]
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="safeplan bench planner")
-    parser.add_argument("--runs", type=int, default=7, help="repetitions of each safeplan plan")
+    parser.add_argument(
+        "--runs", type=count("the run count"), default=7, help="repetitions of each safeplan plan"
+    )
     parser.add_argument(
         "--ompl-factors",
+        type=_factors,
         default="1,40",
         help="OMPL's time as multiples of our median planning time, comma-separated",
     )
@@ -177,6 +189,6 @@ def main(argv: list[str]) -> int:
     for name, start, goal in problems:
         meds = [_our_row(name, label, p, scene, start, goal, args.runs) for label, p in ours]
         goal_q = _goal_configuration(planner, scene, start, goal)
-        for factor in (float(f) for f in args.ompl_factors.split(",")):
+        for factor in args.ompl_factors:
             _ompl_row(name, scene, planner, start, goal_q, goal, max(meds[0] * 1e-3 * factor, 0.02))
     return 0

@@ -20,39 +20,15 @@ import time
 from safeplan import atomic
 from safeplan.benchmark import measure, planners, runner, scenes, table
 from safeplan.cli import out_folder, plain
+from safeplan.cli.arguments import positive, seed, whole, workers
 from safeplan.cli.bench import machine
 
 #: Largest scene count and index (ours: a run of this size takes days on one machine).
 MAX_SCENES = 1_000_000
-#: Largest seed (numpy's SeedSequence takes any non-negative integer; ours: 64 bits).
-MAX_SEED = 2**64 - 1
-#: Largest local pool (ours).
-MAX_WORKERS = 1024
 #: What --out writes.
 OUTPUTS = ("scenes.csv", "results.json", "summary.txt")
 
-
-def _bounded(lo: int, hi: int, what: str):
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number ({what})") from None
-        if not lo <= value <= hi:
-            raise argparse.ArgumentTypeError(f"{value} is out of range: {what} in [{lo}, {hi}]")
-        return value
-
-    return parse
-
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (value > 0 and value < float("inf")):
-        raise argparse.ArgumentTypeError(f"{value} must be finite and > 0")
-    return value
+_seconds = positive("the time budget [s]")
 
 
 def _max_time(text: str) -> float | None:
@@ -60,7 +36,7 @@ def _max_time(text: str) -> float | None:
         return planners.UNBOUNDED_TIME
     if text == "default":
         return None
-    return _positive_float(text)
+    return _seconds(text)
 
 
 def _planner_list(text: str) -> tuple[str, ...]:
@@ -77,7 +53,7 @@ def _planner_list(text: str) -> tuple[str, ...]:
 
 
 def _index_list(text: str) -> tuple[int, ...]:
-    parse = _bounded(0, MAX_SCENES - 1, "a scene index")
+    parse = whole(0, MAX_SCENES - 1, "a scene index")
     return tuple(parse(k) for k in text.split(","))
 
 
@@ -87,16 +63,16 @@ def _parser() -> argparse.ArgumentParser:
         description=plain(__doc__),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--n", type=_bounded(1, MAX_SCENES, "the scene count"), default=200,
+    p.add_argument("--n", type=whole(1, MAX_SCENES, "the scene count"), default=200,
                    help="scenes 0..N-1 (default 200)")  # fmt: skip
-    p.add_argument("--seed", type=_bounded(0, MAX_SEED, "the seed"), default=1,
+    p.add_argument("--seed", type=seed, default=1,
                    help="seed of the scene set (default 1)")  # fmt: skip
     p.add_argument("--only", type=_index_list, metavar="K[,K...]",
                    help="run these scene indices only (any index, whatever --n)")  # fmt: skip
     p.add_argument("--planners", type=_planner_list, default=planners.default_planners(),
                    help=f"comma-separated, of {', '.join(planners.PLANNERS)} (default: "
                    f"{','.join(planners.default_planners())})")  # fmt: skip
-    p.add_argument("--workers", type=_bounded(1, MAX_WORKERS, "the worker count"),
+    p.add_argument("--workers", type=workers,
                    default=runner.default_workers(),
                    help="local processes (default: the cores, here %(default)s)")  # fmt: skip
     p.add_argument(
@@ -106,7 +82,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--rrt-factor",
-        type=_positive_float,
+        type=positive("the RRT* time factor"),
         default=planners.RRT_FACTOR,
         help="RRT*'s time as a multiple of the safe planner's (default 1)",
     )

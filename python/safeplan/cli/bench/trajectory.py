@@ -20,6 +20,7 @@ import numpy as np
 from ... import robots
 from ...trajectory import Trajectory, TrajectorySettings
 from .. import plain
+from ..arguments import count, seed
 from . import machine
 
 #: Allowed relative difference from Ruckig on single segments (the issue's 1%).
@@ -238,9 +239,12 @@ def bench_toppra(cases: int, seed: int) -> bool:
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="safeplan bench trajectory", description=plain(__doc__))
     parser.add_argument(
-        "--cases", type=int, default=100, help="random paths per robot (default 100)"
+        "--cases",
+        type=count("the case count"),
+        default=100,
+        help="random paths per robot (default 100)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     args = parser.parse_args(argv)
     print(f"safeplan bench trajectory -- {machine()}")
     print(f"settings: {TrajectorySettings()} (defaults), speed factor k = 1")
