@@ -11,7 +11,7 @@ use crate::planning::best_first::best_first;
 pub use crate::planning::goal_candidate::Candidate;
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::measure_along;
-use crate::planning::plan::{plan_best_first, unreachable};
+use crate::planning::plan::{plan_best_first, plan_best_first_unmeasured, unreachable};
 use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Posture, Problem, SceneLandscape};
 use crate::planning::settings::PlannerSettings;
@@ -161,7 +161,8 @@ pub fn plan_with_backwards(
     };
     let il_tool = back.waypoints.last().map_or([0.0; 3], |w| w.sample.tool);
     let fwd_problem = Problem { goal: Goal::Position(il_tool), posture: Some(posture), ..problem.clone() };
-    let fwd = plan_best_first(&fwd_problem, start, cost, settings, smoothing)?;
+    // Its path is measured below, joined to the backwards one.
+    let fwd = plan_best_first_unmeasured(&fwd_problem, start, cost, settings, smoothing)?;
     report.forward_expansions = fwd.expansions;
     report.used = true;
     report.reason = format!(

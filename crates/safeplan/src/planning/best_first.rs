@@ -5,6 +5,7 @@
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 
 use crate::cost::{Cost, Weights};
@@ -48,6 +49,37 @@ impl PartialOrd for Entry {
         Some(self.cmp(other))
     }
 }
+
+/// Hashes a cell's key by MurmurHash3's finaliser of its two halves instead of the default
+/// SipHash (a tenth of the search's time): the keys are the search's own cells, no
+/// adversary, and the table is only probed, never iterated, so no result depends on it.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        // Only `u128` keys are hashed, through `write_u128`; any other input still hashes.
+        for b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(*b)).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+    }
+    fn write_u128(&mut self, k: u128) {
+        // Joint 0 in the low 16 bits, joint 1 above...: every bit reaches the low bits the
+        // table indexes by.
+        let mut h = (k as u64) ^ ((k >> 64) as u64).rotate_left(32);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+        self.0 = h ^ (h >> 33);
+    }
+}
+
+/// The cells one stage has generated, by key.
+type Visited = HashMap<u128, u32, BuildHasherDefault<CellHasher>>;
 
 fn key(cell: &Cell) -> u128 {
     cell.iter().enumerate().fold(0u128, |k, (i, c)| k | (u128::from(*c as u16) << (16 * i)))
@@ -149,7 +181,7 @@ impl<'a, L: Landscape> Search<'a, L> {
     /// Runs best-first from `root` with `weights` until the goal, the switch condition (when
     /// `switching`), exhaustion or the budget.
     fn run_stage(&mut self, root: u32, weights: Weights, stage: u8, switching: bool) -> StageEnd {
-        let mut visited: HashMap<u128, u32> = HashMap::new();
+        let mut visited = Visited::default();
         let mut heap = BinaryHeap::new();
         let mut seq = 0u64;
         visited.insert(key(&self.nodes[root as usize].cell), root);

@@ -57,22 +57,56 @@ pub fn plan_best_first(
     settings: &PlannerSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
-    on_scene(problem, start, cost, |land| {
-        let mut result = best_first(land, start, cost, settings, problem.active_joints)?;
-        if let Some(sm) = smoothing {
-            smooth_result(land, cost, settings, sm, &mut result)?;
-        }
-        Ok(result)
+    on_scene(problem, start, cost, Along::Measured, |land| {
+        search_and_smooth(land, start, cost, settings, smoothing, problem.active_joints)
     })
+}
+
+/// `plan_best_first` with `along_path` left `PathMetrics::UNMEASURED`: for a path that is
+/// joined into a longer one and measured there (the backwards search's forward leg), so its
+/// own dense measure (a tenth of the plan's time) is not taken twice.
+pub(crate) fn plan_best_first_unmeasured(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    smoothing: Option<&SmoothingSettings>,
+) -> Result<PlanResult> {
+    on_scene(problem, start, cost, Along::Unmeasured, |land| {
+        search_and_smooth(land, start, cost, settings, smoothing, problem.active_joints)
+    })
+}
+
+fn search_and_smooth(
+    land: &mut SceneLandscape,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    smoothing: Option<&SmoothingSettings>,
+    active: usize,
+) -> Result<PlanResult> {
+    let mut result = best_first(land, start, cost, settings, active)?;
+    if let Some(sm) = smoothing {
+        smooth_result(land, cost, settings, sm, &mut result)?;
+    }
+    Ok(result)
+}
+
+/// Whether `on_scene` measures the returned path densely (`PlanResult::along_path`).
+#[derive(Clone, Copy, PartialEq)]
+enum Along {
+    Measured,
+    Unmeasured,
 }
 
 /// How each planner of this file runs: the result `unreachable` when the goal is out of
 /// reach; else `plan` on the scene's landscape once the start is checked, with the
-/// landscape's evaluations and the measures along the returned path.
+/// landscape's evaluations and (when `along` says so) the measures along the returned path.
 fn on_scene(
     problem: &Problem,
     start: &[f64],
     cost: &Cost,
+    along: Along,
     plan: impl FnOnce(&mut SceneLandscape) -> Result<PlanResult>,
 ) -> Result<PlanResult> {
     if let Some(r) = unreachable(problem, start, cost)? {
@@ -82,7 +116,9 @@ fn on_scene(
     check_start(problem, &mut land, start)?;
     let mut result = plan(&mut land)?;
     result.evaluations = land.samples;
-    result.along_path = measure_path(&mut land, cost, &result.path, DENSE_STEP);
+    if along == Along::Measured {
+        result.along_path = measure_path(&mut land, cost, &result.path, DENSE_STEP);
+    }
     Ok(result)
 }
 
@@ -134,7 +170,7 @@ pub fn plan_potential_field(
     settings: &PotentialFieldSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
-    on_scene(problem, start, cost, |land| {
+    on_scene(problem, start, cost, Along::Measured, |land| {
         let mut r = potential_field(land, start, cost, settings, problem.active_joints)?;
         if let Some(sm) = smoothing {
             let clock = std::time::Instant::now();
