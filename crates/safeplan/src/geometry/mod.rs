@@ -38,7 +38,7 @@ pub use query::distance::Distance;
 pub use query::distance_batch::{distance_batch, distance_batch_each, DistanceQuery};
 pub use query::distance_plane::{plane_distance, SupportPlane};
 pub use query::distance_robot_environment::{robot_distance, robot_distance_below};
-pub(crate) use query::distance_robot_environment::{robot_distance_among, robot_distance_among_below};
+pub(crate) use query::distance_robot_environment::robot_distance_among_below;
 pub use query::distance_self::{self_clearance_scaled, self_collides, self_distance, self_motion_ends};
 pub(crate) use query::root_stage::ObjectRoots;
 pub use query::scratch::DistanceScratch;

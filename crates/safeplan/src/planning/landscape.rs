@@ -33,6 +33,14 @@ pub trait Landscape {
         let s = self.sample(q);
         (s.measures.inertia, s.measures.com_distance)
     }
+    /// `sample` at q, except that an obstacle distance at or above `cap` [m] may come back as
+    /// any value at or above it (ours: a path's dense measure needs only its least clearance,
+    /// so a configuration farther than the least so far is not measured exactly). Collision,
+    /// the danger's inputs and the tool are `sample`'s (a clearance goal's distance is not).
+    /// The default asks `sample`.
+    fn sample_below(&mut self, q: &[f64], _cap: f64) -> Sample {
+        self.sample(q)
+    }
     /// True when the straight motion from `a` to `b` is collision-free. `clearance_a` and
     /// `clearance_b` are the obstacle distances at the ends [m], already known to the caller.
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool;

@@ -26,7 +26,8 @@ pub fn measure_path<L: Landscape>(land: &mut L, cost: &Cost, path: &[Vec<f64>], 
     let mut q = first.clone();
     let mut sum = 0.0;
     let mut add = |land: &mut L, q: &[f64]| {
-        let s = land.sample(q);
+        // Only the least clearance is kept: one at or above the least so far need not be exact.
+        let s = land.sample_below(q, m.min_clearance);
         let d = cost.terms(&s.measures).danger;
         m.max_danger = m.max_danger.max(d);
         sum += d;

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among, self_clearance_scaled, self_collides, self_motion_ends,
+    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, self_motion_ends,
     DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
@@ -269,13 +269,27 @@ impl<'a> SceneLandscape<'a> {
 
     /// Measures at q, self-collision included when `self_collision`.
     fn measure(&mut self, q: &[f64], self_collision: bool) -> Sample {
+        self.measure_below(q, self_collision, f64::INFINITY)
+    }
+
+    /// `measure`, with the obstacle distance exact only below `cap` [m] (`Landscape::sample_below`).
+    fn measure_below(&mut self, q: &[f64], self_collision: bool, cap: f64) -> Sample {
         self.samples += 1;
         let p = self.problem;
+        // A distance at or above a cap above the margin (and 0) is no collision: only such
+        // caps prune; any other asks for the exact distance.
+        let cap = if cap > p.clearance_margin && cap > 0.0 { cap } else { f64::INFINITY };
         let (inertia, com_distance) = self.danger_measures(q);
         let poses = &self.frames.links[1..];
-        // As `robot_distance`, with the obstacles gathered in `new`.
-        let mut d =
-            robot_distance_among(&p.geometry, poses, &p.environment, &self.objects, &mut self.scratch);
+        // As `robot_distance_below`, with the obstacles gathered in `new`.
+        let mut d = robot_distance_among_below(
+            &p.geometry,
+            poses,
+            &p.environment,
+            &self.objects,
+            cap,
+            &mut self.scratch,
+        );
         if let Some(floor) = &p.floor {
             let (h, _) = plane_distance(&p.geometry, poses, floor);
             if h < d.distance {
@@ -395,6 +409,10 @@ impl Landscape for SceneLandscape<'_> {
 
     fn sample(&mut self, q: &[f64]) -> Sample {
         self.measure(q, self.problem.self_collision)
+    }
+
+    fn sample_below(&mut self, q: &[f64], cap: f64) -> Sample {
+        self.measure_below(q, self.problem.self_collision, cap)
     }
 
     fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
