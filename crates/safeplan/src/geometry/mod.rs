@@ -37,8 +37,8 @@ pub use query::brute_force::{robot_distance_brute_force, self_distance_brute_for
 pub use query::distance::Distance;
 pub use query::distance_batch::{distance_batch, distance_batch_each, DistanceQuery};
 pub use query::distance_plane::{plane_distance, SupportPlane};
-pub use query::distance_robot_environment::{robot_distance, robot_distance_below};
 pub(crate) use query::distance_robot_environment::robot_distance_among_below;
+pub use query::distance_robot_environment::{robot_distance, robot_distance_below};
 pub use query::distance_self::{self_clearance_scaled, self_collides, self_distance, self_motion_ends};
 pub(crate) use query::root_stage::ObjectRoots;
 pub use query::scratch::DistanceScratch;

@@ -183,7 +183,12 @@ pub fn plan_with_backwards(
         .iter()
         .enumerate()
         .map(|(i, q)| {
-            let mut s = land.sample(q);
+            // The forward leg's samples are this landscape's already (a sample is a function
+            // of the configuration): only the connector and the backwards leg are measured.
+            let mut s = match fwd.waypoints.get(i) {
+                Some(w) => w.sample,
+                None => land.sample(q),
+            };
             // D_G is the distance to the segment's goal, not to the IL.
             if let Goal::Position(g) = problem.goal {
                 s.measures.goal_distance = crate::math::distance(s.tool, g);

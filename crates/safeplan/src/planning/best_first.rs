@@ -189,22 +189,25 @@ impl<'a, L: Landscape> Search<'a, L> {
         heap.push(Entry { cost: root_cost, seq, node: root });
         while let Some(Entry { node, .. }) = heap.pop() {
             let sample = self.nodes[node as usize].sample;
-            let q_node = self.config(node);
+            let cell = self.nodes[node as usize].cell;
+            // The node's configuration, in `q_parent` (which this expansion's edges start from).
+            let mut q_node = std::mem::take(&mut self.q_parent);
+            self.config_into(&cell, &mut q_node);
             // Stage 1 ends only at the switch: the goal alone is not a safe arrival (Sec. 3).
             // Generated nodes were tested for the goal already; this catches the root.
-            if switching {
-                if self.switch_reached(&sample) {
-                    return StageEnd::Switch(node);
-                }
-            } else if self.ends_at(&q_node, &sample) {
-                return StageEnd::Goal(node);
+            let end = if switching {
+                self.switch_reached(&sample).then_some(StageEnd::Switch(node))
+            } else {
+                self.ends_at(&q_node, &sample).then_some(StageEnd::Goal(node))
+            };
+            self.q_parent = q_node;
+            if let Some(end) = end {
+                return end;
             }
             if self.over_budget() {
                 return StageEnd::Budget;
             }
             self.expansions += 1;
-            self.q_parent.copy_from_slice(&q_node);
-            let cell = self.nodes[node as usize].cell;
             for k in 0..self.offsets.len() {
                 let mut next = cell;
                 for j in 0..self.active {
@@ -217,8 +220,8 @@ impl<'a, L: Landscape> Search<'a, L> {
                 let mut q = std::mem::take(&mut self.q);
                 self.config_into(&next, &mut q);
                 let accepted = self.try_cell(&q, &sample);
-                self.q = q;
                 let Some(s) = accepted else {
+                    self.q = q;
                     continue;
                 };
                 let id = self.nodes.len() as u32;
@@ -226,11 +229,10 @@ impl<'a, L: Landscape> Search<'a, L> {
                 visited.insert(nk, id);
                 // The goal is tested when a node is generated (Latombe's BFP), so a path that
                 // already ends at the goal is not lost to the budget before it is popped.
-                if !switching {
-                    let q_next = self.config(id);
-                    if self.ends_at(&q_next, &s) {
-                        return StageEnd::Goal(id);
-                    }
+                let at_goal = !switching && self.ends_at(&q, &s);
+                self.q = q;
+                if at_goal {
+                    return StageEnd::Goal(id);
                 }
                 seq += 1;
                 let c = Waypoint::new(self.cost, &weights, s).cost;
