@@ -6,7 +6,8 @@ use safeplan::ik::IkSettings;
 use safeplan::planning::backwards::{goal_postures, lowest_danger};
 use safeplan::planning::portfolio::SCOUT_SHARE;
 use safeplan::planning::{
-    plan_best_first, plan_safe, plan_with_backwards, Goal, Origin, PlannerSettings, Problem, Status,
+    measure_path, plan_best_first, plan_safe, plan_with_backwards, Goal, Landscape, Origin, PlannerSettings,
+    Problem, Sample, SceneLandscape, Status, DENSE_STEP,
 };
 
 mod common;
@@ -54,6 +55,53 @@ fn the_safe_planner_with_the_paper_preset_is_the_papers_search_alone() {
     assert!(safe.improvement.is_none());
     assert_eq!(safe.result.path, alone.path);
     assert_eq!(safe.result.stage2_index, alone.stage2_index);
+}
+
+/// The scene's landscape with every clearance measured exactly: the trait's own
+/// `sample_below`, which ignores the cap.
+struct Exact<'a>(SceneLandscape<'a>);
+
+impl Landscape for Exact<'_> {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn limits(&self, joint: usize) -> (f64, f64) {
+        self.0.limits(joint)
+    }
+    fn sample(&mut self, q: &[f64]) -> Sample {
+        self.0.sample(q)
+    }
+    fn edge_is_free(&mut self, a: &[f64], b: &[f64], ca: f64, cb: f64) -> bool {
+        self.0.edge_is_free(a, b, ca, cb)
+    }
+    fn at_goal(&self, q: &[f64], sample: &Sample) -> bool {
+        self.0.at_goal(q, sample)
+    }
+}
+
+#[test]
+fn the_backwards_plans_dense_measure_is_the_exact_measure_of_its_whole_path_bit_for_bit() {
+    // The forward leg is not measured on its own and the dense measure queries clearance only
+    // below the least so far: neither may change a bit of what an exact measure gives.
+    let (p, s) = (problem(), PlannerSettings::paper());
+    let c = cost(&p);
+    let smoothing = s.smoothing_settings();
+    let (r, report) =
+        plan_with_backwards(&p, &START, &c, &s, smoothing.as_ref(), &IkSettings::default()).unwrap();
+    assert!(report.used, "{}", report.reason);
+    assert_eq!(r.status, Status::Solved);
+    let exact = measure_path(&mut Exact(SceneLandscape::new(&p)), &c, &r.path, DENSE_STEP);
+    assert_eq!(r.along_path, exact);
+    assert!(exact.min_clearance.is_finite() && exact.samples > r.path.len());
+    // Each waypoint keeps the danger inputs and clearance the scene's landscape measures
+    // there (the forward leg's samples are reused, not measured again).
+    let mut land = SceneLandscape::new(&p);
+    for (q, w) in r.path.iter().zip(&r.waypoints) {
+        let (fresh, kept) = (land.sample(q), w.sample);
+        assert_eq!((fresh.collision, fresh.tool), (kept.collision, kept.tool));
+        let m = |s: &Sample| (s.measures.obstacle_distance, s.measures.inertia, s.measures.com_distance);
+        assert_eq!(m(&fresh), m(&kept));
+    }
 }
 
 #[test]
