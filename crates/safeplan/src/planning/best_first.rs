@@ -5,6 +5,7 @@
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 
 use crate::cost::{Cost, Weights};
@@ -48,6 +49,37 @@ impl PartialOrd for Entry {
         Some(self.cmp(other))
     }
 }
+
+/// Hashes a cell's key by MurmurHash3's finaliser of its two halves instead of the default
+/// SipHash (a tenth of the search's time): the keys are the search's own cells, no
+/// adversary, and the table is only probed, never iterated, so no result depends on it.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        // Only `u128` keys are hashed, through `write_u128`; any other input still hashes.
+        for b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(*b)).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        }
+    }
+    fn write_u128(&mut self, k: u128) {
+        // Joint 0 in the low 16 bits, joint 1 above...: every bit reaches the low bits the
+        // table indexes by.
+        let mut h = (k as u64) ^ ((k >> 64) as u64).rotate_left(32);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+        self.0 = h ^ (h >> 33);
+    }
+}
+
+/// The cells one stage has generated, by key.
+type Visited = HashMap<u128, u32, BuildHasherDefault<CellHasher>>;
 
 fn key(cell: &Cell) -> u128 {
     cell.iter().enumerate().fold(0u128, |k, (i, c)| k | (u128::from(*c as u16) << (16 * i)))
@@ -149,7 +181,7 @@ impl<'a, L: Landscape> Search<'a, L> {
     /// Runs best-first from `root` with `weights` until the goal, the switch condition (when
     /// `switching`), exhaustion or the budget.
     fn run_stage(&mut self, root: u32, weights: Weights, stage: u8, switching: bool) -> StageEnd {
-        let mut visited: HashMap<u128, u32> = HashMap::new();
+        let mut visited = Visited::default();
         let mut heap = BinaryHeap::new();
         let mut seq = 0u64;
         visited.insert(key(&self.nodes[root as usize].cell), root);
@@ -157,22 +189,25 @@ impl<'a, L: Landscape> Search<'a, L> {
         heap.push(Entry { cost: root_cost, seq, node: root });
         while let Some(Entry { node, .. }) = heap.pop() {
             let sample = self.nodes[node as usize].sample;
-            let q_node = self.config(node);
+            let cell = self.nodes[node as usize].cell;
+            // The node's configuration, in `q_parent` (which this expansion's edges start from).
+            let mut q_node = std::mem::take(&mut self.q_parent);
+            self.config_into(&cell, &mut q_node);
             // Stage 1 ends only at the switch: the goal alone is not a safe arrival (Sec. 3).
             // Generated nodes were tested for the goal already; this catches the root.
-            if switching {
-                if self.switch_reached(&sample) {
-                    return StageEnd::Switch(node);
-                }
-            } else if self.ends_at(&q_node, &sample) {
-                return StageEnd::Goal(node);
+            let end = if switching {
+                self.switch_reached(&sample).then_some(StageEnd::Switch(node))
+            } else {
+                self.ends_at(&q_node, &sample).then_some(StageEnd::Goal(node))
+            };
+            self.q_parent = q_node;
+            if let Some(end) = end {
+                return end;
             }
             if self.over_budget() {
                 return StageEnd::Budget;
             }
             self.expansions += 1;
-            self.q_parent.copy_from_slice(&q_node);
-            let cell = self.nodes[node as usize].cell;
             for k in 0..self.offsets.len() {
                 let mut next = cell;
                 for j in 0..self.active {
@@ -185,8 +220,8 @@ impl<'a, L: Landscape> Search<'a, L> {
                 let mut q = std::mem::take(&mut self.q);
                 self.config_into(&next, &mut q);
                 let accepted = self.try_cell(&q, &sample);
-                self.q = q;
                 let Some(s) = accepted else {
+                    self.q = q;
                     continue;
                 };
                 let id = self.nodes.len() as u32;
@@ -194,11 +229,10 @@ impl<'a, L: Landscape> Search<'a, L> {
                 visited.insert(nk, id);
                 // The goal is tested when a node is generated (Latombe's BFP), so a path that
                 // already ends at the goal is not lost to the budget before it is popped.
-                if !switching {
-                    let q_next = self.config(id);
-                    if self.ends_at(&q_next, &s) {
-                        return StageEnd::Goal(id);
-                    }
+                let at_goal = !switching && self.ends_at(&q, &s);
+                self.q = q;
+                if at_goal {
+                    return StageEnd::Goal(id);
                 }
                 seq += 1;
                 let c = Waypoint::new(self.cost, &weights, s).cost;
