@@ -24,7 +24,8 @@ def real_array(value, field: str) -> np.ndarray:
         raise invalid(
             InputError,
             field,
-            f"dtype {raw.dtype}",
+            # The value itself when short ("home"), else what it is made of.
+            value if raw.size <= 8 else f"dtype {raw.dtype}",
             "expected real numbers (an integer or floating array), "
             "not bool, complex, text or objects",
         )
