@@ -369,7 +369,7 @@ impl CoreScene {
     /// names (a merged URDF link's name is its moving link's here).
     #[getter]
     fn allowed_contacts(&self) -> Vec<(String, String)> {
-        self.environment.allowed_contacts(&self.robot)
+        self.environment.allowed_contacts()
     }
 
     /// Obstacle names, in `obstacle` index order.

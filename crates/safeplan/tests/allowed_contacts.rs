@@ -1,6 +1,8 @@
 //! Links allowed to touch an obstacle (`Obstacle::allowed_links`, a MoveIt allowed collision
-//! matrix's link-object entries): never measured against it, by the branch and bound, below a
-//! cap, in batches and by brute force alike (the count is a knob: SAFEPLAN_CONTACT_CASES).
+//! matrix's link-object entries), whole or in part (`Obstacle::allowed_parts`: the primitives a
+//! URDF link merged into a moving link gave it): never measured against it, by the branch and
+//! bound, below a cap, in batches and by brute force alike (the count is a knob:
+//! SAFEPLAN_CONTACT_CASES).
 
 use safeplan::geometry::*;
 use safeplan::kinematics::forward_kinematics;
@@ -154,7 +156,7 @@ fn an_unknown_obstacle_or_link_is_an_error_naming_the_pair() {
     assert!(e.contains("(box, gripper)") && e.contains("no link 'gripper'"), "{e}");
     assert!(env.obstacles[0].allowed_links.is_empty());
     env.allow_contacts(&robot, &pair("box", "link6"), "acm").unwrap();
-    assert_eq!(env.allowed_contacts(&robot), pair("box", "link6"));
+    assert_eq!(env.allowed_contacts(), pair("box", "link6"));
 }
 
 #[test]
@@ -194,4 +196,170 @@ fn a_urdf_link_merged_into_a_moving_link_stands_for_it() {
     let puma = builtin::puma560().unwrap();
     assert_eq!(puma.link_named("link3"), Some(Some(2)));
     assert_eq!(puma.link_named("hand"), None);
+}
+
+/// base -(j1)- l1 (a box) -(fixed)- hand (a ball at the end of l1) -(j2)- l2 (a capsule)
+/// -(fixed)- flange (no collision) -(fixed)- tool (a box).
+const MERGED: &str = r#"<robot name="m">
+  <link name="base"><collision><geometry><box size="0.3 0.3 0.1"/></geometry></collision></link>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0.2 0 0"/><geometry><box size="0.4 0.06 0.06"/></geometry></collision></link>
+  <link name="hand"><collision><geometry><sphere radius="0.06"/></geometry></collision></link>
+  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0.15 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.03" length="0.3"/></geometry></collision></link>
+  <link name="flange"/>
+  <link name="tool"><collision><geometry><box size="0.05 0.08 0.02"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1"/></joint>
+  <joint name="f1" type="fixed"><parent link="l1"/><child link="hand"/><origin xyz="0.4 0 0"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="1"/></joint>
+  <joint name="f2" type="fixed"><parent link="l2"/><child link="flange"/><origin xyz="0.3 0 0"/></joint>
+  <joint name="f3" type="fixed"><parent link="flange"/><child link="tool"/><origin xyz="0.02 0 0"/></joint>
+</robot>"#;
+
+fn merged() -> Robot {
+    use safeplan::robot::urdf::{from_urdf, UrdfDefaults};
+    use safeplan::robot::RobotOptions;
+    let options = RobotOptions { gross_joints: 2, ..Default::default() };
+    from_urdf(MERGED, "base", "tool", UrdfDefaults::default(), options).unwrap()
+}
+
+#[test]
+fn a_merged_urdf_link_stands_for_the_primitives_it_gave() {
+    use safeplan::robot::LinkPart;
+    let robot = merged();
+    assert_eq!(robot.link_names(), vec!["l1", "l2"]);
+    let part = |link, primitives| Some(LinkPart::Primitives { link, primitives });
+    assert_eq!(robot.part_named("l1"), part(0, 0..1));
+    assert_eq!(robot.part_named("hand"), part(0, 1..2));
+    assert_eq!(robot.part_named("tool"), part(1, 1..2));
+    // The flange gave nothing; the base does not move.
+    assert_eq!(robot.part_named("flange"), Some(LinkPart::Nothing));
+    assert_eq!(robot.part_named("base"), Some(LinkPart::Nothing));
+    assert_eq!(robot.part_named("palm"), None);
+    // A robot not from a URDF, or a link whose geometry is drawn along it: the whole link.
+    assert_eq!(builtin::puma560().unwrap().part_named("link3"), Some(LinkPart::Whole(2)));
+    let bare = {
+        use safeplan::robot::urdf::{from_urdf, UrdfDefaults};
+        let options = safeplan::robot::RobotOptions { gross_joints: 1, ..Default::default() };
+        from_urdf(URDF, "base", "hand", UrdfDefaults::default(), options).unwrap()
+    };
+    assert_eq!(bare.part_named("hand"), Some(LinkPart::Whole(0)));
+}
+
+#[test]
+fn allowing_the_hand_leaves_the_link_it_is_merged_into_measured() {
+    let robot = merged();
+    let settings = TreeSettings::default();
+    let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+    let frames = forward_kinematics(&robot, &robot.home).unwrap();
+    // A slab through the hand's ball and the end of l1's box (l1 is [0, 0.4] along x).
+    let hand = frames.links[1].transform_point([0.4, 0.0, 0.0]);
+    let slab = Shape::Cuboid { pose: Pose::new(rpy(0.0, 0.0, 0.0), hand), half_extents: [0.04, 0.2, 0.005] };
+    let build = |links: &[&str]| {
+        let mut env = Environment::new(
+            vec![Obstacle::from_shapes("box", std::slice::from_ref(&slab), &settings).unwrap()],
+            vec![],
+        )
+        .unwrap();
+        let contacts: Vec<(String, String)> =
+            links.iter().map(|l| ("box".to_string(), l.to_string())).collect();
+        env.allow_contacts(&robot, &contacts, "allowed_contacts").unwrap();
+        env
+    };
+    // l2 starts at the hand too: allowed throughout, so that l1 and the hand are what touch.
+    let env = build(&["l2", "tool", "hand"]);
+    assert!(env.obstacles[0].allowed_links.contains(1), "l2 and its tool: all of link 1");
+    assert_eq!(env.obstacles[0].allowed_parts, vec![AllowedPart { link: 0, primitives: vec![1] }]);
+    assert_eq!(env.allowed_contacts().len(), 3);
+    let (fast, slow) = distance_with(&robot, &geometry, &env);
+    assert!(fast.collision && slow.collision && fast.link == 0, "l1's own box: {fast:?}");
+    // The box is l1's only other primitive: both allowed, the whole link is.
+    let env = build(&["l2", "tool", "hand", "l1"]);
+    assert!(env.obstacles[0].allowed_links.contains(0) && env.obstacles[0].allowed_parts.is_empty());
+    assert_eq!(distance_with(&robot, &geometry, &env).0, Distance::NOTHING);
+    // Without the hand, its ball touches the slab again.
+    let env = build(&["l2", "tool", "l1"]);
+    let (fast, slow) = distance_with(&robot, &geometry, &env);
+    assert!(fast.collision && slow.collision && fast.link == 0, "{fast:?}");
+}
+
+#[test]
+fn the_query_equals_brute_force_under_random_masks_of_merged_links() {
+    let robot = merged();
+    let names = ["base", "l1", "hand", "l2", "flange", "tool"];
+    let mut rng = Rng(20261221);
+    let (mut collisions, mut parts) = (0, 0);
+    for case in 0..cases() {
+        let settings = TreeSettings { levels: 1 + rng.below(4), ..TreeSettings::default() };
+        let geometry = RobotGeometry::from_robot(&robot, &settings).unwrap();
+        let obstacles = (0..1 + rng.below(3))
+            .map(|i| {
+                let name = format!("o{i}");
+                if rng.below(4) == 0 {
+                    // Explicit balls: no primitive to measure exactly.
+                    let balls =
+                        (0..1 + rng.below(6)).map(|_| (rng.point(0.6), rng.uniform(0.02, 0.2))).collect();
+                    return Obstacle::from_tree(name, SphereTree::from_spheres(balls).unwrap());
+                }
+                let shapes: Vec<Shape> = (0..1 + rng.below(2)).map(|_| random_shape(&mut rng)).collect();
+                Obstacle::from_shapes(name, &shapes, &settings).unwrap()
+            })
+            .collect();
+        let mut env = Environment::new(obstacles, vec![]).unwrap();
+        let mut contacts = Vec::new();
+        for o in 0..env.obstacles.len() {
+            for n in names {
+                if rng.below(3) == 0 {
+                    contacts.push((format!("o{o}"), n.to_string()));
+                }
+            }
+        }
+        env.allow_contacts(&robot, &contacts, "allowed_contacts").unwrap();
+        parts += env.obstacles.iter().map(|o| o.allowed_parts.len()).sum::<usize>();
+        let q = rng.q(&robot);
+        let frames = forward_kinematics(&robot, &q).unwrap();
+        let links = &frames.links[1..];
+        let mut scratch = DistanceScratch::new(&geometry);
+        let none = Excluded::none();
+        let fast = robot_distance(&geometry, links, &env, &none, &mut scratch);
+        let slow = robot_distance_brute_force(&geometry, links, &env, &none, &mut scratch);
+        assert_eq!(fast.collision, slow.collision, "case {case}: {fast:?} vs {slow:?}");
+        if slow.distance.is_finite() {
+            assert!((fast.distance - slow.distance).abs() <= 1e-12, "case {case}: {fast:?} vs {slow:?}");
+        } else {
+            assert_eq!(fast, Distance::NOTHING, "case {case}");
+        }
+        let cap = rng.uniform(0.0, 0.3);
+        let below = robot_distance_below(&geometry, links, &env, &none, cap, &mut scratch);
+        if slow.distance < cap || slow.collision {
+            assert_eq!((below.collision, below.distance), (fast.collision, fast.distance), "case {case}");
+        } else {
+            assert_eq!(below, Distance::NOTHING, "case {case}");
+        }
+        let batch = distance_batch(&robot, &geometry, &env, &none, &q, DistanceQuery::Hierarchical).unwrap();
+        assert_eq!(batch, vec![fast], "case {case}");
+        collisions += usize::from(fast.collision);
+    }
+    eprintln!(
+        "{} random scenes of merged links agree with brute force ({collisions} in collision, {parts} parts)",
+        cases()
+    );
+    assert!(collisions > 0 && collisions < cases() && parts > cases() / 2, "{collisions} {parts}");
+}
+
+#[test]
+fn explicit_balls_replacing_a_link_are_measured_whole_against_a_part() {
+    let robot = merged();
+    let frames = forward_kinematics(&robot, &robot.home).unwrap();
+    // l1 as three explicit balls along it, l2 without geometry.
+    let balls = vec![([0.1, 0.0, 0.0], 0.05), ([0.25, 0.0, 0.0], 0.05), ([0.4, 0.0, 0.0], 0.06)];
+    let geometry = RobotGeometry::from_link_spheres(&robot, vec![balls, vec![]]).unwrap();
+    let hand = frames.links[1].transform_point([0.4, 0.0, 0.0]);
+    let ball = Shape::Sphere { center: hand, radius: 0.02 };
+    let settings = TreeSettings::default();
+    let mut env =
+        Environment::new(vec![Obstacle::from_shapes("box", &[ball], &settings).unwrap()], vec![]).unwrap();
+    env.allow_contacts(&robot, &[("box".to_string(), "hand".to_string())], "acm").unwrap();
+    let (fast, slow) = distance_with(&robot, &geometry, &env);
+    assert!(fast.collision && slow.collision, "no ball is told to be the hand's: {fast:?}");
 }

@@ -31,7 +31,9 @@ pub use build::shape::Shape;
 pub use build::sphere_tree::{Node, SphereTree};
 pub use build::tree_budget::TreeBudget;
 pub use build::tree_settings::TreeSettings;
-pub use layout::environment::{Environment, Excluded, Human, HumanRegion, LinkMask, ObjectRef, Obstacle};
+pub use layout::environment::{
+    AllowedPart, Environment, Excluded, Human, HumanRegion, LinkMask, ObjectRef, Obstacle,
+};
 pub use layout::robot_geometry::RobotGeometry;
 pub use query::brute_force::{robot_distance_brute_force, self_distance_brute_force};
 pub use query::distance::Distance;

@@ -20,5 +20,5 @@ mod validate;
 pub use joint::{Joint, JointKind, JointLimits};
 pub use joint_shape::JointShape;
 pub use link::Link;
-pub use model::{Robot, LIMIT_TOLERANCE};
+pub use model::{LinkPart, MergedInto, Robot, LIMIT_TOLERANCE};
 pub use options::{InertiaMeasure, RobotOptions};

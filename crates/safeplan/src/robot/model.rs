@@ -7,6 +7,7 @@ use super::options::{InertiaMeasure, RobotOptions};
 use super::validate::{chain, sagittal};
 use crate::error::{Error, Result};
 use crate::math::Pose;
+use std::ops::Range;
 
 /// A serial robot arm. `links[i]` is moved by `joints[i]`; the base is frame 0 and is fixed.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,10 +39,38 @@ pub struct Robot {
     /// (`urdf::from_urdf_allowing`); empty otherwise.
     pub allowed_self_pairs: Vec<(usize, usize)>,
     /// Every `<link>` of the URDF the robot was built from, by name, with the moving link it
-    /// is part of (`links[i]`, itself or merged into it by a fixed joint), None for one that
-    /// does not move (the base and what is fixed to it) or is off the chain; sorted by name,
-    /// empty for a robot not from a URDF (`link_named`).
-    pub urdf_links: Vec<(String, Option<usize>)>,
+    /// is part of (`links[i]`, itself or merged into it by a fixed joint) and the run of that
+    /// link's `collision` primitives it gave, None for one that does not move (the base and
+    /// what is fixed to it) or is off the chain; sorted by name, empty for a robot not from a
+    /// URDF (`link_named`, `part_named`).
+    pub urdf_links: Vec<(String, Option<MergedInto>)>,
+}
+
+/// The moving link a URDF `<link>` is part of (`Robot::urdf_links`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MergedInto {
+    /// The moving link, as in `Robot::links`: itself, or the link a fixed joint merged it into.
+    pub link: usize,
+    /// The run of that link's `collision` primitives it gave.
+    pub collision: Range<usize>,
+}
+
+/// What a link name stands for in a robot's geometry (`Robot::part_named`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LinkPart {
+    /// Nothing any query measures: a URDF link that does not move, is off the chain, or gave
+    /// no collision primitive to a moving link that has some.
+    Nothing,
+    /// The whole of `links[i]`.
+    Whole(usize),
+    /// The collision primitives `primitives` of `links[link]` (the run one URDF link merged
+    /// into it gave), not the whole link.
+    Primitives {
+        /// The moving link, as in `Robot::links`.
+        link: usize,
+        /// The run of its `collision` primitives.
+        primitives: Range<usize>,
+    },
 }
 
 impl Robot {
@@ -93,9 +122,31 @@ impl Robot {
     /// chain (`urdf_links`), None when the robot has no such link.
     pub fn link_named(&self, name: &str) -> Option<Option<usize>> {
         if let Ok(k) = self.urdf_links.binary_search_by(|(n, _)| n.as_str().cmp(name)) {
-            return Some(self.urdf_links[k].1);
+            return Some(self.urdf_links[k].1.as_ref().map(|m| m.link));
         }
         self.links.iter().position(|l| l.name == name).map(Some)
+    }
+
+    /// The geometry the link called `name` stands for, None when the robot has no such link.
+    /// A URDF link merged into a moving link is the run of collision primitives it gave; the
+    /// whole link when that run is all of them, or when the moving link has no collision
+    /// primitives (its geometry drawn along its segments: no part of it is told apart). A
+    /// robot not from a URDF knows its own links, each whole.
+    pub fn part_named(&self, name: &str) -> Option<LinkPart> {
+        let Ok(k) = self.urdf_links.binary_search_by(|(n, _)| n.as_str().cmp(name)) else {
+            return self.links.iter().position(|l| l.name == name).map(LinkPart::Whole);
+        };
+        let Some(MergedInto { link, collision: primitives }) = self.urdf_links[k].1.clone() else {
+            return Some(LinkPart::Nothing);
+        };
+        let count = self.links[link].collision.len();
+        Some(if count == 0 || primitives == (0..count) {
+            LinkPart::Whole(link)
+        } else if primitives.is_empty() {
+            LinkPart::Nothing
+        } else {
+            LinkPart::Primitives { link, primitives }
+        })
     }
 
     /// Checks that q has `dof` finite entries (limits are not checked here).

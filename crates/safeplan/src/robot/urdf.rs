@@ -7,10 +7,11 @@
 //! `<collision>` spheres, boxes and cylinders become collision primitives.
 
 use std::collections::{HashMap, HashSet};
+use std::ops::Range;
 
 use super::joint::{Joint, JointKind, JointLimits};
 use super::link::Link;
-use super::model::Robot;
+use super::model::{MergedInto, Robot};
 use super::options::RobotOptions;
 use super::urdf_tree::{Edge, Tree};
 use super::validate;
@@ -130,8 +131,13 @@ pub fn from_urdf_allowing(
     let chain = tree.chain_between(base, tip)?;
     let urdf = Urdf { links: &links, joints: &joints, tree: &tree };
     let (mut robot, members) = build(&name, &urdf, &chain, defaults, options)?;
-    let owner: HashMap<&str, usize> =
-        members.iter().enumerate().flat_map(|(i, m)| m.iter().map(move |n| (n.as_str(), i))).collect();
+    let owner: HashMap<&str, MergedInto> = members
+        .iter()
+        .enumerate()
+        .flat_map(|(link, m)| {
+            m.iter().map(move |(n, run)| (n.as_str(), MergedInto { link, collision: run.clone() }))
+        })
+        .collect();
     for source in allowed {
         for (a, b) in &source.pairs {
             for n in [a, b] {
@@ -139,7 +145,8 @@ pub fn from_urdf_allowing(
                     return Err(Error::model(source.source, n, "no such <link> in the URDF"));
                 }
             }
-            if let (Some(&i), Some(&j)) = (owner.get(a.as_str()), owner.get(b.as_str())) {
+            if let (Some(i), Some(j)) = (owner.get(a.as_str()), owner.get(b.as_str())) {
+                let (i, j) = (i.link, j.link);
                 if i != j {
                     robot.allowed_self_pairs.push((i.min(j), i.max(j)));
                 }
@@ -148,8 +155,8 @@ pub fn from_urdf_allowing(
     }
     robot.allowed_self_pairs.sort_unstable();
     robot.allowed_self_pairs.dedup();
-    robot.urdf_links = links.keys().map(|n| (n.to_string(), owner.get(n).copied())).collect();
-    robot.urdf_links.sort_unstable();
+    robot.urdf_links = links.keys().map(|n| (n.to_string(), owner.get(n).cloned())).collect();
+    robot.urdf_links.sort_unstable_by(|a, b| a.0.cmp(&b.0));
     Ok(robot)
 }
 
@@ -401,11 +408,15 @@ fn parse_joint<'a>(node: &roxmltree::Node<'a, '_>) -> Result<UrdfJoint<'a>> {
     Ok(UrdfJoint { name, kind, parent, child: childl, origin: origin(node)?, axis, limit })
 }
 
+/// The URDF links merged into one moving link, its own first, each with the run of the link's
+/// collision primitives it gave.
+type Members = Vec<(String, Range<usize>)>;
+
 /// Mass properties and shapes accumulated into one moving link.
 struct Body {
     name: String,
-    /// The URDF links merged into it, its own first.
-    members: Vec<String>,
+    /// The URDF links merged into it, its own first, each with the run of `collision` it gave.
+    members: Members,
     inertial: Option<Inertial>,
     collision: Vec<Shape>,
 }
@@ -424,10 +435,11 @@ impl Body {
     fn absorb(&mut self, urdf: &Urdf, name: &str, body_from_link: &Pose, on_chain: &HashSet<&str>) {
         let mut stack = vec![(name, *body_from_link)];
         while let Some((name, pose)) = stack.pop() {
+            let start = self.collision.len();
             if let Some(link) = urdf.links.get(name) {
                 self.merge(link, &pose);
             }
-            self.members.push(name.to_string());
+            self.members.push((name.to_string(), start..self.collision.len()));
             let fixed = urdf.tree.child_joints(name).iter().map(|&j| &urdf.joints[j]);
             let fixed: Vec<_> = fixed.filter(|j| j.kind == "fixed" && !on_chain.contains(j.child)).collect();
             stack.extend(fixed.into_iter().rev().map(|j| (j.child, pose.compose(&j.origin))));
@@ -476,7 +488,7 @@ fn build(
     chain: &[usize],
     defaults: UrdfDefaults,
     mut options: RobotOptions,
-) -> Result<(Robot, Vec<Vec<String>>)> {
+) -> Result<(Robot, Vec<Members>)> {
     let on_chain: HashSet<&str> = chain.iter().map(|&j| urdf.joints[j].child).collect();
     let mut out_joints = Vec::new();
     let mut bodies: Vec<Body> = Vec::new();

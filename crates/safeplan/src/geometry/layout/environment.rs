@@ -9,7 +9,7 @@ use crate::geometry::build::sphere_tree::SphereTree;
 use crate::geometry::build::tree_settings::TreeSettings;
 use crate::limits;
 use crate::math::Vec3;
-use crate::robot::model::Robot;
+use crate::robot::model::{LinkPart, Robot};
 
 /// Bits per word of a `LinkMask`.
 const WORD_BITS: usize = u64::BITS as usize;
@@ -76,6 +76,23 @@ pub struct Obstacle {
     /// and the table it stands on): the robot-environment queries never measure them against
     /// it, as MoveIt's allowed collision matrix says. Empty by default.
     pub allowed_links: LinkMask,
+    /// The links allowed to touch it in part (a hand merged into the last link, allowed where
+    /// the link itself is not): each link once, in increasing order, none in `allowed_links`.
+    pub allowed_parts: Vec<AllowedPart>,
+    /// The link names that allowed something, as given to `Environment::allow_contacts`.
+    allowed_names: Vec<String>,
+}
+
+/// Some of a link's collision primitives allowed to touch an obstacle (`LinkPart::Primitives`):
+/// the leaves of those primitives' runs in the link's hierarchy (`SphereTree::primitives`) are
+/// never measured against it; a hierarchy with no primitives (explicit balls) is measured whole,
+/// as no part of it is told apart.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct AllowedPart {
+    /// The link, as in `Robot::links`.
+    pub link: usize,
+    /// Indices of the allowed primitives of its hierarchy, increasing.
+    pub primitives: Vec<usize>,
 }
 
 impl Obstacle {
@@ -97,13 +114,80 @@ impl Obstacle {
             layout: TreeLayout::exact(&tree),
             tree,
             allowed_links: LinkMask::default(),
+            allowed_parts: Vec::new(),
+            allowed_names: Vec::new(),
         }
     }
 
-    /// True when link `link` is measured against this obstacle (not allowed to touch it).
+    /// True when link `link` is measured against this obstacle, at least in part (not allowed
+    /// to touch it whole).
     #[inline]
     pub fn measured_with(&self, link: usize) -> bool {
         self.allowed_links.is_empty() || !self.allowed_links.contains(link)
+    }
+
+    /// True when some link may touch this obstacle, whole or in part.
+    #[inline]
+    pub fn allows_any(&self) -> bool {
+        !(self.allowed_links.is_empty() && self.allowed_parts.is_empty())
+    }
+
+    /// The primitives of link `link`'s hierarchy allowed to touch this obstacle, when some but
+    /// not all of them are (`allowed_parts`).
+    #[inline]
+    pub fn allowed_part(&self, link: usize) -> Option<&[usize]> {
+        if self.allowed_parts.is_empty() {
+            return None;
+        }
+        self.allowed_parts.iter().find(|p| p.link == link).map(|p| p.primitives.as_slice())
+    }
+
+    /// True when the leaves of primitive `primitive` of link `link`'s hierarchy (None: a leaf
+    /// of no known primitive, such as an explicit ball) are measured against this obstacle.
+    #[inline]
+    pub fn measures(&self, link: usize, primitive: Option<usize>) -> bool {
+        if !self.measured_with(link) {
+            return false;
+        }
+        match (self.allowed_part(link), primitive) {
+            (Some(part), Some(k)) => part.binary_search(&k).is_err(),
+            _ => true,
+        }
+    }
+
+    /// Lets `part` of the robot touch this obstacle; `count` is the number of collision
+    /// primitives of its link. Returns false when it allows nothing.
+    fn allow(&mut self, part: LinkPart, count: usize) -> bool {
+        match part {
+            LinkPart::Nothing => return false,
+            LinkPart::Whole(l) => self.allow_whole(l),
+            LinkPart::Primitives { link, primitives } => {
+                if !self.measured_with(link) {
+                    return true;
+                }
+                let k = match self.allowed_parts.binary_search_by(|p| p.link.cmp(&link)) {
+                    Ok(k) => k,
+                    Err(k) => {
+                        self.allowed_parts.insert(k, AllowedPart { link, primitives: Vec::new() });
+                        k
+                    }
+                };
+                let set = &mut self.allowed_parts[k].primitives;
+                set.extend(primitives);
+                set.sort_unstable();
+                set.dedup();
+                if set.len() >= count {
+                    self.allow_whole(link);
+                }
+            }
+        }
+        true
+    }
+
+    /// Lets link `link` touch this obstacle whole.
+    fn allow_whole(&mut self, link: usize) {
+        self.allowed_links.insert(link);
+        self.allowed_parts.retain(|p| p.link != link);
     }
 }
 
@@ -212,12 +296,14 @@ impl Environment {
         Ok(())
     }
 
-    /// Lets each (obstacle, link) of `contacts`, by name, touch: the link is added to the
-    /// obstacle's `allowed_links`. A link name is one of `robot`'s links or, for a robot from
-    /// a URDF, any `<link>` of it: one merged into a moving link stands for that link (its whole
-    /// geometry), one that does not move (the base and what is fixed to it) or is off the chain
-    /// allows nothing, as no query measures it. An obstacle that is not in this environment, or
-    /// a link the robot does not know, is an error under `field[i]` naming the pair.
+    /// Lets each (obstacle, link) of `contacts`, by name, touch: what the name stands for
+    /// (`Robot::part_named`) is added to the obstacle's `allowed_links` or `allowed_parts`. A
+    /// link name is one of `robot`'s links or, for a robot from a URDF, any `<link>` of it: one
+    /// merged into a moving link stands for the collision primitives it gave to that link (the
+    /// whole link when the link has none of its own to tell apart), one that does not move
+    /// (the base and what is fixed to it) or is off the chain allows nothing, as no query
+    /// measures it. An obstacle that is not in this environment, or a link the robot does not
+    /// know, is an error under `field[i]` naming the pair.
     pub fn allow_contacts(
         &mut self,
         robot: &Robot,
@@ -234,37 +320,31 @@ impl Environment {
                     format!("no obstacle '{object}'; known: {known:?}"),
                 ));
             };
-            match robot.link_named(link) {
-                None => {
-                    return Err(Error::scene(
-                        format!("{field}[{i}]"),
-                        pair,
-                        format!(
-                            "no link '{link}' in robot '{}'; known: {:?}",
-                            robot.name,
-                            robot.link_names()
-                        ),
-                    ))
-                }
-                Some(Some(l)) => self.obstacles[o].allowed_links.insert(l),
-                Some(None) => {}
+            let Some(part) = robot.part_named(link) else {
+                return Err(Error::scene(
+                    format!("{field}[{i}]"),
+                    pair,
+                    format!("no link '{link}' in robot '{}'; known: {:?}", robot.name, robot.link_names()),
+                ));
+            };
+            let count = match part {
+                LinkPart::Primitives { link, .. } => robot.links[link].collision.len(),
+                _ => 0,
+            };
+            let obstacle = &mut self.obstacles[o];
+            if obstacle.allow(part, count) && !obstacle.allowed_names.contains(link) {
+                obstacle.allowed_names.push(link.clone());
             }
         }
         Ok(())
     }
 
-    /// The (obstacle, link) names of every link allowed to touch an obstacle, obstacle by
-    /// obstacle, links in order (the robot's link names).
-    pub fn allowed_contacts(&self, robot: &Robot) -> Vec<(String, String)> {
-        let names = robot.link_names();
-        let mut out = Vec::new();
-        for o in &self.obstacles {
-            for l in o.allowed_links.links() {
-                let link = names.get(l).map_or_else(|| format!("link[{l}]"), |n| n.to_string());
-                out.push((o.name.clone(), link));
-            }
-        }
-        out
+    /// The (obstacle, link) names allowed to touch, obstacle by obstacle, each link name that
+    /// allowed something once, in the order `allow_contacts` was given them.
+    pub fn allowed_contacts(&self) -> Vec<(String, String)> {
+        let named =
+            |o: &Obstacle| o.allowed_names.iter().map(|l| (o.name.clone(), l.clone())).collect::<Vec<_>>();
+        self.obstacles.iter().flat_map(named).collect()
     }
 
     /// The hierarchy of `object`, if it names one of this environment.

@@ -15,19 +15,20 @@ use crate::geometry::layout::environment::{Environment, Excluded, ObjectRef};
 use crate::geometry::layout::robot_geometry::RobotGeometry;
 use crate::math::Pose;
 
-/// Calls `f` for every object that counts as an obstacle to link `link`, with whether its
-/// primitives are measured exactly: every obstacle that does not let the link touch it
-/// (exactly), and every region of every person that `excluded` does not leave out (by its
-/// finest balls).
+/// Calls `f` for every object that counts as an obstacle to a leaf of primitive `primitive`
+/// (None: of no known primitive) of link `link`, with whether its primitives are measured
+/// exactly: every obstacle that does not let that leaf touch it (exactly), and every region
+/// of every person that `excluded` does not leave out (by its finest balls).
 #[inline]
 fn for_each_object(
     env: &Environment,
     excluded: &Excluded,
     link: usize,
+    primitive: Option<usize>,
     mut f: impl FnMut(ObjectRef, &SphereTree, bool),
 ) {
     for (i, o) in env.obstacles.iter().enumerate() {
-        if o.measured_with(link) {
+        if o.measures(link, primitive) {
             f(ObjectRef::Obstacle(i), &o.tree, true);
         }
     }
@@ -77,7 +78,8 @@ fn keep_closer(
 }
 
 /// The same query by brute force: every finest ball of the robot against every primitive of
-/// every obstacle (exactly; an obstacle's `allowed_links` left out) and every finest ball of
+/// every obstacle (exactly; an obstacle's `allowed_links` and the leaves of its `allowed_parts`
+/// left out) and every finest ball of
 /// every person's regions. The reference that `robot_distance` must equal; `level` is the closest
 /// pair's.
 pub fn robot_distance_brute_force(
@@ -101,9 +103,10 @@ pub fn robot_distance_brute_force(
             &mut scratch.stamp,
             scratch.epoch,
         );
+        let primitive = leaf_primitives(tree);
         for (i, leaf) in tree.nodes().iter().enumerate().filter(|(_, n)| n.is_leaf()) {
             let ball = Ball::new(view.center(i), leaf.radius);
-            for_each_object(env, excluded, l, |object, t, exact| {
+            for_each_object(env, excluded, l, primitive[i], |object, t, exact| {
                 for_each_part(t, exact, &ball, |d, level| {
                     keep_closer(&mut search, &mut closest, d, leaf.level.max(level), l, object);
                 });
@@ -112,6 +115,35 @@ pub fn robot_distance_brute_force(
     }
     search.clear_level = search.best_level;
     finish(closest, &search)
+}
+
+/// The primitive each node of `tree` is a leaf of (`SphereTree::primitives`: the k-th run of
+/// its leaves in depth-first order are primitive k's), by node index; None for inner nodes,
+/// and for every node of a hierarchy whose leaves are no primitives' (explicit balls).
+fn leaf_primitives(tree: &SphereTree) -> Vec<Option<usize>> {
+    let nodes = tree.nodes();
+    let mut out = vec![None; nodes.len()];
+    let counts: Vec<usize> = tree.primitives().iter().map(|(_, n)| *n).collect();
+    if counts.iter().sum::<usize>() != tree.leaves().count() {
+        return out;
+    }
+    // The k-th primitive for the j-th leaf depth first: the first whose runs end past j.
+    let (mut j, mut k, mut end) = (0, 0, counts.first().copied().unwrap_or(0));
+    let mut stack = vec![0];
+    while let Some(i) = stack.pop() {
+        let node = &nodes[i];
+        if !node.is_leaf() {
+            stack.extend(node.children().rev());
+            continue;
+        }
+        while j >= end {
+            k += 1;
+            end += counts[k];
+        }
+        out[i] = Some(k);
+        j += 1;
+    }
+    out
 }
 
 /// `self_distance` by brute force over the finest balls of each pair.

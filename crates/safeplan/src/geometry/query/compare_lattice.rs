@@ -23,6 +23,7 @@ const ROW_LANES: usize = 2;
 /// `pose` (its capsule posed as `capsule`), and a leaf of `lattice` where that is below it;
 /// returns true when it did. As `compare_lattice`, with the line's grid coordinates stepped
 /// rather than transformed, two rows at a time.
+#[inline(never)] // out of the query loop: inlined there, it cost the unmasked query 1 % more instructions
 pub(crate) fn compare_line(
     line: &LeafLine,
     pose: &Pose,

@@ -5,17 +5,20 @@
 use super::compare_lattice::{compare_lattice, compare_line};
 use super::compare_solid::{descend_to_solid, rows_to_solid};
 use super::descend::{descend, Fixed};
-use super::descend_blocks::{descend_to_blocks, Rows};
+use super::descend_blocks::{descend_to_blocks, NodeTask, Rows};
 use super::distance::{finish, Distance};
 use super::root_stage::{LinkRoot, ObjectRoots};
 use super::scratch::{posed_link, DistanceScratch};
 use super::search::Search;
-use crate::geometry::layout::environment::{Environment, Excluded};
+use crate::geometry::build::shape::Shape;
+use crate::geometry::build::sphere_tree::Node;
+use crate::geometry::layout::environment::{Environment, Excluded, ObjectRef};
 use crate::geometry::layout::leaf_block::LeafBlocks;
 use crate::geometry::layout::leaf_lattice::{LeafLattice, LeafLine};
 use crate::geometry::layout::link_capsule::LinkCapsule;
 use crate::geometry::layout::robot_geometry::RobotGeometry;
 use crate::geometry::layout::solid::Solid;
+use crate::geometry::layout::tree_layout::TreeLayout;
 use crate::math::{Pose, Vec3};
 
 /// Minimum distance between the robot posed at `link_poses` (`base_from_link` for links
@@ -167,7 +170,122 @@ pub(crate) fn robot_distance_among_below(
             }
         }
     }
+    if roots.any_deferred() {
+        deferred_parts(geometry, link_poses, env, scratch, &mut search, &mut closest);
+    }
     finish(closest, &search)
+}
+
+/// The pairs the root stage deferred, of links allowed to touch an obstacle in part, nearest
+/// first: each link's measured parts against the obstacle (`runs_to_obstacle`).
+#[cold]
+#[inline(never)] // out of the hot loop, which then compiles as it does without it
+fn deferred_parts(
+    geometry: &RobotGeometry,
+    link_poses: &[Pose],
+    env: &Environment,
+    scratch: &mut DistanceScratch,
+    search: &mut Search,
+    closest: &mut Distance,
+) {
+    let DistanceScratch { leaf_posed, leaf_stamp, epoch, roots, buffers, .. } = scratch;
+    while let Some(pair) = roots.next_deferred(search.best) {
+        let (link, object) = (pair.link, pair.object);
+        let (Some(tree), Some(layout), Some(allowed), Some((other, other_layout))) = (
+            geometry.links[link].as_ref(),
+            geometry.layouts[link].as_ref(),
+            allowed_part(env, object, link),
+            env.laid_out(object),
+        ) else {
+            continue;
+        };
+        let rows = posed_rows(
+            geometry,
+            &layout.blocks,
+            link,
+            &link_poses[link],
+            leaf_posed,
+            &mut leaf_stamp[link],
+            *epoch,
+        );
+        let root = &roots.links[pair.slot];
+        let object_tree = (other.nodes(), other_layout);
+        let (primitives, stack) = (tree.primitives(), &mut buffers.nodes);
+        if runs_to_obstacle(&rows, primitives, allowed, root, object_tree, pair.lower_bound, search, stack) {
+            closest.link = link;
+            closest.object = object;
+        }
+        if search.collided() {
+            return;
+        }
+    }
+}
+
+/// The primitives of link `link` that `object` lets touch it, when it is an obstacle that lets
+/// some but not all of the link's primitives touch it.
+fn allowed_part(env: &Environment, object: ObjectRef, link: usize) -> Option<&[usize]> {
+    match object {
+        ObjectRef::Obstacle(o) => env.obstacles.get(o)?.allowed_part(link),
+        _ => None,
+    }
+}
+
+/// A link allowed in part to touch an obstacle (`allowed`, indices into the link's
+/// `primitives`) against it: the posed `rows` of its other primitives' runs, each compared as a
+/// whole link's rows are (exactly against the obstacle's solids, else down its tree to leaf
+/// blocks). A link whose rows are not its primitives' runs (explicit balls) is compared whole.
+/// Returns true when `search.best` was lowered.
+#[allow(clippy::too_many_arguments)] // one pair's posed rows, its bounds and the object's tree
+fn runs_to_obstacle(
+    rows: &Rows,
+    primitives: &[(Shape, usize)],
+    allowed: &[usize],
+    root: &LinkRoot,
+    (nodes, layout): (&[Node], &TreeLayout),
+    pair_bound: f64,
+    search: &mut Search,
+    stack: &mut Vec<NodeTask>,
+) -> bool {
+    let solids = layout.solids.as_slice();
+    let bound = |solid: &Solid| {
+        let own = root.box_distance(solid.lo, solid.hi);
+        if solids.len() == 1 && pair_bound > own {
+            pair_bound
+        } else {
+            own
+        }
+    };
+    let mut compare = |part: &Rows, search: &mut Search| {
+        if solids.is_empty() {
+            descend_to_blocks(part, &root.capsule, nodes, &layout.blocks, pair_bound, search, stack)
+        } else {
+            link_to_solids(solids, bound, rows.deepest, search, |solid, search| {
+                rows_to_solid(part, solid, search)
+            })
+        }
+    };
+    if primitives.iter().map(|(_, n)| n).sum::<usize>() != rows.centers.len() {
+        return compare(rows, search);
+    }
+    let (mut improved, mut start) = (false, 0);
+    for (k, (_, count)) in primitives.iter().enumerate() {
+        let run = start..start + count;
+        start += count;
+        if allowed.binary_search(&k).is_ok() {
+            continue;
+        }
+        let part = Rows {
+            centers: &rows.centers[run.clone()],
+            radius: &rows.radius[run.clone()],
+            level: &rows.level[run],
+            deepest: rows.deepest,
+        };
+        improved |= compare(&part, search);
+        if search.collided() {
+            break;
+        }
+    }
+    improved
 }
 
 /// The bound [m] of a link's `capsule` against `lattice`, one of `count` grids of an object

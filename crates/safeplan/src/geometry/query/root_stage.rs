@@ -125,10 +125,13 @@ pub(crate) struct ObjectRoots {
     objects: Vec<ObjectRoot>,
     groups: Vec<Group>,
     /// How many groups come first that no link may touch; the others (each an obstacle
-    /// with `allowed_links`) follow.
+    /// with `allowed_links` or `allowed_parts`) follow.
     plain: usize,
     /// The `LinkMask` words of the groups that have one, group after group.
     allowed_words: Vec<u64>,
+    /// Per group after `plain`, the links allowed to touch its obstacle in part
+    /// (`Obstacle::allowed_parts`), a run of `allowed_words`: their pairs are deferred.
+    partial: Vec<Range<usize>>,
 }
 
 impl ObjectRoots {
@@ -144,13 +147,14 @@ impl ObjectRoots {
         self.objects.clear();
         self.groups.clear();
         self.allowed_words.clear();
+        self.partial.clear();
         let start = self.objects.len();
         let mut any_allowed = false;
         for (i, o) in env.obstacles.iter().enumerate() {
-            if o.allowed_links.is_empty() {
-                self.push_object(ObjectRef::Obstacle(i), &o.tree);
-            } else {
+            if o.allows_any() {
                 any_allowed = true;
+            } else {
+                self.push_object(ObjectRef::Obstacle(i), &o.tree);
             }
         }
         self.close_group(start);
@@ -168,8 +172,10 @@ impl ObjectRoots {
             return;
         }
         for (i, o) in env.obstacles.iter().enumerate() {
-            if !o.allowed_links.is_empty() {
-                self.push_alone(ObjectRef::Obstacle(i), &o.tree, &o.allowed_links);
+            if o.allows_any() {
+                let mut partial = LinkMask::default();
+                o.allowed_parts.iter().for_each(|p| partial.insert(p.link));
+                self.push_alone(ObjectRef::Obstacle(i), &o.tree, &o.allowed_links, &partial);
             }
         }
     }
@@ -181,16 +187,20 @@ impl ObjectRoots {
         self.objects.push(ObjectRoot { object, lo, hi, center_lo, center_hi, radius });
     }
 
-    /// One object as a group of its own, whose links `allowed` are never paired with it.
-    fn push_alone(&mut self, object: ObjectRef, tree: &SphereTree, allowed: &LinkMask) {
+    /// One object as a group of its own, whose links `allowed` are never paired with it and
+    /// whose links `partial` are measured against it in part.
+    fn push_alone(&mut self, object: ObjectRef, tree: &SphereTree, allowed: &LinkMask, partial: &LinkMask) {
         let start = self.objects.len();
         self.push_object(object, tree);
         self.close_group(start);
         let words = self.allowed_words.len();
         self.allowed_words.extend_from_slice(allowed.words());
+        let middle = self.allowed_words.len();
+        self.allowed_words.extend_from_slice(partial.words());
         if let Some(group) = self.groups.last_mut() {
-            group.allowed = words..self.allowed_words.len();
+            group.allowed = words..middle;
         }
+        self.partial.push(middle..self.allowed_words.len());
     }
 
     /// Ends the group of the objects from `start` on: the box around their leaf balls; for a
@@ -234,6 +244,9 @@ pub(crate) struct RootStage {
     cursor: usize,
     /// The object pairs of the group pair being examined.
     candidates: Vec<RootPair>,
+    /// The pairs of links with the obstacles that let them touch in part, measured after
+    /// the others (`next_deferred`).
+    deferred: Vec<RootPair>,
 }
 
 impl RootStage {
@@ -241,6 +254,7 @@ impl RootStage {
     pub fn clear(&mut self) {
         self.links.clear();
         self.candidates.clear();
+        self.deferred.clear();
     }
 
     /// Computes every (link, group) bound against the groups of `objects`. Call after the
@@ -270,12 +284,19 @@ impl RootStage {
             }
         }
         if !masked.is_empty() {
-            // A link the obstacle lets touch it is never paired with it.
+            // A link the obstacle lets touch it is never paired with it; one it lets touch in
+            // part is deferred (`next_deferred`).
             for ((l, link), pairs) in links.zip(self.group_pairs.chunks_exact_mut(groups)) {
                 for ((g, group), pair) in masked.iter().enumerate().zip(&mut pairs[plain.len()..]) {
-                    let allowed = contains(&objects.allowed_words[group.allowed.clone()], link.link);
+                    let words = &objects.allowed_words;
+                    let allowed = contains(&words[group.allowed.clone()], link.link);
+                    let partial = contains(&words[objects.partial[g].clone()], link.link);
                     let bound = link.box_distance(group.lo, group.hi) - group.radius;
-                    keep(pair, if allowed { f64::INFINITY } else { bound }, l, plain.len() + g);
+                    if partial && !allowed {
+                        let object = objects.objects[group.objects.start].object;
+                        self.deferred.push(RootPair { lower_bound: bound, link: link.link, slot: l, object });
+                    }
+                    keep(pair, if allowed || partial { f64::INFINITY } else { bound }, l, plain.len() + g);
                 }
             }
         }
@@ -334,22 +355,42 @@ impl RootStage {
         }
     }
 
+    /// True when `order` deferred some pair: a link against an obstacle that lets it touch
+    /// in part.
+    #[inline]
+    pub fn any_deferred(&self) -> bool {
+        !self.deferred.is_empty()
+    }
+
+    /// Takes out the nearest deferred pair whose bound is below `best` [m]; None when there
+    /// is none.
+    pub fn next_deferred(&mut self, best: f64) -> Option<RootPair> {
+        nearest_below(&mut self.deferred, best)
+    }
+
     /// Takes out the nearest object pair that the last `expand` gathered whose bound is below
     /// `best` [m]; None when there is none. A selection rather than a sort: most expansions
     /// examine one or two of their pairs.
     #[inline]
     pub fn next_candidate(&mut self, best: f64) -> Option<RootPair> {
-        let (mut nearest, mut bound) = (None, best);
-        for (i, p) in self.candidates.iter().enumerate() {
-            if p.lower_bound < bound {
-                (nearest, bound) = (Some(i), p.lower_bound);
-            }
-        }
-        let pair = self.candidates.get_mut(nearest?)?;
-        let taken = *pair;
-        pair.lower_bound = f64::INFINITY;
-        Some(taken)
+        nearest_below(&mut self.candidates, best)
     }
+}
+
+/// Takes out the pair of `pairs` with the smallest bound below `best` [m] (its bound set to
+/// infinity); None when there is none.
+#[inline]
+fn nearest_below(pairs: &mut [RootPair], best: f64) -> Option<RootPair> {
+    let (mut nearest, mut bound) = (None, best);
+    for (i, p) in pairs.iter().enumerate() {
+        if p.lower_bound < bound {
+            (nearest, bound) = (Some(i), p.lower_bound);
+        }
+    }
+    let pair = pairs.get_mut(nearest?)?;
+    let taken = *pair;
+    pair.lower_bound = f64::INFINITY;
+    Some(taken)
 }
 
 /// The gap along one axis between two intervals, from its two signed candidates [m]; 0 when
