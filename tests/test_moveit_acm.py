@@ -95,10 +95,13 @@ def _grasp_problem():
     return robot, start, goal, Obstacle("target", (Box(center, [0.04, 0.04, 0.04]),))
 
 
-GRASP_ACM_PAIRS = [("panda_hand", "target")]
+# The hand and its fingers: each a URDF link of its own, merged into panda_link7, each allowed
+# alone (panda_link7's own balls are still measured).
+GRIPPER = ["panda_hand", "panda_leftfinger", "panda_rightfinger"]
+GRASP_ACM_PAIRS = [(n, "target") for n in GRIPPER]
 GRASP_ACM = {
-    "entry_names": ["panda_hand", "target"],
-    "entry_values": [[False, True], [True, False]],
+    "entry_names": [*GRIPPER, "target"],
+    "entry_values": [[False, False, False, True]] * 3 + [[True, True, True, False]],
 }
 
 
@@ -114,7 +117,7 @@ def test_a_plan_to_a_goal_the_gripper_touches_succeeds_when_the_matrix_allows_it
     (tmp_path / "grasp.yaml").write_text(yaml.safe_dump(data))
     ms = moveit.read_scene(tmp_path / "grasp.yaml")
     scene = Scene(robot, obstacles=ms.obstacles, allowed_contacts=ms.contacts(robot.link_names))
-    assert scene.core.allowed_contacts == [("target", "panda_link7")]  # the hand is merged
+    assert scene.core.allowed_contacts == [("target", n) for n in sorted(GRIPPER)]
     result = planner.plan(scene, start, {"configuration": goal})
     assert result.status == "solved"
     np.testing.assert_allclose(result.path[-1], goal)
@@ -131,6 +134,54 @@ def test_a_plan_to_a_goal_the_gripper_touches_succeeds_when_the_matrix_allows_it
 
 
 @needs_panda
+def test_allowing_the_hand_leaves_the_balls_of_the_link_it_is_merged_into_measured():
+    """panda_hand, the fingers and panda_link7 are one moving link: a box at each of its
+    finest balls is touched by the hand's balls alone, by link7's or a finger's, or by both;
+    allowing the hand lets only its own balls pass, allowing every part lets all pass."""
+    robot, _, goal, _ = _grasp_problem()
+    level = Scene(robot).core.max_level
+    balls, links = Scene(robot).core.link_spheres(goal, level)
+    parts = ["panda_link7", "panda_hand", "panda_leftfinger", "panda_rightfinger"]
+    hand_only, still = 0, 0
+    for ball in balls[np.asarray(links) == 6]:
+        box = Obstacle("box", (Box(ball[:3], [0.002, 0.002, 0.002]),))
+        allow = [("box", "panda_hand")]
+        scene = Scene(robot, obstacles=[box], allowed_contacts=allow)
+        d, brute = scene.distance(goal), scene.distance_brute_force(goal)
+        assert bool(d.collision) == bool(brute.collision)
+        if bool(d.collision):
+            assert int(d.link) == 6 or robot.link_names[int(d.link)] != "panda_link7"
+            still += int(d.link) == 6
+        else:
+            hand_only += 1
+        every = Scene(robot, obstacles=[box], allowed_contacts=[("box", n) for n in parts])
+        d = every.distance(goal)
+        assert not (bool(d.collision) and int(d.link) == 6)
+        assert bool(d.collision) == bool(every.distance_brute_force(goal).collision)
+    assert hand_only > 0 and still > 0, (hand_only, still)
+
+
+@needs_panda
+def test_a_default_entry_reaches_every_urdf_link_merged_into_a_moving_link(tmp_path):
+    robot, _, goal, target = _grasp_problem()
+    moveit.write_scene(tmp_path / "grasp.yaml", [target])
+    data = yaml.safe_load((tmp_path / "grasp.yaml").read_text())
+    data["allowed_collision_matrix"] = {
+        "entry_names": [], "entry_values": [],
+        "default_entry_names": ["target"], "default_entry_values": [True],
+    }  # fmt: skip
+    (tmp_path / "grasp.yaml").write_text(yaml.safe_dump(data))
+    ms = moveit.read_scene(tmp_path / "grasp.yaml")
+    contacts = ms.contacts(robot.urdf_link_names)
+    assert {("target", n) for n in [*GRIPPER, "panda_link7"]} <= set(contacts)
+    scene = Scene(robot, obstacles=ms.obstacles, allowed_contacts=contacts)
+    assert scene.distance(goal).distance == np.inf  # nothing measured against it
+    # The moving links' names alone reach only the geometry those URDF links gave.
+    few = Scene(robot, obstacles=ms.obstacles, allowed_contacts=ms.contacts(robot.link_names))
+    assert bool(few.distance(goal).collision)
+
+
+@needs_panda
 def test_a_scene_file_applies_the_matrix_and_names_a_bad_entry(tmp_path):
     robot, start, goal, target = _grasp_problem()
     moveit.write_scene(tmp_path / "grasp.yaml", [target], GRASP_ACM_PAIRS)
@@ -141,7 +192,7 @@ def test_a_scene_file_applies_the_matrix_and_names_a_bad_entry(tmp_path):
     )
     (tmp_path / "s.toml").write_text(text)
     sf = load_scene(tmp_path / "s.toml")
-    assert sf.scene.allowed_contacts == [("target", "panda_hand")]
+    assert sf.scene.allowed_contacts == [("target", n) for n in sorted(GRIPPER)]
     assert not bool(sf.scene.distance(goal).collision)
     # An entry that names no link of the robot: the file, the key and the entry.
     moveit.write_scene(tmp_path / "bad.yaml", [target], [("target", "panda_palm")])

@@ -102,7 +102,9 @@ class MoveItScene:
         """The (obstacle, link) pairs the matrix allows (``allows``), for ``Scene``'s
         ``allowed_contacts``: every obstacle of the scene against every name of the matrix that
         is no collision object and every name of ``links`` (the robot's links, which a default
-        entry of an object reaches though the matrix does not name them), sorted."""
+        entry of an object reaches though the matrix does not name them: for a robot from a
+        URDF, ``robot.urdf_link_names``, as each link name stands for the geometry that link
+        gave), sorted."""
         names = sorted((self._names() | set(links)) - self._objects())
         return [
             (o.name, link)

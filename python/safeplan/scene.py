@@ -132,7 +132,8 @@ class Scene:
     allowed to touch (a gripper and the object it grasps, as a MoveIt allowed collision
     matrix's ``MoveItScene.contacts``): the distance query, the planners and their metrics never
     measure that link against that obstacle; a URDF link merged into a moving link stands for
-    it. Kept as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
+    the collision primitives it gave that link (``robot.urdf_link_names``), not for the whole
+    link. Kept as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
     """
 
     def __init__(
@@ -1052,6 +1053,12 @@ def _moveit(path: Path, model: SceneModel, robot, moveit_scene) -> list:
     return [Obstacle(o.name, tuple(o.shapes)) for o in obstacles]
 
 
+def _contact_names(robot) -> list[str]:
+    """The link names a MoveIt default entry reaches: every URDF link (each stands for the
+    geometry it gave its moving link), else the robot's links."""
+    return robot.urdf_link_names or robot.link_names
+
+
 def _build(path: Path, model: SceneModel) -> SceneFile:
     moveit_scene = _moveit_scene(path, model)
     moveit_file = model.moveit.scene if moveit_scene is not None else ""
@@ -1071,7 +1078,7 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     moveit_world = model.moveit is not None and model.moveit.scene is not None
     wanted = "floor" in model.model_fields_set or not moveit_world
     floor = _floor_height(model) if model.floor.enabled and wanted else None
-    contacts = [] if moveit_scene is None else moveit_scene.contacts(robot.link_names)
+    contacts = [] if moveit_scene is None else moveit_scene.contacts(_contact_names(robot))
     if contacts and model.robot.urdf is None:  # as the link pairs (``_robot``)
         warnings.warn(
             f"moveit.scene: the allowed collision matrix's link-object entries {contacts} are "

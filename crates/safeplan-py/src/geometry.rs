@@ -243,7 +243,8 @@ impl CoreScene {
     /// `floor` is the height [m] of the support plane under the base (the half-space below it
     /// is an obstacle to the planners), None for none; `allowed_contacts` lists (obstacle,
     /// link) names allowed to touch, never measured against each other
-    /// (`Environment::allow_contacts`: a URDF link merged into a moving link stands for it).
+    /// (`Environment::allow_contacts`: a URDF link merged into a moving link stands for the
+    /// collision primitives it gave that link).
     #[new]
     #[pyo3(signature = (robot, obstacles = Vec::new(), humans = Vec::new(), levels = safeplan::geometry::tree_settings::DEFAULT_LEVELS, link_radius = safeplan::geometry::tree_settings::DEFAULT_LINK_RADIUS, link_spheres = None, floor = None, allowed_contacts = Vec::new()))]
     #[allow(clippy::too_many_arguments)] // a Python signature with keyword defaults

@@ -216,6 +216,14 @@ impl PyRobot {
         self.inner.links.iter().map(|l| l.name.clone()).collect()
     }
 
+    /// Every `<link>` name of the URDF the robot was built from, sorted (merged, fixed to the
+    /// base or off the chain included); empty for a robot not from a URDF. The names an
+    /// allowed contact may give (`Scene(allowed_contacts=)`).
+    #[getter]
+    fn urdf_link_names(&self) -> Vec<String> {
+        self.inner.urdf_links.iter().map(|(n, _)| n.clone()).collect()
+    }
+
     /// Joint names, base to tip.
     #[getter]
     fn joint_names(&self) -> Vec<String> {

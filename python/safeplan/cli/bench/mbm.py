@@ -120,7 +120,7 @@ def _scene(ms: moveit.MoveItScene, robot, levels: int, humans=(), obstacles=None
         humans=humans,
         obstacles=ms.obstacles if obstacles is None else obstacles,
         levels=levels,
-        allowed_contacts=ms.contacts(robot.link_names),
+        allowed_contacts=ms.contacts(robot.urdf_link_names or robot.link_names),
     )
 
 
