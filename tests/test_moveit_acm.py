@@ -273,3 +273,56 @@ def test_a_builtin_robot_warns_that_link_object_entries_are_not_applied(tmp_path
     with pytest.warns(UserWarning, match=r"link-object entries \[\('box', 'link1'\)\] are not"):
         sf = load_scene(tmp_path / "s.toml")
     assert sf.scene.allowed_contacts == []
+
+
+def _contacts_file(tmp_path, robot_table: str, box, links, start='"home"', name="s.toml") -> Path:
+    """A scene file with ``box`` as its one obstacle and ``links`` allowed to touch it."""
+    b = box.shapes[0]
+    text = (
+        f"start = {start}\n{robot_table}[floor]\nenabled = false\n"
+        f'[[obstacles]]\ntype = "box"\nname = "{box.name}"\n'
+        f"center = {b.center.tolist()}\nsize = {b.size.tolist()}\n"
+        f'[[allowed_contacts]]\nobstacle = "{box.name}"\nlinks = {list(links)!r}\n'
+    ).replace("'", '"')
+    (tmp_path / name).write_text(text)
+    return tmp_path / name
+
+
+def test_a_scene_file_allows_contacts_and_names_a_bad_obstacle_or_link(tmp_path):
+    robot, box = _puma_wrist_box()
+    touching = _touching(robot, box)
+    table = '[robot]\nbuiltin = "puma560"\n'
+    # Without the entry the start (home) is in collision; with it the file loads.
+    with pytest.raises(SceneError, match="start configuration is in collision"):
+        load_scene(_contacts_file(tmp_path, table, box, touching[:1]))
+    sf = load_scene(_contacts_file(tmp_path, table, box, touching))
+    assert sf.scene.allowed_contacts == [("box", n) for n in touching]
+    assert not bool(sf.distance().collision)
+    path = _contacts_file(tmp_path, table, box, touching)
+    path.write_text(path.read_text().replace('obstacle = "box"', 'obstacle = "crate"'))
+    with pytest.raises(SceneError, match=r"allowed_contacts\[0\]\.obstacle = 'crate': no such"):
+        load_scene(path)
+    with pytest.raises(SceneError, match=r"allowed_contacts\[0\]\.links\[1\] = 'gripper': no such"):
+        load_scene(_contacts_file(tmp_path, table, box, [touching[0], "gripper"]))
+    with pytest.raises(SceneError, match=r"allowed_contacts\[0\]\.links"):
+        load_scene(_contacts_file(tmp_path, table, box, []))
+
+
+@needs_panda
+def test_a_scene_file_s_contacts_round_trip_through_a_moveit_scene(tmp_path):
+    """The gripper allowed to touch the target at the goal, as a scene file's entries; the
+    scene written as MoveIt YAML and read back by a second file's ``[moveit]`` table gives the
+    same contacts, and the same start is free."""
+    robot, _, goal, target = _grasp_problem()
+    table = f'[robot]\nurdf = "{PANDA}"\nbase = "panda_link0"\ntip = "panda_grasptarget"\n'
+    start = goal.tolist()
+    with pytest.raises(SceneError, match="start configuration is in collision"):
+        load_scene(_contacts_file(tmp_path, table, target, ["panda_hand"], start))
+    sf = load_scene(_contacts_file(tmp_path, table, target, GRIPPER, start))
+    assert sf.scene.allowed_contacts == [("target", n) for n in GRIPPER]
+    moveit.write_scene(tmp_path / "back.yaml", sf.scene.obstacles, sf.scene.allowed_contacts)
+    text = f'start = {start}\n{table}[moveit]\nscene = "back.yaml"\n'
+    (tmp_path / "again.toml").write_text(text)
+    again = load_scene(tmp_path / "again.toml")
+    assert sorted(again.scene.allowed_contacts) == sorted(sf.scene.allowed_contacts)
+    assert not bool(again.distance().collision)

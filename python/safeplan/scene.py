@@ -678,6 +678,19 @@ class ObjectModel(_Model):
     support: SupportModel | None = Field(None, description="things can be put on it")
 
 
+class ContactModel(_Model):
+    """An ``[[allowed_contacts]]`` entry: robot links allowed to touch one obstacle (a gripper
+    and the object it grasps, a base and the table it stands on), never measured against it
+    by the distance query, the planners or their metrics (``Scene(allowed_contacts=)``)."""
+
+    obstacle: str = Field(description="name of an obstacle ([[obstacles]] or the [moveit] scene)")
+    links: Annotated[list[str], Field(min_length=1)] = Field(
+        description="link names: a URDF robot's <link> names, each standing for the collision "
+        "primitives it gave its moving link (a hand merged into the last link is the hand "
+        "alone); another robot's link names"
+    )
+
+
 class SceneModel(_Model):
     """A scene file."""
 
@@ -693,6 +706,7 @@ class SceneModel(_Model):
     potential_field: PotentialFieldModel = PotentialFieldModel()
     sampling: SamplingModel = SamplingModel()
     moveit: MoveItModel | None = None
+    allowed_contacts: list[ContactModel] = []
     task: TaskModel | None = None
     objects: list[ObjectModel] = []
 
@@ -1059,6 +1073,23 @@ def _contact_names(robot) -> list[str]:
     return robot.urdf_link_names or robot.link_names
 
 
+def _file_contacts(model: SceneModel, robot, obstacles: list[str]) -> list[tuple[str, str]]:
+    """The ``[[allowed_contacts]]`` entries as (obstacle, link) pairs, each name checked
+    against ``obstacles`` and the robot's link names (``_contact_names``)."""
+    links = _contact_names(robot)
+    out = []
+    for i, c in enumerate(model.allowed_contacts):
+        if c.obstacle not in obstacles:
+            raise _Fail(f"allowed_contacts[{i}].obstacle", c.obstacle,
+                        f"no such obstacle; known: {obstacles}")  # fmt: skip
+        for j, link in enumerate(c.links):
+            if link not in links:
+                raise _Fail(f"allowed_contacts[{i}].links[{j}]", link,
+                            f"no such link of robot '{robot.name}'; known: {links}")  # fmt: skip
+            out.append((c.obstacle, link))
+    return out
+
+
 def _build(path: Path, model: SceneModel) -> SceneFile:
     moveit_scene = _moveit_scene(path, model)
     moveit_file = model.moveit.scene if moveit_scene is not None else ""
@@ -1086,6 +1117,7 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
             stacklevel=2,
         )
         contacts = []
+    contacts = _file_contacts(model, robot, [o.name for o in obstacles]) + contacts
     try:
         scene = _guard(
             "robot", model.robot.builtin, Scene, robot, humans, obstacles,
