@@ -8,6 +8,7 @@ SAFEPLAN_PROPERTY_EXAMPLES (default 20; planning runs a quarter of it)."""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import numpy as np
 from hypothesis import HealthCheck, Phase, assume, given, settings
@@ -64,17 +65,27 @@ def _within_limits(robot, fractions) -> np.ndarray:
 
 
 ROBOTS = {name: getattr(sp.robots, name)() for name in ("planar3", "puma560", "crs_a465")}
+#: Moving links with URDF links merged into them, each a part an allowed contact may name.
+MERGED = sp.robots.from_urdf(
+    Path(__file__).parent / "data" / "merged_arm.urdf", "base", "hand", gross_joints=3
+)
 
 
 @_settings(EXAMPLES)
 @given(
-    name=st.sampled_from(sorted(ROBOTS)),
+    name=st.sampled_from([*sorted(ROBOTS), "merged_arm"]),
     shapes=st.lists(obstacle(), min_size=1, max_size=3),
     fractions=st.lists(fraction, min_size=6 * 8, max_size=6 * 8),
+    mask=st.lists(st.sampled_from([False, False, True]), min_size=0, max_size=3 * 11),
 )
-def test_distance_equals_brute_force_and_the_collision_flags_agree(name, shapes, fractions):
-    robot = ROBOTS[name]
-    scene = sp.Scene(robot, obstacles=shapes)
+def test_distance_equals_brute_force_and_the_collision_flags_agree(name, shapes, fractions, mask):
+    """Also with random links allowed to touch the obstacles, whole or in part (``mask`` over
+    every (obstacle, link name) pair, a URDF robot's ``<link>`` names)."""
+    robot = ROBOTS.get(name, MERGED)
+    names = robot.urdf_link_names or robot.link_names
+    pairs = [(f"obstacle{i}", n) for i in range(len(shapes)) for n in names]
+    allowed = [p for p, m in zip(pairs, mask, strict=False) if m]
+    scene = sp.Scene(robot, obstacles=shapes, allowed_contacts=allowed)
     q = _within_limits(robot, fractions[: robot.dof * 8])
     fast, slow = scene.distance(q), scene.distance_brute_force(q)
     np.testing.assert_allclose(fast.distance, slow.distance, rtol=0, atol=1e-12)

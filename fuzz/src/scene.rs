@@ -71,6 +71,51 @@ pub fn robot_with_geometry(input: &mut Input, choices: usize, settings: &TreeSet
     })
 }
 
+/// `tests/data/merged_arm.urdf` (moving links with URDF links merged into them) and its sphere
+/// trees under `settings`, cached as `robot_with_geometry`'s.
+pub fn merged_arm_with_geometry(settings: &TreeSettings) -> Rc<Arm> {
+    use safeplan::robot::urdf::{from_urdf, UrdfDefaults};
+    use safeplan::robot::RobotOptions;
+    type Cache = HashMap<(usize, u64), Rc<Arm>>;
+    thread_local!(static CACHE: RefCell<Cache> = RefCell::new(HashMap::new()));
+    let key = (settings.levels, settings.link_radius.to_bits());
+    CACHE.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        let entry = cache.entry(key).or_insert_with(|| {
+            let urdf = include_str!("../../tests/data/merged_arm.urdf");
+            let options = RobotOptions { gross_joints: 3, ..Default::default() };
+            let robot =
+                from_urdf(urdf, "base", "hand", UrdfDefaults::default(), options).expect("a valid URDF");
+            let geometry = RobotGeometry::from_robot(&robot, settings).expect("valid settings");
+            Rc::new((Arc::new(robot), Arc::new(geometry)))
+        });
+        Rc::clone(entry)
+    })
+}
+
+/// Now and then (one case in two) some (obstacle, link) pairs allowed to touch, each one time
+/// in three, the names a URDF robot's `<link>`s (merged ones stand for part of a moving link)
+/// or the robot's links.
+pub fn allow_contacts(input: &mut Input, env: &mut Environment, robot: &Robot) {
+    if input.one_in(2) {
+        return;
+    }
+    let names: Vec<String> = if robot.urdf_links.is_empty() {
+        robot.links.iter().map(|l| l.name.clone()).collect()
+    } else {
+        robot.urdf_links.iter().map(|(n, _)| n.clone()).collect()
+    };
+    let mut contacts = Vec::new();
+    for o in &env.obstacles {
+        for n in &names {
+            if input.one_in(3) {
+                contacts.push((o.name.clone(), n.clone()));
+            }
+        }
+    }
+    env.allow_contacts(robot, &contacts, "allowed_contacts").expect("names of the scene and the robot");
+}
+
 /// A configuration within the robot's limits (continuous joints within one turn either way).
 pub fn configuration(input: &mut Input, robot: &Robot) -> Vec<f64> {
     let turn = std::f64::consts::TAU;

@@ -1,10 +1,12 @@
-//! The distance query on a random scene and configuration: the branch and bound must equal
-//! brute force over the finest balls (distance to 1e-12 m, the collision flag exactly), for the
-//! environment and for self-distance, one query at a time and in a batch.
+//! The distance query on a random scene and configuration, now and then with links allowed to
+//! touch obstacles whole or in part (a URDF arm whose moving links have merged parts): the
+//! branch and bound must equal brute force over the finest balls (distance to 1e-12 m, the
+//! collision flag exactly), for the environment and for self-distance, one query at a time and
+//! in a batch.
 
 use safeplan::geometry::{
     distance_batch, robot_distance, robot_distance_brute_force, self_distance, self_distance_brute_force,
-    DistanceQuery, DistanceScratch, Environment, Excluded,
+    DistanceQuery, DistanceScratch, Environment, Excluded, ObjectRef,
 };
 use safeplan::kinematics::forward_kinematics;
 
@@ -22,10 +24,19 @@ pub fn distance_query(data: &[u8]) {
     let mut input = Input::new(data);
     let settings = scene::tree_settings(&mut input, MAX_FUZZ_LEVELS);
     let arm = scene::robot_with_geometry(&mut input, 3, &settings);
-    let (robot, geometry) = (&arm.0, &arm.1);
-    let env = scene::environment(&mut input, &settings);
+    let mut env = scene::environment(&mut input, &settings);
     let excluded = excluded(&mut input, &env);
-    let q = scene::configuration(&mut input, robot);
+    let mut q = scene::configuration(&mut input, &arm.0);
+    // Drawn after the scene and the configuration, so the seeds read as before up to here.
+    let arm = if input.one_in(4) {
+        let merged = scene::merged_arm_with_geometry(&settings);
+        q = scene::configuration(&mut input, &merged.0);
+        merged
+    } else {
+        arm
+    };
+    let (robot, geometry) = (&*arm.0, &*arm.1);
+    scene::allow_contacts(&mut input, &mut env, robot);
     let frames = forward_kinematics(robot, &q).expect("q is within the limits");
     let links = &frames.links[1..];
     let mut scratch = DistanceScratch::new(geometry);
@@ -33,6 +44,9 @@ pub fn distance_query(data: &[u8]) {
     let slow = robot_distance_brute_force(geometry, links, &env, &excluded, &mut scratch);
     assert_eq!(fast.collision, slow.collision, "{q:?}: {fast:?} vs {slow:?}");
     assert!(agree(fast.distance, slow.distance), "{q:?}: {fast:?} vs {slow:?}");
+    if let ObjectRef::Obstacle(o) = fast.object {
+        assert!(env.obstacles[o].measured_with(fast.link), "{q:?}: {fast:?} is allowed to touch");
+    }
     let fast_self = self_distance(geometry, links, &mut scratch);
     let slow_self = self_distance_brute_force(geometry, links);
     assert_eq!(fast_self.collision, slow_self.collision, "{q:?}: {fast_self:?} vs {slow_self:?}");

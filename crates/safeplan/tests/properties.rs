@@ -38,6 +38,34 @@ fn robots() -> [Robot; 3] {
     [builtin::planar3().unwrap(), builtin::puma560().unwrap(), builtin::crs_a465().unwrap()]
 }
 
+/// `tests/data/merged_arm.urdf`: moving links with URDF links merged into them, each a part
+/// an allowed contact may name.
+fn merged_arm() -> Robot {
+    use safeplan::robot::urdf::{from_urdf, UrdfDefaults};
+    let urdf = include_str!("../../../tests/data/merged_arm.urdf");
+    let options = safeplan::robot::RobotOptions { gross_joints: 3, ..Default::default() };
+    from_urdf(urdf, "base", "hand", UrdfDefaults::default(), options).unwrap()
+}
+
+/// The link names an allowed contact may give: a URDF robot's `<link>` names, else its links.
+fn contact_names(robot: &Robot) -> Vec<String> {
+    if robot.urdf_links.is_empty() {
+        robot.links.iter().map(|l| l.name.clone()).collect()
+    } else {
+        robot.urdf_links.iter().map(|(n, _)| n.clone()).collect()
+    }
+}
+
+/// Lets the (obstacle, name) pairs that `mask` marks touch (obstacle by obstacle, name by
+/// name, `mask` read cyclically).
+fn allow(env: &mut Environment, robot: &Robot, mask: &[bool]) {
+    let names = contact_names(robot);
+    let pairs =
+        (0..env.obstacles.len()).flat_map(|o| names.iter().map(move |n| (format!("o{o}"), n.clone())));
+    let contacts: Vec<_> = pairs.zip(mask.iter().cycle()).filter(|(_, &m)| m).map(|(p, _)| p).collect();
+    env.allow_contacts(robot, &contacts, "allowed_contacts").unwrap();
+}
+
 fn point(half: f64) -> impl Strategy<Value = Vec3> {
     [-half..half, -half..half, -half..half]
 }
@@ -84,15 +112,20 @@ proptest! {
 
     #[test]
     fn distance_equals_brute_force_and_the_collision_flags_agree(
-        robot in 0..3usize,
+        robot in 0..4usize,
         levels in 1..=5usize,
         shapes in prop::collection::vec(shape(), 0..4),
         fractions in prop::collection::vec(0.0..=1.0f64, 6),
+        masked in any::<bool>(),
+        mask in prop::collection::vec(prop::bool::weighted(0.3), 1..40),
     ) {
-        let robot = &robots()[robot];
+        let robot = &if robot < 3 { robots()[robot].clone() } else { merged_arm() };
         let settings = TreeSettings { levels, ..TreeSettings::default() };
         let geometry = RobotGeometry::from_robot(robot, &settings).unwrap();
-        let env = environment(&shapes, &settings);
+        let mut env = environment(&shapes, &settings);
+        if masked {
+            allow(&mut env, robot, &mask);
+        }
         let frames = forward_kinematics(robot, &within_limits(robot, &fractions)).unwrap();
         let links = &frames.links[1..];
         let mut scratch = DistanceScratch::new(&geometry);
