@@ -132,7 +132,8 @@ class Scene:
     allowed to touch (a gripper and the object it grasps, as a MoveIt allowed collision
     matrix's ``MoveItScene.contacts``): the distance query, the planners and their metrics never
     measure that link against that obstacle; a URDF link merged into a moving link stands for
-    it. Kept as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
+    the collision primitives it gave that link (``robot.urdf_link_names``), not for the whole
+    link. Kept as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
     """
 
     def __init__(
@@ -677,6 +678,19 @@ class ObjectModel(_Model):
     support: SupportModel | None = Field(None, description="things can be put on it")
 
 
+class ContactModel(_Model):
+    """An ``[[allowed_contacts]]`` entry: robot links allowed to touch one obstacle (a gripper
+    and the object it grasps, a base and the table it stands on), never measured against it
+    by the distance query, the planners or their metrics (``Scene(allowed_contacts=)``)."""
+
+    obstacle: str = Field(description="name of an obstacle ([[obstacles]] or the [moveit] scene)")
+    links: Annotated[list[str], Field(min_length=1)] = Field(
+        description="link names: a URDF robot's <link> names, each standing for the collision "
+        "primitives it gave its moving link (a hand merged into the last link is the hand "
+        "alone); another robot's link names"
+    )
+
+
 class SceneModel(_Model):
     """A scene file."""
 
@@ -692,6 +706,7 @@ class SceneModel(_Model):
     potential_field: PotentialFieldModel = PotentialFieldModel()
     sampling: SamplingModel = SamplingModel()
     moveit: MoveItModel | None = None
+    allowed_contacts: list[ContactModel] = []
     task: TaskModel | None = None
     objects: list[ObjectModel] = []
 
@@ -1052,6 +1067,29 @@ def _moveit(path: Path, model: SceneModel, robot, moveit_scene) -> list:
     return [Obstacle(o.name, tuple(o.shapes)) for o in obstacles]
 
 
+def _contact_names(robot) -> list[str]:
+    """The link names a MoveIt default entry reaches: every URDF link (each stands for the
+    geometry it gave its moving link), else the robot's links."""
+    return robot.urdf_link_names or robot.link_names
+
+
+def _file_contacts(model: SceneModel, robot, obstacles: list[str]) -> list[tuple[str, str]]:
+    """The ``[[allowed_contacts]]`` entries as (obstacle, link) pairs, each name checked
+    against ``obstacles`` and the robot's link names (``_contact_names``)."""
+    links = _contact_names(robot)
+    out = []
+    for i, c in enumerate(model.allowed_contacts):
+        if c.obstacle not in obstacles:
+            raise _Fail(f"allowed_contacts[{i}].obstacle", c.obstacle,
+                        f"no such obstacle; known: {obstacles}")  # fmt: skip
+        for j, link in enumerate(c.links):
+            if link not in links:
+                raise _Fail(f"allowed_contacts[{i}].links[{j}]", link,
+                            f"no such link of robot '{robot.name}'; known: {links}")  # fmt: skip
+            out.append((c.obstacle, link))
+    return out
+
+
 def _build(path: Path, model: SceneModel) -> SceneFile:
     moveit_scene = _moveit_scene(path, model)
     moveit_file = model.moveit.scene if moveit_scene is not None else ""
@@ -1071,7 +1109,7 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
     moveit_world = model.moveit is not None and model.moveit.scene is not None
     wanted = "floor" in model.model_fields_set or not moveit_world
     floor = _floor_height(model) if model.floor.enabled and wanted else None
-    contacts = [] if moveit_scene is None else moveit_scene.contacts(robot.link_names)
+    contacts = [] if moveit_scene is None else moveit_scene.contacts(_contact_names(robot))
     if contacts and model.robot.urdf is None:  # as the link pairs (``_robot``)
         warnings.warn(
             f"moveit.scene: the allowed collision matrix's link-object entries {contacts} are "
@@ -1079,6 +1117,7 @@ def _build(path: Path, model: SceneModel) -> SceneFile:
             stacklevel=2,
         )
         contacts = []
+    contacts = _file_contacts(model, robot, [o.name for o in obstacles]) + contacts
     try:
         scene = _guard(
             "robot", model.robot.builtin, Scene, robot, humans, obstacles,
