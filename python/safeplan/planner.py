@@ -202,9 +202,10 @@ class SafePlanner(_BestFirstBase):
     improvement (``settings.improve_iterations``: danger-aware shortcuts, gradient and
     coordinate descent that never raise the peak danger, uncertify an edge or move the start).
     The plan returned never has a higher dense peak danger than the danger-blind plan's, is at
-    most ``settings.length_bound`` times as long as the shortest candidate, and has the lowest
-    peak among those (within 1 %, then the lowest mean). ``SafePlanner.paper()`` is the paper's
-    algorithm exactly as published (no portfolio, no improvement).
+    most ``settings.length_bound`` times as long as the shortest candidate, and has the least
+    peak x mean x integral of danger among those (P * M^2 * L: a longer path must lower the
+    danger enough to pay for its length; within 1 %, the lowest mean). ``SafePlanner.paper()``
+    is the paper's algorithm exactly as published (no portfolio, no improvement).
 
     criterion: "product" (eqs. 5-8) or "sum" (eqs. 2-4); None = ``cost.criterion`` (the
     engine's default, product). stages: the stage weights and threshold (default Table 2)."""

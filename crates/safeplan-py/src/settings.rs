@@ -286,7 +286,7 @@ settings_class! {
         /// short of it, stage 2 starts from the lowest danger reached. In [0, 1].
         relative_threshold, set_relative_threshold: f64 = real;
         /// The improved safe planner returns a path at most this many times as long (joint-space
-        /// length) as the shortest candidate it compared (ours: 2.5; >= 1). Unused when
+        /// length) as the shortest candidate it compared (ours: 3; >= 1). Unused when
         /// `improve_iterations` is 0.
         length_bound, set_length_bound: f64 = real;
     }

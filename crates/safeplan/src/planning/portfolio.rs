@@ -18,21 +18,37 @@
 //!   weights) and the two-stage search to the goal posture of least danger (every IK branch
 //!   settled in the goal set, `backwards::goal_postures`), and the straight motion to it,
 //!   only where that posture's danger is more than `PEAK_TIE` below the end of every
-//!   candidate above, as improved (`lowers_the_end`). The other searches end in whatever
-//!   posture their route arrives in, and on the safety benchmark the peak danger of most
-//!   paths is their last configuration: a route to the least-danger posture lowers the peak
-//!   where the others cannot; where it cannot, it would only add a longer route.
+//!   candidate above that the rule could choose (`choosable`: eligible and within the length
+//!   bound, as improved; `lowers_the_end`). The other searches end in whatever posture their
+//!   route arrives in, and on the safety benchmark the peak danger of most paths is their last
+//!   configuration: a route to the least-danger posture lowers the peak where the others
+//!   cannot; where it cannot, it would only add a longer route. A candidate the rule cannot
+//!   choose (longer than the bound, or above the danger-blind peak) cannot end the returned
+//!   path, however low its end, so its end does not keep the posture routes out.
 //!
 //! Each candidate is improved with `SCOUT_SHARE` of the budget (one improved from the same
 //! input as an earlier one is that one's copy: the improvement is deterministic), the rule
 //! picks one, that one is improved with the rest of the budget, and the rule picks again.
-//! Every candidate is measured densely (`measure_path` at `DENSE_STEP`). The rule
-//! (`choose`): only candidates whose peak danger is at most the danger-blind search's are
-//! eligible (that plan itself always is), so **the returned path's dense peak danger is never
-//! above that of the danger-blind plan of the same problem and settings** (the benchmark's
-//! `no_danger` planner); of those no longer than `length_bound` times the shortest eligible
-//! one, the lowest peak danger wins, candidates within `PEAK_TIE` of it compared by their
-//! mean danger. The rule and its constants are ours.
+//! Every candidate is measured densely (`measure_path` at `DENSE_STEP`).
+//!
+//! The rule (`choose`), ours: only candidates whose peak danger is at most the danger-blind
+//! search's are eligible (that plan itself always is), so **the returned path's dense peak
+//! danger is never above that of the danger-blind plan of the same problem and settings**
+//! (the benchmark's `no_danger` planner); of those no longer than `length_bound` times the
+//! shortest eligible one (a backstop), the one of least `score` wins: the product of its peak
+//! danger P, its mean danger M and its danger integral I = M * L (L its joint-space length),
+//! P * M * I = P * M^2 * L, the three danger measures of a path counted alike. The rule is
+//! thus an explicit trade-off of length against danger: a path twice as long is chosen over a
+//! shorter one only when it halves P * M^2 (e.g. a 21 % lower peak and mean), a path 10 %
+//! longer when it lowers P * M^2 by 9 %. Scores within `PEAK_TIE` of the least count
+//! as equal, and the mean danger decides between them. The peak alone (the rule before,
+//! within a bound of 2.5 x the shortest) took long routes for a 2 % lower peak, and, once the
+//! goal-posture routes (often 2-10 x longer: a lower-danger posture in another IK branch, the
+//! straight motion to it as long) could enter wherever they lower the end, pushed the median
+//! length over 1.5 x the danger-blind plan's on the safety benchmark's seeds 5 and 7; the
+//! product keeps the routes whose danger pays for their length. Its cost: where every
+//! improvement lengthens the danger-blind plan more than it lowers P * M^2, that plan is
+//! returned as searched (2-3 of 40 scenes on those seeds).
 
 use std::time::Instant;
 
@@ -47,8 +63,8 @@ use crate::planning::scene::{Goal, Problem, SceneLandscape};
 use crate::planning::segment::{clearance_floor, cut, segment_within, Bounds, EPS};
 use crate::planning::settings::PlannerSettings;
 
-/// Ours: peaks within this fraction of the lowest eligible one count as equal, and the mean
-/// danger decides between them (a 1 % lower peak is not worth a path that stays near it).
+/// Ours: scores (`score`) within this fraction of the least count as equal, and the mean
+/// danger decides between them (a 1 % lower score is not worth a path that stays near it).
 pub const PEAK_TIE: f64 = 0.01;
 /// Ours: every candidate is first improved with this share of `improve_iterations`; the one
 /// the rule then chooses is improved on with the rest. An improvement never raises a peak,
@@ -140,17 +156,29 @@ pub fn path_length(path: &[Vec<f64>]) -> f64 {
 /// The index of the chosen candidate by the rule of the module doc; `reference` is the
 /// danger-blind plan's peak danger when it solved (the bound every choice keeps).
 pub fn choose(candidates: &[CandidateReport], reference: Option<f64>, length_bound: f64) -> Option<usize> {
+    let within = choosable(candidates, reference, length_bound);
+    let least = within.iter().map(|&i| score(&candidates[i])).fold(f64::INFINITY, f64::min);
+    within
+        .into_iter()
+        .filter(|&i| score(&candidates[i]) <= least + PEAK_TIE.ln_1p() + EPS)
+        .min_by(|&a, &b| candidates[a].mean_danger.total_cmp(&candidates[b].mean_danger))
+}
+
+/// The candidates the rule chooses among: peak danger at most `reference` (the danger-blind
+/// plan's), length at most `length_bound` times the shortest of those.
+pub fn choosable(candidates: &[CandidateReport], reference: Option<f64>, length_bound: f64) -> Vec<usize> {
     let eligible: Vec<usize> = (0..candidates.len())
         .filter(|&i| reference.is_none_or(|r| candidates[i].max_danger <= r + EPS))
         .collect();
     let shortest = eligible.iter().map(|&i| candidates[i].length).fold(f64::INFINITY, f64::min);
-    let within: Vec<usize> =
-        eligible.into_iter().filter(|&i| candidates[i].length <= length_bound * shortest + EPS).collect();
-    let lowest = within.iter().map(|&i| candidates[i].max_danger).fold(f64::INFINITY, f64::min);
-    within
-        .into_iter()
-        .filter(|&i| candidates[i].max_danger <= lowest * (1.0 + PEAK_TIE) + EPS)
-        .min_by(|&a, &b| candidates[a].mean_danger.total_cmp(&candidates[b].mean_danger))
+    eligible.into_iter().filter(|&i| candidates[i].length <= length_bound * shortest + EPS).collect()
+}
+
+/// The rule's score of a candidate, ln(P * M * I) = ln P + 2 ln M + ln L (module doc); each
+/// factor floored at the least positive number, so a zero danger or length stays finite.
+pub fn score(c: &CandidateReport) -> f64 {
+    let ln = |x: f64| x.max(f64::MIN_POSITIVE).ln();
+    ln(c.max_danger) + 2.0 * ln(c.mean_danger) + ln(c.length)
 }
 
 struct Portfolio<'a> {
@@ -321,10 +349,21 @@ fn scout_budget(iterations: usize) -> usize {
 }
 
 /// Whether a goal posture of danger `posture` is more than `PEAK_TIE` below `lowest_end`, the
-/// lowest danger any candidate ends at: only then can a route to it lower a peak at the end
+/// lowest danger any choosable candidate ends at (`choosable`): only then can a route to it lower a peak at the end
 /// beyond the tie.
 pub fn lowers_the_end(posture: f64, lowest_end: f64) -> bool {
     posture * (1.0 + PEAK_TIE) < lowest_end
+}
+
+/// The lowest of `ends` (the danger each candidate ends at) over the candidates the rule
+/// could choose (`choosable`); infinite when there is none.
+pub fn lowest_choosable_end(
+    candidates: &[CandidateReport],
+    ends: &[f64],
+    reference: Option<f64>,
+    length_bound: f64,
+) -> f64 {
+    choosable(candidates, reference, length_bound).into_iter().map(|i| ends[i]).fold(f64::INFINITY, f64::min)
 }
 
 /// The danger criterion at `s`.
@@ -424,10 +463,14 @@ pub fn improve_plan(
         pf.straight(start, via, end, p.along_path.min_clearance)?;
     }
     // The routes to the least-danger goal posture, only where that posture is more than the
-    // tie below every candidate's end (each settled in the goal set by its improvement):
-    // elsewhere they cannot lower the peak at the end, and would only be longer routes.
+    // tie below the end of every candidate the rule could choose (each settled in the goal set
+    // by its improvement): elsewhere they cannot lower the peak at the end, and would only be
+    // longer routes. An unchoosable candidate's end, however low, ends no returned path.
+    let reference = blind.map(|b| b.along_path.max_danger);
     let end_danger = |e: &Entry| e.samples.last().map_or(f64::INFINITY, |s| sample_danger(cost, s));
-    let lowest_end = pf.entries.iter().map(end_danger).fold(f64::INFINITY, f64::min);
+    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
+    let ends: Vec<f64> = pf.entries.iter().map(end_danger).collect();
+    let lowest_end = lowest_choosable_end(&reports, &ends, reference, settings.length_bound);
     let posture_danger = posture.and_then(|p| p.waypoints.last()).map(|w| sample_danger(cost, &w.sample));
     if posture_danger.is_some_and(|d| lowers_the_end(d, lowest_end)) {
         if let Some(p) = posture {
@@ -440,7 +483,6 @@ pub fn improve_plan(
             pf.add(Origin::GoalPosture, &p.path, p.stage2_index, true)?;
         }
     }
-    let reference = blind.map(|b| b.along_path.max_danger);
     let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
     let Some(scouted) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
     pf.continue_entry(scouted)?;
@@ -513,13 +555,56 @@ mod tests {
     }
 
     #[test]
-    fn peaks_within_the_tie_are_decided_by_the_mean_danger() {
+    fn scores_within_the_tie_are_decided_by_the_mean_danger() {
+        // P * M^2 * L: 0.1 * 0.05^2 * 2 = 5.0e-4; 0.105 * 0.049^2 * 2 = 5.04e-4, within 1 %.
         let c = [
-            cand(Origin::Searched, true, 0.100, 0.09, 2.0),
-            cand(Origin::Straight, true, 0.1005, 0.05, 2.0),
-            cand(Origin::DangerBlind, true, 0.150, 0.01, 2.0),
+            cand(Origin::Searched, true, 0.100, 0.050, 2.0),
+            cand(Origin::Straight, true, 0.105, 0.049, 2.0),
+            cand(Origin::DangerBlind, true, 0.150, 0.060, 2.0),
         ];
-        assert_eq!(choose(&c, Some(0.2), 1.5), Some(1));
+        assert_eq!(choose(&c, Some(0.2), 3.0), Some(1));
+        assert!(score(&c[1]) - score(&c[0]) < PEAK_TIE.ln_1p());
+    }
+
+    #[test]
+    fn a_longer_candidate_wins_only_when_its_lower_danger_pays_for_its_length() {
+        // Twice as long: chosen only when P * M^2 is less than half the shorter one's.
+        let short = cand(Origin::DangerBlind, true, 0.100, 0.050, 2.0);
+        let not_enough = cand(Origin::GoalPosture, true, 0.080, 0.040, 4.0);
+        assert_eq!(choose(&[short, not_enough], Some(0.2), 3.0), Some(0));
+        let enough = cand(Origin::GoalPosture, true, 0.075, 0.040, 4.0);
+        assert_eq!(choose(&[short, enough], Some(0.2), 3.0), Some(1));
+        // A shorter path with the same danger always wins; a lower mean can pay for a higher
+        // peak at equal length.
+        let shorter = cand(Origin::Straight, true, 0.100, 0.050, 1.8);
+        assert_eq!(choose(&[short, shorter], Some(0.2), 3.0), Some(1));
+        let flatter = cand(Origin::Searched, true, 0.110, 0.040, 2.0);
+        assert_eq!(choose(&[short, flatter], Some(0.2), 3.0), Some(1));
+        // Zero danger or length stays finite and lowest.
+        let zero = cand(Origin::Straight, true, 0.0, 0.0, 0.0);
+        assert!(score(&zero).is_finite());
+        assert_eq!(choose(&[short, zero], Some(0.2), 3.0), Some(1));
+    }
+
+    #[test]
+    fn only_choosable_ends_keep_the_goal_posture_out() {
+        let c = [
+            cand(Origin::DangerBlind, false, 0.20, 0.15, 2.0),
+            cand(Origin::Searched, true, 0.10, 0.05, 7.0),
+            cand(Origin::PaperStages, true, 0.25, 0.05, 2.0),
+            cand(Origin::Straight, true, 0.18, 0.12, 2.2),
+        ];
+        // The searched route is too long (3.5 x) and the paper-stage one above the danger-blind
+        // peak: neither can be chosen, so their low ends do not count.
+        let ends = [0.20, 0.05, 0.06, 0.18];
+        assert_eq!(choosable(&c, Some(0.20), 3.0), vec![0, 3]);
+        let lowest = lowest_choosable_end(&c, &ends, Some(0.20), 3.0);
+        assert_eq!(lowest, 0.18);
+        assert!(lowers_the_end(0.10, lowest));
+        // Within a bound of 4 the searched route is choosable, and its end keeps 0.10 out.
+        assert_eq!(lowest_choosable_end(&c, &ends, Some(0.20), 4.0), 0.05);
+        assert!(!lowers_the_end(0.10, 0.05));
+        assert_eq!(lowest_choosable_end(&[], &[], None, 3.0), f64::INFINITY);
     }
 
     #[test]

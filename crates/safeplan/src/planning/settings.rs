@@ -113,11 +113,13 @@ pub const DEFAULT_IMPROVE_ITERATIONS: usize = 4_000;
 pub const DEFAULT_RELATIVE_THRESHOLD: f64 = 0.5;
 /// Ours: a relative stage 1 may use a tenth of the node budget.
 pub const STAGE1_SHARE: f64 = 0.1;
-/// Ours: the safe planner returns a path at most 2.5 times as long as the shortest of its
-/// candidates (`planning::portfolio`), so a safer route is not an unbounded detour; chosen on
-/// the safety benchmark's development seed 5 (not the seeds 1 and 2 it reports) as the bound
-/// whose median length stays within the 1.5x of the danger-blind plan's.
-pub const DEFAULT_LENGTH_BOUND: f64 = 2.5;
+/// Ours: the safe planner returns a path at most 3 times as long as the shortest of its
+/// candidates (`planning::portfolio`), so a safer route is not an unbounded detour; a
+/// backstop, since the portfolio's rule prices the length itself (P * M^2 * L). Chosen on the
+/// safety benchmark's development seeds 5 and 7 (not the seeds 1 and 2 it reports) among 2.5,
+/// 3 and 4: 2.5 refused the lower-peak routes the rule pays for, 4 let the median length
+/// exceed the 1.5x of the danger-blind plan's on seed 7.
+pub const DEFAULT_LENGTH_BOUND: f64 = 3.0;
 /// Ours: shortcuts are checked at a quarter of the paper's 0.1 rad grid [rad].
 pub const DEFAULT_CHECK_STEP: f64 = 0.025;
 
@@ -172,7 +174,7 @@ pub struct PlannerSettings {
     /// budget, and short of that target stage 2 starts from the lowest danger reached.
     pub relative_threshold: f64,
     /// The improved planner's path is at most this many times as long (joint-space length)
-    /// as the shortest candidate path it compared (`planning::portfolio`; ours: 2.5, >= 1).
+    /// as the shortest candidate path it compared (`planning::portfolio`; ours: 3, >= 1).
     /// Unused when `improve_iterations` is 0.
     pub length_bound: f64,
 }
