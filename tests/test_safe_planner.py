@@ -60,8 +60,9 @@ def test_the_paper_preset_reproduces_the_results_recorded_before_the_improvement
 def test_the_paper_preset_turns_off_the_improvement_relative_threshold_and_self_collision():
     paper = sp.PlannerSettings.paper()
     assert paper == sp.PlannerSettings(
-        improve_iterations=0, relative_threshold=0.0, self_collision=False
+        improve_iterations=0, relative_threshold=0.0, self_collision=False, progress_rule=False
     )
+    assert sp.PlannerSettings().progress_rule is True
     assert sp.PlannerSettings().improve_iterations > 0
     assert sp.SafePlanner.paper().settings == paper
     given = sp.SafePlanner.paper(settings=sp.PlannerSettings(max_time=3.0)).settings

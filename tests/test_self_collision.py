@@ -36,8 +36,9 @@ def test_self_collision_is_on_by_default_and_off_in_the_paper_preset():
     assert sp.PlannerSettings().self_collision is True
     assert sp.PlannerSettings.paper().self_collision is False
     # The preset turns off what the paper does not have: self-collision, the improvement and
-    # the relative stage-1 threshold (tests/test_safe_planner.py); nothing else differs.
-    off = {"self_collision", "improve_iterations", "relative_threshold"}
+    # the relative stage-1 threshold and stage 2's progress rule (tests/test_safe_planner.py);
+    # nothing else differs.
+    off = {"self_collision", "improve_iterations", "relative_threshold", "progress_rule"}
     paper = sp.PlannerSettings.paper().to_dict()
     assert {k: v for k, v in paper.items() if k not in off} == {
         k: v for k, v in sp.PlannerSettings().to_dict().items() if k not in off

@@ -234,13 +234,15 @@ class SafePlanner(_BestFirstBase):
     ) -> SafePlanner:
         """The paper's algorithm exactly as published (Secs. 2-4): ``settings`` (default
         the defaults) with what ``PlannerSettings.paper()`` turns off turned off: the
-        improvement, the relative stage-1 threshold and the self-collision check."""
+        improvement, the relative stage-1 threshold, the self-collision check and the
+        progress rule of stage 2."""
         base = _typed(settings, PlannerSettings, "settings") if settings else PlannerSettings()
         paper = PlannerSettings.paper()
         base = base.replace(
             improve_iterations=paper.improve_iterations,
             relative_threshold=paper.relative_threshold,
             self_collision=paper.self_collision,
+            progress_rule=paper.progress_rule,
         )
         return cls(criterion, stages, base, cost)
 

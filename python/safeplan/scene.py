@@ -532,6 +532,7 @@ class PlannerModel(_Model):
     length_bound: Annotated[float, Field(ge=1, allow_inf_nan=False)] = _engine(
         PlannerSettings, _PLANNER, "length_bound"
     )
+    progress_rule: bool = _engine(PlannerSettings, _PLANNER, "progress_rule")
     preset: Literal["default", "paper"] = Field(
         "default",
         description=(

@@ -289,6 +289,10 @@ settings_class! {
         /// length) as the shortest candidate it compared (ours: 2.5; >= 1). Unused when
         /// `improve_iterations` is 0.
         length_bound, set_length_bound: f64 = real;
+        /// Stage 2 takes a successor of higher danger than its parent only when it brings the
+        /// goal closer by enough: (D + 0.003) * goal distance must not rise (ours: on; off in
+        /// PlannerSettings.paper()). Where no path keeps the rule, stage 2 runs without it.
+        progress_rule, set_progress_rule: bool = flag;
     }
 }
 

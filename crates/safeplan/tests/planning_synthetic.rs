@@ -141,3 +141,41 @@ fn a_goal_generated_before_the_budget_runs_out_is_solved_though_never_popped() {
     assert_eq!((r.status, r.expansions), (Status::Solved, 1));
     assert_eq!(r.path.last(), Some(&vec![0.0, 0.1]));
 }
+
+/// The stage-2 moves of `r` that raise danger while (D + CLIMB_OFFSET) * goal distance rises.
+fn climbs_without_progress(r: &safeplan::planning::PlanResult, cost: &Cost) -> usize {
+    let offset = safeplan::planning::settings::CLIMB_OFFSET;
+    let from = r.stage2_index.expect("a stage 2");
+    let d = |w: &safeplan::planning::Waypoint| {
+        safeplan::cost::danger(&cost.danger, w.sample.measures.inertia, w.sample.measures.com_distance)
+    };
+    r.waypoints[from..]
+        .windows(2)
+        .filter(|p| {
+            let (dp, dc) = (d(&p[0]), d(&p[1]));
+            let (gp, gc) = (p[0].sample.measures.goal_distance, p[1].sample.measures.goal_distance);
+            dc > dp && (dc + offset) * gc > (dp + offset) * gp
+        })
+        .count()
+}
+
+#[test]
+fn stage_two_climbs_danger_only_with_progress_under_the_progress_rule() {
+    // The person stands beside the straight line to the goal, danger reaching 1 m from them and
+    // none at the start: stage 1 ends at once, and stage 2 (W_D = 0.1) goes through the danger
+    // without the rule; with it, no stage-2 move raises danger without bringing the goal closer.
+    let mut c = cost();
+    c.danger.max_distance = 1.0;
+    let land = || Disc { obstacle: [0.0, -2.8], radius: 0.1, person: [1.0, 0.2], ..scene() };
+    let on = PlannerSettings::default();
+    assert!(on.progress_rule);
+    let off = PlannerSettings { progress_rule: false, ..on.clone() };
+    let ruled = best_first(&mut land(), &[0.0, 0.0], &c, &on, 2).unwrap();
+    let free = best_first(&mut land(), &[0.0, 0.0], &c, &off, 2).unwrap();
+    assert_eq!((ruled.status, free.status), (Status::Solved, Status::Solved));
+    let peak =
+        |r: &safeplan::planning::PlanResult| r.waypoints.iter().map(|w| w.terms.danger).fold(0.0, f64::max);
+    assert!(climbs_without_progress(&free, &c) > 0, "the scene must tempt stage 2 to climb");
+    assert_eq!(climbs_without_progress(&ruled, &c), 0);
+    assert!(peak(&ruled) < peak(&free));
+}

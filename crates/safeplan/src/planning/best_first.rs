@@ -11,7 +11,7 @@ use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
 use crate::planning::landscape::{Landscape, Sample};
 use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
-use crate::planning::settings::{Neighbourhood, PlannerSettings};
+use crate::planning::settings::{Neighbourhood, PlannerSettings, CLIMB_OFFSET};
 
 /// Most joints one grid may span: cells pack into a u128 key, 16 bits a joint.
 pub const MAX_ACTIVE_JOINTS: usize = 8;
@@ -103,6 +103,8 @@ struct Search<'a, L: Landscape> {
     switch_below: f64,
     /// The running stage stops at this many expansions (all of them but for a relative stage 1).
     stage_limit: usize,
+    /// Stage 2 keeps to the progress rule (`PlannerSettings::progress_rule`).
+    progress_rule: bool,
 }
 
 enum StageEnd {
@@ -138,6 +140,15 @@ impl<'a, L: Landscape> Search<'a, L> {
         self.expansions >= self.settings.max_expansions.min(self.stage_limit)
             || (self.expansions % CLOCK_EVERY == 0
                 && self.clock.elapsed().as_secs_f64() > self.settings.max_time)
+    }
+
+    /// The progress rule (`PlannerSettings::progress_rule`): a move from `parent` to `child`
+    /// that raises danger keeps (D + `CLIMB_OFFSET`) * goal distance from rising.
+    fn progress_allows(&self, parent: &Sample, child: &Sample) -> bool {
+        let (dp, dc) = (danger_of(self.cost, parent), danger_of(self.cost, child));
+        dc <= dp
+            || (dc + CLIMB_OFFSET) * child.measures.goal_distance
+                <= (dp + CLIMB_OFFSET) * parent.measures.goal_distance
     }
 
     fn switch_reached(&self, sample: &Sample) -> bool {
@@ -189,6 +200,10 @@ impl<'a, L: Landscape> Search<'a, L> {
                 let Some(s) = accepted else {
                     continue;
                 };
+                // Not marked visited: another parent may reach the cell without the climb.
+                if stage == 2 && self.progress_rule && !self.progress_allows(&sample, &s) {
+                    continue;
+                }
                 let id = self.nodes.len() as u32;
                 self.nodes.push(Node { cell: next, parent: Some(node), sample: s, stage });
                 visited.insert(nk, id);
@@ -261,7 +276,13 @@ impl<'a, L: Landscape> Search<'a, L> {
     }
 
     fn stage2(&mut self, from: u32, weights: Weights) -> (Status, u32) {
-        match self.run_stage(from, weights, 2, false) {
+        let mut end = self.run_stage(from, weights, 2, false);
+        if matches!(end, StageEnd::Exhausted) && self.progress_rule {
+            // The rule is a preference: where it leaves no path, stage 2 runs again without it.
+            self.progress_rule = false;
+            end = self.run_stage(from, weights, 2, false);
+        }
+        match end {
             StageEnd::Goal(g) => (Status::Solved, g),
             StageEnd::Exhausted => (Status::NoPath, self.best_node(|s| s.measures.goal_distance)),
             _ => (Status::BudgetExhausted, self.best_node(|s| s.measures.goal_distance)),
@@ -324,6 +345,7 @@ pub fn best_first<L: Landscape>(
         tail: Vec::new(),
         switch_below: settings.stage1_target(danger_of(cost, &root_sample)),
         stage_limit: if settings.two_stage { settings.stage1_expansions() } else { usize::MAX },
+        progress_rule: settings.progress_rule,
     };
     let stages = settings.stages;
     let (status, end) = if settings.two_stage {

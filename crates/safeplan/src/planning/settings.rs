@@ -113,6 +113,15 @@ pub const DEFAULT_IMPROVE_ITERATIONS: usize = 4_000;
 pub const DEFAULT_RELATIVE_THRESHOLD: f64 = 0.5;
 /// Ours: a relative stage 1 may use a tenth of the node budget.
 pub const STAGE1_SHARE: f64 = 0.1;
+/// Ours: the offset of the progress rule (`PlannerSettings::progress_rule`): stage 2 keeps
+/// (D + CLIMB_OFFSET) * goal distance from rising on a danger climb. Without it a parent of
+/// no danger at all (a CoM beyond the criterion's reach) would forbid every climb short of the
+/// goal; the larger it is, the more a climb from a low danger is let through. Chosen on the
+/// safety benchmark's development seeds 5 and 7 (40 scenes each, not the seeds 1 and 2 it
+/// reports) from 0.01, 0.003 and 0.001: 0.01 moved few plans (mean median 0.636 -> 0.645 /
+/// 0.617 -> 0.616), 0.001 lowered the mean most (0.608 / 0.605) but took the length median
+/// to 1.58 / 1.74; 0.003 gave 0.626 / 0.605 with length 1.49 / 1.72 (main 1.42 / 1.65).
+pub const CLIMB_OFFSET: f64 = 0.003;
 /// Ours: the safe planner returns a path at most 2.5 times as long as the shortest of its
 /// candidates (`planning::portfolio`), so a safer route is not an unbounded detour; chosen on
 /// the safety benchmark's development seed 5 (not the seeds 1 and 2 it reports) as the bound
@@ -175,6 +184,12 @@ pub struct PlannerSettings {
     /// as the shortest candidate path it compared (`planning::portfolio`; ours: 2.5, >= 1).
     /// Unused when `improve_iterations` is 0.
     pub length_bound: f64,
+    /// Stage 2 takes a successor of higher danger than its parent only when it brings the goal
+    /// closer by enough: when (D + `CLIMB_OFFSET`) * goal distance does not rise, so a climb of
+    /// danger by a factor needs the goal distance shrunk by about the same factor (ours: on;
+    /// off in `paper()`). Moves that do not raise danger are always taken; a stage 2 that finds
+    /// no path under the rule runs again without it on what is left of the budget.
+    pub progress_rule: bool,
 }
 
 impl Default for PlannerSettings {
@@ -197,6 +212,7 @@ impl Default for PlannerSettings {
             improve_iterations: DEFAULT_IMPROVE_ITERATIONS,
             relative_threshold: DEFAULT_RELATIVE_THRESHOLD,
             length_bound: DEFAULT_LENGTH_BOUND,
+            progress_rule: true,
         }
     }
 }
@@ -210,6 +226,7 @@ impl PlannerSettings {
             improve_iterations: 0,
             relative_threshold: 0.0,
             self_collision: false,
+            progress_rule: false,
             ..Default::default()
         }
     }
@@ -361,6 +378,7 @@ mod tests {
             improve_iterations: 0,
             relative_threshold: 0.0,
             self_collision: false,
+            progress_rule: false,
             ..Default::default()
         };
         assert_eq!(paper, same);
