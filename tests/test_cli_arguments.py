@@ -36,9 +36,7 @@ BAD = [
 
 
 @pytest.mark.parametrize("argv,option,value", BAD, ids=[" ".join(a) for a, _, _ in BAD])
-def test_a_bad_number_is_a_usage_error_naming_the_option_and_the_value(
-    argv, option, value, capsys
-):
+def test_a_bad_number_is_a_usage_error_naming_the_option_and_the_value(argv, option, value, capsys):
     with pytest.raises(SystemExit) as exit_:
         main(argv)
     assert exit_.value.code == 2
