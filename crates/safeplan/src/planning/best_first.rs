@@ -237,6 +237,7 @@ impl<'a, L: Landscape> Search<'a, L> {
                 };
                 // Not marked visited: another parent may reach the cell without the climb.
                 if stage == 2 && self.progress_rule && !self.progress_allows(&sample, &s) {
+                    self.q = q;
                     continue;
                 }
                 let id = self.nodes.len() as u32;
