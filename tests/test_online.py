@@ -331,7 +331,10 @@ def test_a_robot_at_rest_inside_sp_whose_path_ahead_moves_away_resumes(handover)
             for x in np.linspace(0, 1, 6)
         ]
 
-    ends = [q0 + d * np.eye(robot.dof)[j] for j in range(robot.dof) for d in (0.4, -0.4)]
+    # Steps along each joint, the longest first: the plan's hand-over posture sets how far
+    # the robot may move toward the forearm without touching it.
+    steps = (0.4, -0.4, 0.2, -0.2, 0.1, -0.1)
+    ends = [q0 + d * np.eye(robot.dof)[j] for d in steps for j in range(robot.dof)]
     rising = [c for c in ends if (np.diff(profile(c)) > 0).all()]
     falling = [c for c in ends if (np.diff(profile(c)) < 0).all() and min(profile(c)) > 0]
     assert rising and falling  # both directions exist at the handover
