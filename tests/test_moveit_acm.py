@@ -326,3 +326,26 @@ def test_a_scene_file_s_contacts_round_trip_through_a_moveit_scene(tmp_path):
     again = load_scene(tmp_path / "again.toml")
     assert sorted(again.scene.allowed_contacts) == sorted(sf.scene.allowed_contacts)
     assert not bool(again.distance().collision)
+
+
+def test_with_explicit_balls_a_merged_urdf_link_allows_its_whole_moving_link():
+    """Explicit balls (``link_spheres``) replace the URDF's primitives, so the hand's share of
+    the last moving link cannot be told apart: allowing the hand allows that link whole (an
+    allowed grasp never reads as a collision), and brute force agrees."""
+    robot = robots.from_urdf(
+        Path(__file__).parent / "data" / "merged_arm.urdf", "base", "hand", gross_joints=3
+    )
+    q = np.zeros(robot.dof)
+    last = robot.dof - 1
+    spheres = {name: [[0.0, 0.0, 0.0, 0.05]] for name in robot.link_names}
+    probe = Scene(robot, link_spheres=spheres)
+    balls, links = probe.core.link_spheres(q, probe.core.max_level)
+    centre = balls[np.asarray(links) == last][0][:3]
+    box = Obstacle("box", (Box(centre, [0.01, 0.01, 0.01]),))
+    assert bool(Scene(robot, obstacles=[box], link_spheres=spheres).distance(q).collision)
+    scene = Scene(robot, obstacles=[box], link_spheres=spheres, allowed_contacts=[("box", "hand")])
+    d, brute = scene.distance(q), scene.distance_brute_force(q)
+    assert not bool(d.collision) and not bool(brute.collision)
+    # Without explicit balls the hand allows only its own primitives, not l3's.
+    parts = Scene(robot, obstacles=[box], allowed_contacts=[("box", "hand")])
+    assert parts.core.allowed_contacts == [("box", "hand")]

@@ -133,7 +133,8 @@ class Scene:
     matrix's ``MoveItScene.contacts``): the distance query, the planners and their metrics never
     measure that link against that obstacle; a URDF link merged into a moving link stands for
     the collision primitives it gave that link (``robot.urdf_link_names``), not for the whole
-    link. Kept as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
+    link (with ``link_spheres``, which cannot tell the parts apart, for the whole link). Kept
+    as given in ``allowed_contacts`` (``moveit.write_scene`` writes them back).
     """
 
     def __init__(

@@ -268,7 +268,17 @@ impl CoreScene {
                 .collect::<Result<Vec<_>, Error>>()?;
             let humans = humans.iter().map(|h| human(h, &settings)).collect::<Result<Vec<_>, Error>>()?;
             let mut environment = Environment::new(obstacles, humans)?;
-            environment.allow_contacts(&robot.inner, &allowed_contacts, "allowed_contacts")?;
+            // Explicit balls replace the URDF's primitives, so a URDF link's share of its moving
+            // link cannot be told apart: its name allows the whole moving link, never nothing.
+            if link_spheres.is_some() {
+                environment.allow_contacts_whole_links(
+                    &robot.inner,
+                    &allowed_contacts,
+                    "allowed_contacts",
+                )?;
+            } else {
+                environment.allow_contacts(&robot.inner, &allowed_contacts, "allowed_contacts")?;
+            }
             let geometry = geometry(&robot.inner, &settings, link_spheres)?;
             let floor = floor.map(|z| SupportPlane::new(z, &robot.inner, &geometry)).transpose()?;
             Ok(CoreScene {
@@ -366,8 +376,8 @@ impl CoreScene {
         self.geometry.link_names.clone()
     }
 
-    /// (obstacle, link) names of the links allowed to touch each obstacle, by the robot's link
-    /// names (a merged URDF link's name is its moving link's here).
+    /// (obstacle, link) pairs allowed to touch, the link names as given, in order, leaving out
+    /// names that allowed nothing (`Environment::allowed_contacts`).
     #[getter]
     fn allowed_contacts(&self) -> Vec<(String, String)> {
         self.environment.allowed_contacts()

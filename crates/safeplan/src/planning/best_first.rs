@@ -135,6 +135,8 @@ struct Search<'a, L: Landscape> {
     switch_below: f64,
     /// The running stage stops at this many expansions (all of them but for a relative stage 1).
     stage_limit: usize,
+    /// The running stage stops after this wall time [s] (all of it but for a relative stage 1).
+    stage_time: f64,
     /// Stage 2 keeps to the progress rule (`PlannerSettings::progress_rule`).
     progress_rule: bool,
 }
@@ -171,7 +173,7 @@ impl<'a, L: Landscape> Search<'a, L> {
     fn over_budget(&self) -> bool {
         self.expansions >= self.settings.max_expansions.min(self.stage_limit)
             || (self.expansions % CLOCK_EVERY == 0
-                && self.clock.elapsed().as_secs_f64() > self.settings.max_time)
+                && self.clock.elapsed().as_secs_f64() > self.settings.max_time.min(self.stage_time))
     }
 
     /// The progress rule (`PlannerSettings::progress_rule`): a move from `parent` to `child`
@@ -230,16 +232,13 @@ impl<'a, L: Landscape> Search<'a, L> {
                 }
                 let mut q = std::mem::take(&mut self.q);
                 self.config_into(&next, &mut q);
-                let accepted = self.try_cell(&q, &sample);
+                // Not marked visited when refused: another parent may reach the cell (without
+                // the climb, under the progress rule).
+                let accepted = self.try_cell(&q, &sample, stage == 2 && self.progress_rule);
                 let Some(s) = accepted else {
                     self.q = q;
                     continue;
                 };
-                // Not marked visited: another parent may reach the cell without the climb.
-                if stage == 2 && self.progress_rule && !self.progress_allows(&sample, &s) {
-                    self.q = q;
-                    continue;
-                }
                 let id = self.nodes.len() as u32;
                 self.nodes.push(Node { cell: next, parent: Some(node), sample: s, stage });
                 visited.insert(nk, id);
@@ -275,15 +274,16 @@ impl<'a, L: Landscape> Search<'a, L> {
         }
     }
 
-    /// The sample of a neighbour cell when it is within limits, collision-free and reachable
-    /// from its parent by a free straight motion.
-    fn try_cell(&mut self, q: &[f64], parent: &Sample) -> Option<Sample> {
+    /// The sample of a neighbour cell when it is within limits, collision-free, allowed by the
+    /// progress rule when `progress` (tested before the edge, the costliest check) and
+    /// reachable from its parent by a free straight motion.
+    fn try_cell(&mut self, q: &[f64], parent: &Sample, progress: bool) -> Option<Sample> {
         if !self.in_limits(q) {
             return None;
         }
         self.evaluations += 1;
         let s = self.landscape.sample(q);
-        if s.collision {
+        if s.collision || (progress && !self.progress_allows(parent, &s)) {
             return None;
         }
         let (a, b) = (parent.measures.obstacle_distance, s.measures.obstacle_distance);
@@ -380,12 +380,14 @@ pub fn best_first<L: Landscape>(
         tail: Vec::new(),
         switch_below: settings.stage1_target(danger_of(cost, &root_sample)),
         stage_limit: if settings.two_stage { settings.stage1_expansions() } else { usize::MAX },
+        stage_time: if settings.two_stage { settings.stage1_time() } else { f64::INFINITY },
         progress_rule: settings.progress_rule,
     };
     let stages = settings.stages;
     let (status, end) = if settings.two_stage {
         let stage1 = search.run_stage(0, stages.stage1, 1, true);
         search.stage_limit = usize::MAX;
+        search.stage_time = f64::INFINITY;
         // A relative stage 1 is a preference: short of its target, stage 2 goes on from the
         // lowest danger reached, when that is below the paper's threshold.
         let lowest = search.best_node(|s| danger_of(cost, s));

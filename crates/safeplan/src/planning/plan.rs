@@ -57,9 +57,7 @@ pub fn plan_best_first(
     settings: &PlannerSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
-    on_scene(problem, start, cost, Along::Measured, |land| {
-        search_and_smooth(land, start, cost, settings, smoothing, problem.active_joints)
-    })
+    plan_best_first_along(problem, start, cost, settings, smoothing, Along::Measured)
 }
 
 /// `plan_best_first` with `along_path` left `PathMetrics::UNMEASURED`: for a path that is
@@ -72,7 +70,18 @@ pub(crate) fn plan_best_first_unmeasured(
     settings: &PlannerSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
-    on_scene(problem, start, cost, Along::Unmeasured, |land| {
+    plan_best_first_along(problem, start, cost, settings, smoothing, Along::Unmeasured)
+}
+
+fn plan_best_first_along(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    smoothing: Option<&SmoothingSettings>,
+    along: Along,
+) -> Result<PlanResult> {
+    on_scene(problem, start, cost, along, |land| {
         search_and_smooth(land, start, cost, settings, smoothing, problem.active_joints)
     })
 }

@@ -349,8 +349,8 @@ fn scout_budget(iterations: usize) -> usize {
 }
 
 /// Whether a goal posture of danger `posture` is more than `PEAK_TIE` below `lowest_end`, the
-/// lowest danger any choosable candidate ends at (`choosable`): only then can a route to it lower a peak at the end
-/// beyond the tie.
+/// lowest danger any choosable candidate ends at (`choosable`): only then can a route to it
+/// lower a peak at the end beyond the tie.
 pub fn lowers_the_end(posture: f64, lowest_end: f64) -> bool {
     posture * (1.0 + PEAK_TIE) < lowest_end
 }

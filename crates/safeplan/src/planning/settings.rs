@@ -268,6 +268,17 @@ impl PlannerSettings {
         }
     }
 
+    /// The wall time [s] stage 1 may use, in the same way: all of `max_time` for the paper's
+    /// stage 1, `STAGE1_SHARE` of it for a relative one (under a tight `max_time` a relative
+    /// stage 1 would otherwise spend the whole budget chasing its preference).
+    pub fn stage1_time(&self) -> f64 {
+        if self.relative_threshold > 0.0 {
+            self.max_time * STAGE1_SHARE
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// Checks every range; `dof` is the robot's joint count.
     pub fn validate(&self, dof: usize) -> Result<()> {
         if !(self.resolution.is_finite() && self.resolution > 1e-4 && self.resolution <= 1.0) {
@@ -386,6 +397,7 @@ mod tests {
         assert_eq!(paper, same);
         assert_eq!(paper.stage1_target(0.02), paper.stages.threshold);
         assert_eq!(paper.stage1_expansions(), usize::MAX);
+        assert_eq!(paper.stage1_time(), f64::INFINITY);
     }
 
     #[test]
@@ -396,6 +408,9 @@ mod tests {
         // No danger at the start: nothing to lower, stage 1 ends at once (0 < target).
         assert!(s.stage1_target(0.0) > 0.0);
         assert_eq!(s.stage1_expansions(), DEFAULT_MAX_EXPANSIONS / 10);
+        // And a tenth of the time budget, so a tight max_time leaves stage 2 its share.
+        let tight = PlannerSettings { max_time: 0.05, ..Default::default() };
+        assert!((tight.stage1_time() - 0.005).abs() < 1e-15);
         let bad = PlannerSettings { relative_threshold: 1.5, ..Default::default() };
         assert!(bad.validate(6).is_err());
     }

@@ -310,6 +310,28 @@ impl Environment {
         contacts: &[(String, String)],
         field: &str,
     ) -> Result<()> {
+        self.allow(robot, contacts, field, false)
+    }
+
+    /// `allow_contacts` for robot geometry that cannot tell a moving link's URDF parts apart
+    /// (explicit balls replacing the URDF's primitives): a name that stands for part of a
+    /// moving link allows that link whole, so an allowed contact never reads as a collision.
+    pub fn allow_contacts_whole_links(
+        &mut self,
+        robot: &Robot,
+        contacts: &[(String, String)],
+        field: &str,
+    ) -> Result<()> {
+        self.allow(robot, contacts, field, true)
+    }
+
+    fn allow(
+        &mut self,
+        robot: &Robot,
+        contacts: &[(String, String)],
+        field: &str,
+        whole: bool,
+    ) -> Result<()> {
         for (i, (object, link)) in contacts.iter().enumerate() {
             let pair = format!("({object}, {link})");
             let Some(o) = self.obstacles.iter().position(|o| &o.name == object) else {
@@ -326,6 +348,10 @@ impl Environment {
                     pair,
                     format!("no link '{link}' in robot '{}'; known: {:?}", robot.name, robot.link_names()),
                 ));
+            };
+            let part = match part {
+                LinkPart::Primitives { link, .. } if whole => LinkPart::Whole(link),
+                part => part,
             };
             let count = match part {
                 LinkPart::Primitives { link, .. } => robot.links[link].collision.len(),
