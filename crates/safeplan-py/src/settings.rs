@@ -282,8 +282,8 @@ settings_class! {
         /// under a second). 0 = off, the paper's algorithm (`PlannerSettings.paper()`).
         improve_iterations, set_improve_iterations: usize = count;
         /// Stage 1 also runs until the danger is below this fraction of the start's (ours: 0.5;
-        /// 0 = off, the paper's absolute threshold alone), within a tenth of the node budget;
-        /// short of it, stage 2 starts from the lowest danger reached. In [0, 1].
+        /// 0 = off, the paper's absolute threshold alone), within a tenth of the node and time
+        /// budgets; short of it, stage 2 starts from the lowest danger reached. In [0, 1].
         relative_threshold, set_relative_threshold: f64 = real;
         /// The improved safe planner returns a path at most this many times as long (joint-space
         /// length) as the shortest candidate it compared (ours: 3; >= 1). Unused when

@@ -179,8 +179,8 @@ pub struct PlannerSettings {
     pub improve_iterations: usize,
     /// Stage 1 also runs until the danger is below this fraction of the start's (ours: 0.5;
     /// 0 = off, the paper's absolute threshold alone): it ends below
-    /// min(threshold, relative_threshold * D_start), within `STAGE1_SHARE` of the node
-    /// budget, and short of that target stage 2 starts from the lowest danger reached.
+    /// min(threshold, relative_threshold * D_start), within `STAGE1_SHARE` of the node and
+    /// time budgets, and short of that target stage 2 starts from the lowest danger reached.
     pub relative_threshold: f64,
     /// The improved planner's path is at most this many times as long (joint-space length)
     /// as the shortest candidate path it compared (`planning::portfolio`; ours: 3, >= 1).
