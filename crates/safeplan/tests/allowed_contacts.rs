@@ -48,6 +48,43 @@ fn distance_with(robot: &Robot, geometry: &RobotGeometry, env: &Environment) -> 
     (fast, slow)
 }
 
+/// Asserts that the query at `q` equals brute force, never reports an allowed link whole, that
+/// `robot_distance_below` at `cap` agrees with both, and that a batch of one agrees too; returns
+/// the query's answer.
+fn agrees_with_brute_force(
+    robot: &Robot,
+    geometry: &RobotGeometry,
+    env: &Environment,
+    q: &[f64],
+    cap: f64,
+    case: usize,
+) -> Distance {
+    let frames = forward_kinematics(robot, q).unwrap();
+    let links = &frames.links[1..];
+    let mut scratch = DistanceScratch::new(geometry);
+    let none = Excluded::none();
+    let fast = robot_distance(geometry, links, env, &none, &mut scratch);
+    let slow = robot_distance_brute_force(geometry, links, env, &none, &mut scratch);
+    assert_eq!(fast.collision, slow.collision, "case {case}: {fast:?} vs {slow:?}");
+    if slow.distance.is_finite() {
+        assert!((fast.distance - slow.distance).abs() <= 1e-12, "case {case}: {fast:?} vs {slow:?}");
+    } else {
+        assert_eq!(fast, Distance::NOTHING, "case {case}");
+    }
+    if let ObjectRef::Obstacle(o) = fast.object {
+        assert!(env.obstacles[o].measured_with(fast.link), "case {case}: {fast:?}");
+    }
+    let below = robot_distance_below(geometry, links, env, &none, cap, &mut scratch);
+    if slow.distance < cap || slow.collision {
+        assert_eq!((below.collision, below.distance), (fast.collision, fast.distance), "case {case}");
+    } else {
+        assert_eq!(below, Distance::NOTHING, "case {case}");
+    }
+    let batch = distance_batch(robot, geometry, env, &none, q, DistanceQuery::Hierarchical).unwrap();
+    assert_eq!(batch, vec![fast], "case {case}");
+    fast
+}
+
 fn names(robot: &Robot, links: &[usize]) -> Vec<(String, String)> {
     links.iter().map(|&l| ("box".to_string(), robot.links[l].name.clone())).collect()
 }
@@ -113,30 +150,8 @@ fn the_query_equals_brute_force_under_random_masks() {
         env.allow_contacts(robot, &contacts, "allowed_contacts").unwrap();
         masked += usize::from(!contacts.is_empty());
         let q = rng.q(robot);
-        let frames = forward_kinematics(robot, &q).unwrap();
-        let links = &frames.links[1..];
-        let mut scratch = DistanceScratch::new(&geometry);
-        let none = Excluded::none();
-        let fast = robot_distance(&geometry, links, &env, &none, &mut scratch);
-        let slow = robot_distance_brute_force(&geometry, links, &env, &none, &mut scratch);
-        assert_eq!(fast.collision, slow.collision, "case {case}: {fast:?} vs {slow:?}");
-        if slow.distance.is_finite() {
-            assert!((fast.distance - slow.distance).abs() <= 1e-12, "case {case}: {fast:?} vs {slow:?}");
-        } else {
-            assert_eq!(fast, Distance::NOTHING, "case {case}");
-        }
-        if let ObjectRef::Obstacle(o) = fast.object {
-            assert!(env.obstacles[o].measured_with(fast.link), "case {case}: {fast:?}");
-        }
         let cap = rng.uniform(0.0, 0.3);
-        let below = robot_distance_below(&geometry, links, &env, &none, cap, &mut scratch);
-        if slow.distance < cap || slow.collision {
-            assert_eq!((below.collision, below.distance), (fast.collision, fast.distance), "case {case}");
-        } else {
-            assert_eq!(below, Distance::NOTHING, "case {case}");
-        }
-        let batch = distance_batch(robot, &geometry, &env, &none, &q, DistanceQuery::Hierarchical).unwrap();
-        assert_eq!(batch, vec![fast], "case {case}");
+        let fast = agrees_with_brute_force(robot, &geometry, &env, &q, cap, case);
         collisions += usize::from(fast.collision);
     }
     eprintln!("{} random masked scenes agree with brute force ({collisions} in collision)", cases());
@@ -317,27 +332,8 @@ fn the_query_equals_brute_force_under_random_masks_of_merged_links() {
         env.allow_contacts(&robot, &contacts, "allowed_contacts").unwrap();
         parts += env.obstacles.iter().map(|o| o.allowed_parts.len()).sum::<usize>();
         let q = rng.q(&robot);
-        let frames = forward_kinematics(&robot, &q).unwrap();
-        let links = &frames.links[1..];
-        let mut scratch = DistanceScratch::new(&geometry);
-        let none = Excluded::none();
-        let fast = robot_distance(&geometry, links, &env, &none, &mut scratch);
-        let slow = robot_distance_brute_force(&geometry, links, &env, &none, &mut scratch);
-        assert_eq!(fast.collision, slow.collision, "case {case}: {fast:?} vs {slow:?}");
-        if slow.distance.is_finite() {
-            assert!((fast.distance - slow.distance).abs() <= 1e-12, "case {case}: {fast:?} vs {slow:?}");
-        } else {
-            assert_eq!(fast, Distance::NOTHING, "case {case}");
-        }
         let cap = rng.uniform(0.0, 0.3);
-        let below = robot_distance_below(&geometry, links, &env, &none, cap, &mut scratch);
-        if slow.distance < cap || slow.collision {
-            assert_eq!((below.collision, below.distance), (fast.collision, fast.distance), "case {case}");
-        } else {
-            assert_eq!(below, Distance::NOTHING, "case {case}");
-        }
-        let batch = distance_batch(&robot, &geometry, &env, &none, &q, DistanceQuery::Hierarchical).unwrap();
-        assert_eq!(batch, vec![fast], "case {case}");
+        let fast = agrees_with_brute_force(&robot, &geometry, &env, &q, cap, case);
         collisions += usize::from(fast.collision);
     }
     eprintln!(

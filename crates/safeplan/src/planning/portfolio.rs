@@ -204,6 +204,12 @@ struct Input {
 }
 
 impl Portfolio<'_> {
+    /// Every candidate's report as it stands (the entries change as candidates are added and
+    /// continued, so each choice reads them afresh).
+    fn reports(&self) -> Vec<CandidateReport> {
+        self.entries.iter().map(|e| e.report).collect()
+    }
+
     fn improve_settings(&self) -> ImproveSettings {
         ImproveSettings {
             iterations: scout_budget(self.settings.improve_iterations),
@@ -468,7 +474,7 @@ pub fn improve_plan(
     // longer routes. An unchoosable candidate's end, however low, ends no returned path.
     let reference = blind.map(|b| b.along_path.max_danger);
     let end_danger = |e: &Entry| e.samples.last().map_or(f64::INFINITY, |s| sample_danger(cost, s));
-    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
+    let reports = pf.reports();
     let ends: Vec<f64> = pf.entries.iter().map(end_danger).collect();
     let lowest_end = lowest_choosable_end(&reports, &ends, reference, settings.length_bound);
     let posture_danger = posture.and_then(|p| p.waypoints.last()).map(|w| sample_danger(cost, &w.sample));
@@ -483,10 +489,10 @@ pub fn improve_plan(
             pf.add(Origin::GoalPosture, &p.path, p.stage2_index, true)?;
         }
     }
-    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
+    let reports = pf.reports();
     let Some(scouted) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
     pf.continue_entry(scouted)?;
-    let reports: Vec<CandidateReport> = pf.entries.iter().map(|e| e.report).collect();
+    let reports = pf.reports();
     let Some(chosen) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
     let (iterations, accepted, nanos) = (pf.iterations, pf.accepted, pf.clock.elapsed().as_nanos() as u64);
     let evaluations = pf.land.inner.samples;

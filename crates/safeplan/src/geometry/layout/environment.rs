@@ -56,6 +56,17 @@ impl LinkMask {
     }
 }
 
+/// Appends to `out` the words of the mask of `links` (as `LinkMask` lays them out), without
+/// building one: for the root stage, which keeps masks flat in one buffer.
+pub(crate) fn append_mask(links: impl Iterator<Item = usize> + Clone, out: &mut Vec<u64>) {
+    let start = out.len();
+    let width = links.clone().map(|l| l / WORD_BITS + 1).max().unwrap_or(0);
+    out.resize(start + width, 0);
+    for l in links {
+        out[start + l / WORD_BITS] |= 1 << (l % WORD_BITS);
+    }
+}
+
 /// True when bit `link` of the mask `words` is set.
 #[inline]
 pub(crate) fn contains(words: &[u64], link: usize) -> bool {

@@ -14,7 +14,9 @@
 //! the distance of every leaf pair below them.
 
 use crate::geometry::build::sphere_tree::SphereTree;
-use crate::geometry::layout::environment::{contains, Environment, Excluded, LinkMask, ObjectRef};
+use crate::geometry::layout::environment::{
+    append_mask, contains, AllowedPart, Environment, Excluded, LinkMask, ObjectRef,
+};
 use crate::geometry::layout::link_capsule::LinkCapsule;
 use crate::math::{add, sub, Pose, Vec3};
 use std::ops::Range;
@@ -173,9 +175,7 @@ impl ObjectRoots {
         }
         for (i, o) in env.obstacles.iter().enumerate() {
             if o.allows_any() {
-                let mut partial = LinkMask::default();
-                o.allowed_parts.iter().for_each(|p| partial.insert(p.link));
-                self.push_alone(ObjectRef::Obstacle(i), &o.tree, &o.allowed_links, &partial);
+                self.push_alone(ObjectRef::Obstacle(i), &o.tree, &o.allowed_links, &o.allowed_parts);
             }
         }
     }
@@ -188,15 +188,21 @@ impl ObjectRoots {
     }
 
     /// One object as a group of its own, whose links `allowed` are never paired with it and
-    /// whose links `partial` are measured against it in part.
-    fn push_alone(&mut self, object: ObjectRef, tree: &SphereTree, allowed: &LinkMask, partial: &LinkMask) {
+    /// whose links in `parts` are measured against it in part.
+    fn push_alone(
+        &mut self,
+        object: ObjectRef,
+        tree: &SphereTree,
+        allowed: &LinkMask,
+        parts: &[AllowedPart],
+    ) {
         let start = self.objects.len();
         self.push_object(object, tree);
         self.close_group(start);
         let words = self.allowed_words.len();
         self.allowed_words.extend_from_slice(allowed.words());
         let middle = self.allowed_words.len();
-        self.allowed_words.extend_from_slice(partial.words());
+        append_mask(parts.iter().map(|p| p.link), &mut self.allowed_words);
         if let Some(group) = self.groups.last_mut() {
             group.allowed = words..middle;
         }
