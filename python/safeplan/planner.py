@@ -173,6 +173,7 @@ class _BestFirstBase:
             orientation_held=raw.get("orientation_held"),
             along_path=raw["along_path"],
             improvement=raw.get("improvement"),
+            searches=raw.get("searches"),
         )
 
     def evaluate(

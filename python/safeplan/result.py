@@ -87,6 +87,12 @@ class PlanResult:
     #: ``length_weight``, ``max_danger``, ``mean_danger``, ``length`` [rad]), ``chosen`` (its
     #: index) and ``origin`` (the chosen one's).
     improvement: dict | None = None
+    #: The searches the safe planner ran, in the order it ran them (``planning/safe.rs``),
+    #: None for the other planners: each a dict of ``origin`` (as in ``improvement``'s
+    #: candidates), ``two_stage``, ``status``, ``expansions`` and ``nanoseconds``. Under a
+    #: tight ``max_time`` the later ones are missing; the peak danger is bounded by the
+    #: danger-blind plan's only where the "danger_blind" search solved.
+    searches: list[dict] | None = None
 
     def __post_init__(self):
         self.status = Status(self.status)

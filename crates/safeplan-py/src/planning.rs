@@ -10,7 +10,7 @@ use safeplan::ik::{solve_with, IkGoal, IkMethod, IkSettings};
 use safeplan::planning::{
     evaluate, hold_orientation, max_inertia, plan_potential_field, plan_rrt_connect, plan_safe,
     BackwardsReport, Goal, ImproveReport, PlanResult, PlannerSettings, Posture, PotentialFieldSettings,
-    Problem, SamplingSettings, Waypoint,
+    Problem, SamplingSettings, SearchReport, Waypoint,
 };
 use safeplan::Error;
 use std::borrow::Cow;
@@ -140,7 +140,8 @@ fn result_dict<'py>(py: Python<'py>, r: PlanResult, dof: usize) -> PyResult<Boun
 /// Plans one segment with `method` "best_first", "backwards" or "potential_field". Returns a
 /// dict with status, path (N, dof), metrics (named arrays per waypoint), stage2_index,
 /// expansions, evaluations, nanoseconds, along_path (max_danger, min_clearance, collision,
-/// samples, step: the path resampled densely) (and "backwards", "orientation_held").
+/// samples, step: the path resampled densely) (and "backwards", "orientation_held",
+/// "improvement", "searches").
 #[pyfunction]
 #[pyo3(signature = (scene, method, start, goal, excluded, settings, stages, cost,
                     potential_field = None, posture = None, orientation = None, robot_max_inertia = None,
@@ -169,13 +170,13 @@ fn plan<'py>(
         request(scene_ref, goal, excluded, &settings, Some(&stages), &cost, posture, robot_max_inertia)
     })?;
     let pf = potential_field.map(|p| p.inner).unwrap_or_default();
-    let (result, report, held, improved) = detached(py, || {
-        let (mut result, report, improved) = plan_with(&method, &start, &req, &pf, &sampling)?;
+    let (result, report, held, improved, searches) = detached(py, || {
+        let (mut result, report, improved, searches) = plan_with(&method, &start, &req, &pf, &sampling)?;
         let held = match &orientation {
             Some(r) => Some(hold_orientation(&req.problem, &mut result, r, &req.cost, &req.settings)?),
             None => None,
         };
-        Ok((result, report, held, improved))
+        Ok((result, report, held, improved, searches))
     })?;
     let d = result_dict(py, result, dof)?;
     if let Some(im) = improved {
@@ -185,10 +186,13 @@ fn plan<'py>(
         d.set_item("backwards", report_dict(py, &b)?)?;
     }
     d.set_item("orientation_held", held)?;
+    if let Some(s) = searches {
+        d.set_item("searches", searches_list(py, &s)?)?;
+    }
     Ok(d)
 }
 
-type Planned = (PlanResult, Option<BackwardsReport>, Option<ImproveReport>);
+type Planned = (PlanResult, Option<BackwardsReport>, Option<ImproveReport>, Option<Vec<SearchReport>>);
 
 fn plan_with(
     method: &str,
@@ -203,15 +207,15 @@ fn plan_with(
         "best_first" | "backwards" => {
             let ik = IkSettings::default();
             plan_safe(problem, start, cost, settings, method == "backwards", &ik)
-                .map(|p| (p.result, p.backwards, p.improvement))
+                .map(|p| (p.result, p.backwards, p.improvement, Some(p.searches)))
         }
         "potential_field" => {
             let smoothing = settings.smoothing_settings();
-            plan_potential_field(problem, start, cost, pf, smoothing.as_ref()).map(|r| (r, None, None))
+            plan_potential_field(problem, start, cost, pf, smoothing.as_ref()).map(|r| (r, None, None, None))
         }
         "rrt_connect" => {
             plan_rrt_connect(problem, start, cost, sampling, settings.check_step, &settings.stages.stage1)
-                .map(|r| (r, None, None))
+                .map(|r| (r, None, None, None))
         }
         other => Err(Error::input(
             "method",
@@ -244,6 +248,25 @@ fn improvement_dict<'py>(py: Python<'py>, im: &ImproveReport) -> PyResult<Bound<
     r.set_item("chosen", im.chosen)?;
     r.set_item("origin", im.candidates[im.chosen].origin.as_str())?;
     Ok(r)
+}
+
+/// The searches the safe planner ran, in order: origin, two_stage, status, expansions,
+/// nanoseconds each.
+fn searches_list<'py>(
+    py: Python<'py>,
+    searches: &[SearchReport],
+) -> PyResult<Bound<'py, pyo3::types::PyList>> {
+    let out = pyo3::types::PyList::empty(py);
+    for s in searches {
+        let e = PyDict::new(py);
+        e.set_item("origin", s.origin.as_str())?;
+        e.set_item("two_stage", s.two_stage)?;
+        e.set_item("status", s.status.as_str())?;
+        e.set_item("expansions", s.expansions)?;
+        e.set_item("nanoseconds", s.nanoseconds)?;
+        out.append(e)?;
+    }
+    Ok(out)
 }
 
 fn report_dict<'py>(py: Python<'py>, b: &BackwardsReport) -> PyResult<Bound<'py, PyDict>> {

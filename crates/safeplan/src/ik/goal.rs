@@ -35,6 +35,10 @@ pub struct IkSettings {
     /// The numeric solver stops after this many starts in a row found nothing new (once
     /// something was found).
     pub patience: usize,
+    /// Wall time the numeric solver may use [s]: it starts no start past it, and answers what
+    /// it found by then (no limit by default; the safe planner gives it what its
+    /// `PlannerSettings::max_time` leaves). The closed form takes microseconds and ignores it.
+    pub max_time: f64,
 }
 
 impl Default for IkSettings {
@@ -47,6 +51,7 @@ impl Default for IkSettings {
             distinct: 1e-4,
             seed: 7,
             patience: 24,
+            max_time: f64::INFINITY,
         }
     }
 }

@@ -6,7 +6,10 @@
 //! the limits (within -pi..pi), shifted by the seed (Cranley-Patterson rotation). A
 //! low-discrepancy set spreads the starts over the joint space evenly, so far fewer reach
 //! every basin than independent random starts do (64 against the 600 random starts used
-//! before; ours); `patience` starts in a row with nothing new end the search.
+//! before; ours); `patience` starts in a row with nothing new end the search, and so does
+//! `max_time`.
+
+use std::time::Instant;
 
 use super::goal::{canonical, push_distinct, IkGoal, IkSettings};
 use crate::kinematics::{forward_kinematics_into, jacobian_column, Frames};
@@ -27,11 +30,13 @@ pub fn solve_numeric(
     joints: usize,
     settings: &IkSettings,
 ) -> Vec<Vec<f64>> {
+    let clock = Instant::now();
     let mut frames = Frames::new(robot);
     let mut found: Vec<Vec<f64>> = Vec::new();
     let mut since_new = 0;
     for q in starts(robot, reference, joints, settings) {
-        if !found.is_empty() && since_new >= settings.patience {
+        let patience_spent = !found.is_empty() && since_new >= settings.patience;
+        if patience_spent || clock.elapsed().as_secs_f64() > settings.max_time {
             break;
         }
         since_new += 1;

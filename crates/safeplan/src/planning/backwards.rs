@@ -8,11 +8,12 @@ use crate::cost::{danger, Cost, Weights};
 use crate::error::Result;
 use crate::ik::{solve_all, IkGoal, IkSettings};
 use crate::planning::best_first::best_first;
+use crate::planning::deadline::Deadline;
 pub use crate::planning::goal_candidate::Candidate;
 use crate::planning::landscape::Landscape;
 use crate::planning::path_metrics::measure_along;
-use crate::planning::plan::{plan_best_first, plan_best_first_unmeasured, unreachable};
-use crate::planning::result::{PlanResult, Status, Waypoint};
+use crate::planning::plan::{plan_best_first_along, unreachable, Along};
+use crate::planning::result::{PathMetrics, PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Posture, Problem, SceneLandscape};
 use crate::planning::settings::PlannerSettings;
 use crate::planning::smoothing::SmoothingSettings;
@@ -63,7 +64,9 @@ fn candidates(problem: &Problem, start: &[f64], cost: &Cost, ik: &IkSettings) ->
 
 /// The IK solutions of a position goal (none for other goals); with the improvement on
 /// (`improve_iterations` > 0), each settled in the goal set first (the improved planner's goal
-/// postures: the lowest danger the goal-set descent reaches from each branch).
+/// postures: the lowest danger the goal-set descent reaches from each branch). Within
+/// `settings.max_time` [s]: the numeric IK stops at its first start past it, and the
+/// solutions not settled by then stay as IK gave them.
 pub fn goal_postures(
     problem: &Problem,
     start: &[f64],
@@ -71,9 +74,11 @@ pub fn goal_postures(
     settings: &PlannerSettings,
     ik: &IkSettings,
 ) -> Result<Vec<Candidate>> {
-    let mut cands = candidates(problem, start, cost, ik)?;
+    let deadline = Deadline::after(settings.max_time);
+    let ik = IkSettings { max_time: ik.max_time.min(settings.max_time), ..*ik };
+    let mut cands = candidates(problem, start, cost, &ik)?;
     if settings.improve_iterations > 0 {
-        crate::planning::improve::settle_candidates(problem, cost, settings, &mut cands);
+        crate::planning::improve::settle_candidates(problem, cost, &deadline.within(settings), &mut cands);
     }
     Ok(cands)
 }
@@ -85,20 +90,36 @@ pub fn lowest_danger(cands: &[Candidate]) -> Option<usize> {
         .min_by(|&a, &b| cands[a].danger.total_cmp(&cands[b].danger))
 }
 
-fn forward_only(
-    problem: &Problem,
-    start: &[f64],
-    cost: &Cost,
-    settings: &PlannerSettings,
-    sm: Option<&SmoothingSettings>,
-    mut report: BackwardsReport,
-) -> Result<(PlanResult, BackwardsReport)> {
-    let r = plan_best_first(problem, start, cost, settings, sm)?;
-    report.forward_expansions = r.expansions;
-    Ok((r, report))
+/// The forward search alone, with what `deadline` leaves, its wall time counted from the call.
+struct ForwardOnly<'a> {
+    problem: &'a Problem,
+    start: &'a [f64],
+    cost: &'a Cost,
+    settings: &'a PlannerSettings,
+    smoothing: Option<&'a SmoothingSettings>,
+    deadline: &'a Deadline,
+    along: Along,
 }
 
-/// Plans with the combined backwards-forwards search of Fig. 4.
+impl ForwardOnly<'_> {
+    fn run(&self, mut report: BackwardsReport) -> Result<(PlanResult, BackwardsReport)> {
+        let settings = self.deadline.within(self.settings);
+        let mut r = plan_best_first_along(
+            self.problem,
+            self.start,
+            self.cost,
+            &settings,
+            self.smoothing,
+            self.along,
+        )?;
+        r.nanoseconds = self.deadline.elapsed_ns();
+        report.forward_expansions = r.expansions;
+        Ok((r, report))
+    }
+}
+
+/// Plans with the combined backwards-forwards search of Fig. 4, the whole call (IK, the
+/// goal-posture settling, both searches, the dense measure) within `settings.max_time`.
 pub fn plan_with_backwards(
     problem: &Problem,
     start: &[f64],
@@ -107,7 +128,20 @@ pub fn plan_with_backwards(
     smoothing: Option<&SmoothingSettings>,
     ik: &IkSettings,
 ) -> Result<(PlanResult, BackwardsReport)> {
-    let clock = std::time::Instant::now();
+    plan_with_backwards_along(problem, start, cost, settings, smoothing, ik, Along::Measured)
+}
+
+/// `plan_with_backwards` with `along_path` measured as `along` says.
+pub(crate) fn plan_with_backwards_along(
+    problem: &Problem,
+    start: &[f64],
+    cost: &Cost,
+    settings: &PlannerSettings,
+    smoothing: Option<&SmoothingSettings>,
+    ik: &IkSettings,
+    along: Along,
+) -> Result<(PlanResult, BackwardsReport)> {
+    let deadline = Deadline::after(settings.max_time);
     problem.validate()?;
     problem.robot.check_configuration(start, "start")?;
     if let Some(r) = unreachable(problem, start, cost)? {
@@ -115,8 +149,9 @@ pub fn plan_with_backwards(
             BackwardsReport { reason: "the goal is beyond the arm's reach".into(), ..Default::default() };
         return Ok((r, report));
     }
-    let cands = goal_postures(problem, start, cost, settings, ik)?;
+    let cands = goal_postures(problem, start, cost, &deadline.within(settings), ik)?;
     let chosen = lowest_danger(&cands);
+    let forward = ForwardOnly { problem, start, cost, settings, smoothing, deadline: &deadline, along };
     let mut report = BackwardsReport {
         used: false,
         reason: String::new(),
@@ -128,21 +163,28 @@ pub fn plan_with_backwards(
         forward_expansions: 0,
     };
     let Some(ci) = chosen else {
-        report.reason = "no collision-free IK solution of the goal: forward search only".into();
-        return forward_only(problem, start, cost, settings, smoothing, report);
+        report.reason = if cands.is_empty() && deadline.passed() {
+            "the time budget ran out before IK found a solution of the goal: forward search only".into()
+        } else {
+            "no collision-free IK solution of the goal: forward search only".into()
+        };
+        return forward.run(report);
     };
     if cands[ci].clearance > cost.influence_distance {
         report.reason = format!(
             "the goal configuration is {:.3} m from obstacles, outside the influence distance {:.3} m: forward search only",
             cands[ci].clearance, cost.influence_distance
         );
-        return forward_only(problem, start, cost, settings, smoothing, report);
+        return forward.run(report);
     }
     // Backwards: from the chosen goal configuration until obstacle influence vanishes.
     let back_problem =
         Problem { goal: Goal::Clearance(cost.influence_distance), posture: None, ..problem.clone() };
-    let back_settings =
-        PlannerSettings { two_stage: false, single_stage: Some(BACKWARD_WEIGHTS), ..settings.clone() };
+    let back_settings = PlannerSettings {
+        two_stage: false,
+        single_stage: Some(BACKWARD_WEIGHTS),
+        ..deadline.within(settings)
+    };
     let back = {
         let mut land = SceneLandscape::new(&back_problem);
         best_first(&mut land, &cands[ci].q, cost, &back_settings, problem.active_joints)?
@@ -150,7 +192,7 @@ pub fn plan_with_backwards(
     report.backward_expansions = back.expansions;
     if back.status != Status::Solved {
         report.reason = format!("the backwards search ended {}: forward search only", back.status.as_str());
-        return forward_only(problem, start, cost, settings, smoothing, report);
+        return forward.run(report);
     }
     let il = back.path.last().cloned().unwrap_or_else(|| cands[ci].q.clone());
     // Forwards: to the IL's tool position, with the posture potential centred on the IL.
@@ -162,7 +204,8 @@ pub fn plan_with_backwards(
     let il_tool = back.waypoints.last().map_or([0.0; 3], |w| w.sample.tool);
     let fwd_problem = Problem { goal: Goal::Position(il_tool), posture: Some(posture), ..problem.clone() };
     // Its path is measured below, joined to the backwards one.
-    let fwd = plan_best_first_unmeasured(&fwd_problem, start, cost, settings, smoothing)?;
+    let fwd_settings = deadline.within(settings);
+    let fwd = plan_best_first_along(&fwd_problem, start, cost, &fwd_settings, smoothing, Along::Unmeasured)?;
     report.forward_expansions = fwd.expansions;
     report.used = true;
     report.reason = format!(
@@ -199,7 +242,11 @@ pub fn plan_with_backwards(
     report.intermediate = Some(il);
     report.intermediate_index = Some(il_index);
     let status = if fwd.status == Status::Solved { Status::Solved } else { fwd.status };
-    let along_path = measure_along(problem, cost, &path);
+    let along_path = if along.measures(status, &deadline) {
+        measure_along(problem, cost, &path)
+    } else {
+        PathMetrics::UNMEASURED
+    };
     let result = PlanResult {
         status,
         path,
@@ -207,7 +254,7 @@ pub fn plan_with_backwards(
         stage2_index,
         expansions: back.expansions + fwd.expansions,
         evaluations: back.evaluations + fwd.evaluations,
-        nanoseconds: clock.elapsed().as_nanos() as u64,
+        nanoseconds: deadline.elapsed_ns(),
         along_path,
     };
     Ok((result, report))

@@ -16,8 +16,9 @@ use crate::planning::settings::{Neighbourhood, PlannerSettings, CLIMB_OFFSET};
 
 /// Most joints one grid may span: cells pack into a u128 key, 16 bits a joint.
 pub const MAX_ACTIVE_JOINTS: usize = 8;
-/// Expansions between two reads of the clock.
-const CLOCK_EVERY: usize = 256;
+/// Expansions between two reads of the clock: a few microseconds of search each, against
+/// ~40 ns a read, so a tight `max_time` is overrun by a few tens of microseconds at most.
+const CLOCK_EVERY: usize = 8;
 
 type Cell = [i16; MAX_ACTIVE_JOINTS];
 

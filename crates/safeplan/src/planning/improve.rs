@@ -858,8 +858,13 @@ pub fn settle_candidates(
     settings: &PlannerSettings,
     cands: &mut [Candidate],
 ) {
+    let clock = Instant::now();
     let mut land = SceneLandscape::new(problem);
     for c in cands.iter_mut().filter(|c| !c.collision) {
+        // Within `settings.max_time`: the ones left when it is spent keep their IK solution.
+        if clock.elapsed().as_secs_f64() > settings.max_time {
+            break;
+        }
         let (q, s, d) =
             settle_goal(&mut land, cost, &c.q, problem.active_joints, settings.resolution, SETTLE_BUDGET);
         // The clearance stays the IK solution's: whether to search backwards is still the

@@ -6,6 +6,7 @@
 
 pub mod backwards;
 pub mod best_first;
+pub mod deadline;
 pub mod goal_candidate;
 pub mod improve;
 pub mod landscape;
@@ -26,6 +27,7 @@ pub mod smoothing;
 
 pub use backwards::{plan_with_backwards, BackwardsReport, Candidate};
 pub use best_first::best_first;
+pub use deadline::Deadline;
 pub use improve::{improve, ImproveSettings, Improved};
 pub use landscape::{Landscape, Sample};
 pub use orientation::hold_orientation;
@@ -36,10 +38,10 @@ pub use potential_field::{potential_field, PotentialFieldSettings};
 pub use reach::Reach;
 pub use result::{PathMetrics, PlanResult, Status, Waypoint};
 pub use rrt_connect::{path_objective, plan_rrt_connect, SamplingSettings};
-pub use safe::{plan_safe, SafePlan};
+pub use safe::{plan_safe, SafePlan, SearchReport};
 pub use scene::{max_inertia, Goal, Posture, Problem, SceneLandscape};
 pub use settings::{
     Neighbourhood, PlannerSettings, Stages, DEFAULT_CHECK_STEP, DEFAULT_IMPROVE_ITERATIONS,
     DEFAULT_LENGTH_BOUND, DEFAULT_MAX_EXPANSIONS, DEFAULT_THRESHOLD,
 };
-pub use smoothing::{smooth, SmoothingSettings};
+pub use smoothing::{smooth, smooth_until, SmoothingSettings};

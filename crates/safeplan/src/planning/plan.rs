@@ -5,6 +5,7 @@
 use crate::cost::{Cost, Weights};
 use crate::error::{Error, Result};
 use crate::planning::best_first::best_first;
+use crate::planning::deadline::Deadline;
 use crate::planning::landscape::{Landscape, Sample};
 use crate::planning::path_metrics::{measure_along, measure_path, DENSE_STEP};
 use crate::planning::potential_field::{potential_field, PotentialFieldSettings};
@@ -12,7 +13,7 @@ use crate::planning::reach::Reach;
 use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Problem, SceneLandscape};
 use crate::planning::settings::PlannerSettings;
-use crate::planning::smoothing::{smooth, SmoothingSettings};
+use crate::planning::smoothing::{smooth, smooth_until, SmoothingSettings};
 
 fn check_start(problem: &Problem, land: &mut SceneLandscape, start: &[f64]) -> Result<()> {
     problem.validate()?;
@@ -24,11 +25,17 @@ fn check_start(problem: &Problem, land: &mut SceneLandscape, start: &[f64]) -> R
     Ok(())
 }
 
+/// Whether the goal is a position beyond the arm's reach (`Reach`): no IK or search can
+/// reach it.
+pub(crate) fn beyond_reach(problem: &Problem) -> bool {
+    let Goal::Position(goal) = problem.goal else { return false };
+    !Reach::of(&problem.robot).may_reach(goal, problem.goal_tolerance)
+}
+
 /// The result `unreachable` when the goal is a position beyond the arm's reach (`Reach`):
 /// the path is the start alone. `None` when the goal may be reachable.
 pub fn unreachable(problem: &Problem, start: &[f64], cost: &Cost) -> Result<Option<PlanResult>> {
-    let Goal::Position(goal) = problem.goal else { return Ok(None) };
-    if Reach::of(&problem.robot).may_reach(goal, problem.goal_tolerance) {
+    if !beyond_reach(problem) {
         return Ok(None);
     }
     let clock = std::time::Instant::now();
@@ -50,6 +57,8 @@ pub fn unreachable(problem: &Problem, start: &[f64], cost: &Cost) -> Result<Opti
 
 /// Best-first (two-stage unless `settings.two_stage` is false) from `start`, then, when
 /// `smoothing` is given, each stage's stretch shortcut on its own so the switch stays put.
+/// The whole call (checks, search, smoothing) keeps to `settings.max_time` (`Deadline`), but
+/// for the dense measure of the path it returns.
 pub fn plan_best_first(
     problem: &Problem,
     start: &[f64],
@@ -60,20 +69,8 @@ pub fn plan_best_first(
     plan_best_first_along(problem, start, cost, settings, smoothing, Along::Measured)
 }
 
-/// `plan_best_first` with `along_path` left `PathMetrics::UNMEASURED`: for a path that is
-/// joined into a longer one and measured there (the backwards search's forward leg), so its
-/// own dense measure (a tenth of the plan's time) is not taken twice.
-pub(crate) fn plan_best_first_unmeasured(
-    problem: &Problem,
-    start: &[f64],
-    cost: &Cost,
-    settings: &PlannerSettings,
-    smoothing: Option<&SmoothingSettings>,
-) -> Result<PlanResult> {
-    plan_best_first_along(problem, start, cost, settings, smoothing, Along::Unmeasured)
-}
-
-fn plan_best_first_along(
+/// `plan_best_first` with `along_path` measured as `along` says.
+pub(crate) fn plan_best_first_along(
     problem: &Problem,
     start: &[f64],
     cost: &Cost,
@@ -81,8 +78,8 @@ fn plan_best_first_along(
     smoothing: Option<&SmoothingSettings>,
     along: Along,
 ) -> Result<PlanResult> {
-    on_scene(problem, start, cost, along, |land| {
-        search_and_smooth(land, start, cost, settings, smoothing, problem.active_joints)
+    on_scene(problem, start, cost, settings.max_time, along, |land, deadline| {
+        search_and_smooth(land, start, cost, settings, smoothing, problem.active_joints, deadline)
     })
 }
 
@@ -93,41 +90,65 @@ fn search_and_smooth(
     settings: &PlannerSettings,
     smoothing: Option<&SmoothingSettings>,
     active: usize,
+    deadline: &Deadline,
 ) -> Result<PlanResult> {
-    let mut result = best_first(land, start, cost, settings, active)?;
-    if let Some(sm) = smoothing {
-        smooth_result(land, cost, settings, sm, &mut result)?;
+    let mut result = best_first(land, start, cost, &deadline.within(settings), active)?;
+    if let Some(sm) = smoothing.filter(|_| !deadline.passed()) {
+        smooth_result(land, cost, settings, sm, &mut result, deadline)?;
     }
     Ok(result)
 }
 
 /// Whether `on_scene` measures the returned path densely (`PlanResult::along_path`).
 #[derive(Clone, Copy, PartialEq)]
-enum Along {
+pub(crate) enum Along {
+    /// Measured.
     Measured,
+    /// Left `PathMetrics::UNMEASURED`: a path joined into a longer one and measured there
+    /// (the backwards search's forward leg), so its own dense measure (a tenth of the plan's
+    /// time) is not taken twice.
     Unmeasured,
+    /// Measured unless the search did not solve and its time is spent: one search of the safe
+    /// planner, which measures the result it returns (`safe::plan_safe`), so a search the
+    /// budget cut costs no measure past the deadline.
+    UnlessCut,
+}
+
+impl Along {
+    /// Whether a result of `status` is measured when `deadline` is where it is now.
+    pub(crate) fn measures(self, status: Status, deadline: &Deadline) -> bool {
+        match self {
+            Along::Measured => true,
+            Along::Unmeasured => false,
+            Along::UnlessCut => status == Status::Solved || !deadline.passed(),
+        }
+    }
 }
 
 /// How each planner of this file runs: the result `unreachable` when the goal is out of
-/// reach; else `plan` on the scene's landscape once the start is checked, with the
-/// landscape's evaluations and (when `along` says so) the measures along the returned path.
+/// reach; else `plan` on the scene's landscape once the start is checked, given the deadline
+/// `max_time` [s] from the call, with the landscape's evaluations, (when `along` says so)
+/// the measures along the returned path, and the whole call's wall time.
 fn on_scene(
     problem: &Problem,
     start: &[f64],
     cost: &Cost,
+    max_time: f64,
     along: Along,
-    plan: impl FnOnce(&mut SceneLandscape) -> Result<PlanResult>,
+    plan: impl FnOnce(&mut SceneLandscape, &Deadline) -> Result<PlanResult>,
 ) -> Result<PlanResult> {
+    let deadline = Deadline::after(max_time);
     if let Some(r) = unreachable(problem, start, cost)? {
         return Ok(r);
     }
     let mut land = SceneLandscape::new(problem);
     check_start(problem, &mut land, start)?;
-    let mut result = plan(&mut land)?;
+    let mut result = plan(&mut land, &deadline)?;
     result.evaluations = land.samples;
-    if along == Along::Measured {
+    if along.measures(result.status, &deadline) {
         result.along_path = measure_path(&mut land, cost, &result.path, DENSE_STEP);
     }
+    result.nanoseconds = deadline.elapsed_ns();
     Ok(result)
 }
 
@@ -145,15 +166,15 @@ fn smooth_result(
     settings: &PlannerSettings,
     sm: &SmoothingSettings,
     result: &mut PlanResult,
+    deadline: &Deadline,
 ) -> Result<()> {
-    let clock = std::time::Instant::now();
     let samples: Vec<Sample> = result.waypoints.iter().map(|w| w.sample).collect();
     let split = result.stage2_index.unwrap_or(result.path.len() - 1);
-    let (p1, s1) = smooth(land, cost, &result.path[..=split], &samples[..=split], sm)?;
+    let (p1, s1) = smooth_until(land, cost, &result.path[..=split], &samples[..=split], sm, deadline)?;
     let (mut path, mut all) = (p1, s1);
     let mut stage2_index = None;
     if result.stage2_index.is_some() {
-        let (p2, s2) = smooth(land, cost, &result.path[split..], &samples[split..], sm)?;
+        let (p2, s2) = smooth_until(land, cost, &result.path[split..], &samples[split..], sm, deadline)?;
         stage2_index = Some(path.len() - 1);
         path.extend(p2.into_iter().skip(1));
         all.extend(s2.into_iter().skip(1));
@@ -166,7 +187,6 @@ fn smooth_result(
         .collect();
     result.path = path;
     result.stage2_index = stage2_index;
-    result.nanoseconds += clock.elapsed().as_nanos() as u64;
     Ok(())
 }
 
@@ -179,16 +199,14 @@ pub fn plan_potential_field(
     settings: &PotentialFieldSettings,
     smoothing: Option<&SmoothingSettings>,
 ) -> Result<PlanResult> {
-    on_scene(problem, start, cost, Along::Measured, |land| {
+    on_scene(problem, start, cost, f64::INFINITY, Along::Measured, |land, _| {
         let mut r = potential_field(land, start, cost, settings, problem.active_joints)?;
         if let Some(sm) = smoothing {
-            let clock = std::time::Instant::now();
             let samples: Vec<Sample> = r.waypoints.iter().map(|w| w.sample).collect();
             let (path, all) = smooth(land, cost, &r.path, &samples, sm)?;
             let weights = Weights::new(settings.attractive_gain, settings.repulsive_gain, 0.0);
             r.waypoints = all.iter().map(|s| Waypoint::new(cost, &weights, *s)).collect();
             r.path = path;
-            r.nanoseconds += clock.elapsed().as_nanos() as u64;
         }
         Ok(r)
     })

@@ -193,6 +193,8 @@ struct Portfolio<'a> {
     entries: Vec<Entry>,
     /// What each improved entry was improved from: (path, anchor, length weight, index).
     inputs: Vec<Input>,
+    /// The solved searches' plans, which enter as searched once the time is spent.
+    searches: Vec<&'a PlanResult>,
 }
 
 /// An improvement's input, for the dedup of candidates searched twice alike.
@@ -217,7 +219,7 @@ impl Portfolio<'_> {
             output_step: self.settings.resolution,
             active: self.problem.active_joints,
             free_end: matches!(self.problem.goal, Goal::Position(_)),
-            max_time: left(self.settings.max_time, self.spent_ns, &self.clock),
+            max_time: left(self.settings.max_time, &self.clock),
             length_weight: LENGTH_WEIGHT,
             length_reference: None,
         }
@@ -252,7 +254,7 @@ impl Portfolio<'_> {
         let rest =
             self.settings.improve_iterations.saturating_sub(scout_budget(self.settings.improve_iterations));
         let e = self.entries[i].clone();
-        if !e.report.improved || rest == 0 {
+        if !e.report.improved || rest == 0 || self.out_of_time() {
             return Ok(());
         }
         let im = ImproveSettings {
@@ -301,6 +303,10 @@ impl Portfolio<'_> {
             self.entries.push(e);
             return Ok(());
         }
+        if self.out_of_time() {
+            self.enter_as_searched(origin, path, anchor, staged);
+            return Ok(());
+        }
         self.inputs.push(Input { path: path.to_vec(), anchor, length_weight, entry: self.entries.len() });
         let samples: Vec<Sample> = path.iter().map(|q| self.land.sample(q)).collect();
         let im = ImproveSettings { length_weight, ..self.improve_settings() };
@@ -309,9 +315,49 @@ impl Portfolio<'_> {
         Ok(())
     }
 
+    /// Whether `settings.max_time` (what the caller's budget left for this call) is spent.
+    fn out_of_time(&self) -> bool {
+        self.clock.elapsed().as_secs_f64() > self.settings.max_time
+    }
+
+    /// Out of time: `path`, when it is a solved search's plan, enters as searched (its dense
+    /// measure is the search's), once however many improvements of it were due; any other
+    /// path stays out.
+    fn enter_as_searched(&mut self, origin: Origin, path: &[Vec<f64>], anchor: Option<usize>, staged: bool) {
+        let Some(r) = self.searches.iter().find(|r| r.path == path) else { return };
+        if self.entries.iter().any(|e| !e.report.improved && e.path == path) {
+            return;
+        }
+        let report = CandidateReport {
+            origin,
+            improved: false,
+            length_weight: 0.0,
+            max_danger: r.along_path.max_danger,
+            mean_danger: r.along_path.mean_danger,
+            length: path_length(path),
+        };
+        let along = r.along_path;
+        // Sampled on this problem: a backwards plan's waypoints carry the intermediate
+        // location's posture term.
+        let samples: Vec<Sample> = path.iter().map(|q| self.land.sample(q)).collect();
+        self.entries.push(Entry {
+            report,
+            path: path.to_vec(),
+            samples,
+            anchor,
+            staged,
+            along,
+            objective: (f64::NAN, f64::NAN),
+            length_reference: f64::NAN,
+        });
+    }
+
     /// The straight legs start -> `via` (when given) -> `end`, when every leg is free,
     /// certified and keeps min(`clearance`, D_Omin); the via point is the anchor.
     fn straight(&mut self, start: &[f64], via: Option<&[f64]>, end: &[f64], clearance: f64) -> Result<()> {
+        if self.out_of_time() {
+            return Ok(());
+        }
         let bounds = Bounds::clearance(clearance_floor(clearance, self.cost.influence_distance));
         let corners: Vec<&[f64]> = [Some(start), via, Some(end)].into_iter().flatten().collect();
         let (check, out) = (self.settings.check_step, self.settings.resolution);
@@ -390,16 +436,20 @@ pub struct Others<'a> {
     pub staged_posture: Option<&'a PlanResult>,
 }
 
-/// What `max_time` [s] leaves after the search (`spent_ns`) and this pass so far: the plan's
-/// whole wall time stays within it (a positive floor: the improvement then stops at once).
-fn left(max_time: f64, spent_ns: u64, clock: &Instant) -> f64 {
-    (max_time - spent_ns as f64 * 1e-9 - clock.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
+/// What `max_time` [s] leaves after this call so far (a positive floor: the improvement then
+/// stops at once).
+fn left(max_time: f64, clock: &Instant) -> f64 {
+    (max_time - clock.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
 }
 
 /// The portfolio of the module doc, in place: `result` (the two-stage search's plan) becomes
 /// the chosen candidate; `others` are the other searches of the same problem. Does nothing
 /// (and returns `None`) when `settings.improve_iterations` is 0 (the paper preset) or neither
-/// the two-stage nor the danger-blind search solved.
+/// the two-stage nor the danger-blind search solved. Within `settings.max_time` [s] from the
+/// call (the caller gives it what its own budget leaves): candidates are improved in the
+/// order of the module doc while time remains; once it is spent, no candidate is improved or
+/// drawn (straight legs), and the solved searches' plans not yet in enter as searched, so the
+/// choice still sees every one of them.
 pub fn improve_plan(
     problem: &Problem,
     cost: &Cost,
@@ -432,6 +482,7 @@ pub fn improve_plan(
         accepted: 0,
         entries: Vec::new(),
         inputs: Vec::new(),
+        searches: [searched, paper, blind, posture, staged_posture].into_iter().flatten().collect(),
     };
     if let Some(s) = searched {
         pf.add(Origin::Searched, &s.path, s.stage2_index, true)?;
@@ -494,7 +545,8 @@ pub fn improve_plan(
     pf.continue_entry(scouted)?;
     let reports = pf.reports();
     let Some(chosen) = choose(&reports, reference, settings.length_bound) else { return Ok(None) };
-    let (iterations, accepted, nanos) = (pf.iterations, pf.accepted, pf.clock.elapsed().as_nanos() as u64);
+    let nanos = pf.spent_ns + pf.clock.elapsed().as_nanos() as u64;
+    let (iterations, accepted) = (pf.iterations, pf.accepted);
     let evaluations = pf.land.inner.samples;
     let entry = pf.entries.swap_remove(chosen);
     let blind_weights = settings.danger_blind().single_weights();
@@ -517,7 +569,7 @@ pub fn improve_plan(
         result.evaluations += b.evaluations;
     }
     result.evaluations += evaluations;
-    result.nanoseconds = pf.spent_ns + nanos;
+    result.nanoseconds = nanos;
     Ok(Some(ImproveReport { iterations, accepted, objective: entry.objective, candidates: reports, chosen }))
 }
 

@@ -4,6 +4,7 @@
 
 use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
+use crate::planning::deadline::Deadline;
 use crate::planning::landscape::{Landscape, Sample};
 use crate::planning::segment::{clearance_floor, lerp, segment_within, steps, Bounds};
 
@@ -33,6 +34,18 @@ pub fn smooth<L: Landscape>(
     samples: &[Sample],
     settings: &SmoothingSettings,
 ) -> Result<(Vec<Vec<f64>>, Vec<Sample>)> {
+    smooth_until(land, cost, path, samples, settings, &Deadline::never())
+}
+
+/// `smooth` until `deadline`: once it passes, the rest of the path is kept as it is.
+pub fn smooth_until<L: Landscape>(
+    land: &mut L,
+    cost: &Cost,
+    path: &[Vec<f64>],
+    samples: &[Sample],
+    settings: &SmoothingSettings,
+    deadline: &Deadline,
+) -> Result<(Vec<Vec<f64>>, Vec<Sample>)> {
     if path.len() != samples.len() {
         return Err(Error::input(
             "samples",
@@ -55,6 +68,9 @@ pub fn smooth<L: Landscape>(
     while i < path.len() - 1 {
         let mut next = i + 1;
         for j in (i + 2..path.len()).rev() {
+            if deadline.passed() {
+                break;
+            }
             let max_danger = dangers[i..=j].iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let stretch_clear =
                 samples[i..=j].iter().map(|s| s.measures.obstacle_distance).fold(f64::INFINITY, f64::min);

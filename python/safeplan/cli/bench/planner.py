@@ -2,8 +2,18 @@
 segments, beside OMPL's RRT* on the same problem with the same danger cost (the motion cost
 is the danger integrated along each motion; validity is collision-freedom), given the same
 time, and the resulting paths' maximum and mean danger for both. The safe planner is shown as
-it plans by default and with the paper preset (the search and its IK alone, no anytime
-improvement).
+it plans by default, with the paper preset (the search and its IK alone, no anytime
+improvement), and by default with a time budget (``--max-time``, 3 ms:
+``PlannerSettings.max_time``, under which the anytime planner returns the best plan it has
+by then, ``planning/safe.rs``).
+
+Times are the engine's wall time of the whole plan call (``PlanResult.nanoseconds``: reach
+bound, IK, searches, portfolio, dense measures), median and 90th percentile over ``--runs``;
+the status column counts the runs' statuses (under a budget they depend on the machine's
+speed), and the danger columns are medians over the solved runs' paths. RRT* runs once,
+given our default planner's median time times each ``--ompl-factors`` (at least
+``OMPL_MIN_TIME``); beside the budgeted row it runs ``--runs`` times, given that row's median
+time times the factor, with no floor: the same time.
 
 OMPL's Python bindings (the ``ompl`` package) do not expose T-RRT, and a Python override of
 ``StateCostIntegralObjective.stateCost`` is never called, so the objective subclasses
@@ -13,6 +23,7 @@ OMPL's Python bindings (the ``ompl`` package) do not expose T-RRT, and a Python 
 from __future__ import annotations
 
 import argparse
+from collections import Counter
 
 import numpy as np
 
@@ -28,6 +39,10 @@ REVERSED = np.array([0.0, 2.9, -2.7, 0.0, 0.0, 0.0])
 MEASURE_STEP = 0.025
 #: The hand-over target: not an obstacle in these interactive segments.
 TARGET = "right_hand"
+#: Least time RRT* gets beside the unbudgeted rows [s] (ours).
+OMPL_MIN_TIME = 0.02
+#: The budgeted row's default ``max_time`` [s]: the hand-over's target (issue 13).
+MAX_TIME = 0.003
 
 
 def _scene():
@@ -109,37 +124,68 @@ def _goal_configuration(planner, scene, start, goal):
     return np.asarray(free[int(np.argmin(dangers))])
 
 
-def _ompl_row(name, scene, planner, start, goal_q, goal, budget) -> None:
-    label = f"OMPL RRT* ({budget:.2f} s)"
+def _statuses(statuses: list[str]) -> str:
+    """The runs' statuses counted, most frequent first: "solved 15/15", "solved 12/15,
+    budget_exhausted 3"."""
+    counts = Counter(statuses).most_common()
+    first, n = counts[0]
+    return ", ".join([f"{first} {n}/{len(statuses)}"] + [f"{k} {m}" for k, m in counts[1:]])
+
+
+def _dangers(planner, scene, paths, goal) -> list[tuple[float, float, bool]]:
+    """Max and mean danger and collision of each of ``paths`` (equal paths measured once)."""
+    seen: dict[bytes, tuple[float, float, bool]] = {}
+    out = []
+    for path in paths:
+        key = np.asarray(path, dtype=float).tobytes()
+        if key not in seen:
+            seen[key] = _danger(planner, scene, path, goal)
+        out.append(seen[key])
+    return out
+
+
+def _ompl_row(name, scene, planner, start, goal_q, goal, budget, repeats=1) -> None:
+    label = f"OMPL RRT* ({budget * 1e3:.1f} ms)"
     try:
-        qs, elapsed = (None, 0.0)
+        runs = [(None, 0.0)]
         if goal_q is not None:
-            qs, elapsed = _ompl(scene, planner, start, goal_q, goal, budget)
+            runs = [_ompl(scene, planner, start, goal_q, goal, budget) for _ in range(repeats)]
     except ImportError:
         print(f"{name:<36} {'OMPL (not installed)':<24}")
         return
-    if qs is None:
-        print(f"{name:<36} {label:<24} {'no solution':<16} {elapsed * 1e3:>9.1f}")
+    times = [elapsed * 1e3 for _, elapsed in runs]
+    med, p90 = float(np.median(times)), float(np.percentile(times, 90))
+    paths = [qs for qs, _ in runs if qs is not None]
+    if not paths:
+        print(f"{name:<36} {label:<24} {_statuses(['no_solution'] * len(runs)):<30} {med:>9.1f}")
         return
-    dmax, dmean, hit = _danger(planner, scene, qs, goal)
-    status = "solved" + (" (collides)" if hit else "")
+    measured = _dangers(planner, scene, paths, goal)
+    hit = any(m[2] for m in measured)
+    statuses = ["solved"] * len(paths) + ["no_solution"] * (len(runs) - len(paths))
+    status = _statuses(statuses) + (" (collides)" if hit else "")
+    dmax = float(np.median([m[0] for m in measured]))
+    dmean = float(np.median([m[1] for m in measured]))
     print(
-        f"{name:<36} {label:<24} {status:<16} {elapsed * 1e3:>9.1f} "
-        f"{'':>8} {'':>10} {dmax:>8.4f} {dmean:>8.4f}"
+        f"{name:<36} {label:<24} {status:<30} {med:>9.1f} {p90:>8.1f} "
+        f"{'':>10} {dmax:>8.4f} {dmean:>8.4f}"
     )
 
 
 def _our_row(name, label, planner, scene, start, goal, runs) -> float:
     """Plans `runs` times, prints the row, returns the median time [ms]."""
-    times, res = [], None
-    for _ in range(runs):
-        res = planner.plan(scene, start, goal, interactive=True, target=TARGET)
-        times.append(res.nanoseconds * 1e-6)
+    results = [
+        planner.plan(scene, start, goal, interactive=True, target=TARGET) for _ in range(runs)
+    ]
+    times = [r.nanoseconds * 1e-6 for r in results]
     med, p90 = float(np.median(times)), float(np.percentile(times, 90))
-    dmax, dmean, _ = _danger(planner, scene, res.path, goal)
+    solved = [r for r in results if r.solved] or results
+    measured = _dangers(planner, scene, [r.path for r in solved], goal)
+    dmax = float(np.median([m[0] for m in measured]))
+    dmean = float(np.median([m[1] for m in measured]))
+    expansions = int(np.median([r.expansions for r in results]))
     print(
-        f"{name:<36} {label:<24} {res.status:<16} {med:>9.1f} {p90:>8.1f} "
-        f"{res.expansions:>10} {dmax:>8.4f} {dmean:>8.4f}"
+        f"{name:<36} {label:<24} {_statuses([str(r.status) for r in results]):<30} "
+        f"{med:>9.1f} {p90:>8.1f} {expansions:>10} {dmax:>8.4f} {dmean:>8.4f}"
     )
     return med
 
@@ -163,6 +209,12 @@ def main(argv: list[str]) -> int:
         default="1,40",
         help="OMPL's time as multiples of our median planning time, comma-separated",
     )
+    parser.add_argument(
+        "--max-time",
+        type=positive("the budgeted row's max_time"),
+        default=MAX_TIME,
+        help="time budget [s] of the default planner's budgeted row (PlannerSettings.max_time)",
+    )
     args = parser.parse_args(argv)
     scene = _scene()
     hand = scene.humans[0].hand_position("right")
@@ -173,7 +225,12 @@ def main(argv: list[str]) -> int:
     planner = sp.SafePlanner()
     # The paper preset is the search alone (with the backwards search and its IK), no
     # anytime improvement: what the planner spends before the improvement starts.
-    ours = [("safeplan (safe)", planner), ("safeplan (paper preset)", sp.SafePlanner.paper())]
+    budgeted = sp.SafePlanner(settings=planner.settings.replace(max_time=args.max_time))
+    ours = [
+        ("safeplan (safe)", planner),
+        ("safeplan (paper preset)", sp.SafePlanner.paper()),
+        (f"safeplan (safe, {args.max_time * 1e3:g} ms)", budgeted),
+    ]
     print(f"PUMA560 segments, one thread. Machine: {machine()}")
     head = (
         "problem",
@@ -185,10 +242,14 @@ def main(argv: list[str]) -> int:
         "max DC",
         "mean DC",
     )
-    print("{:<36} {:<24} {:<16} {:>9} {:>8} {:>10} {:>8} {:>8}".format(*head))
+    print("{:<36} {:<24} {:<30} {:>9} {:>8} {:>10} {:>8} {:>8}".format(*head))
     for name, start, goal in problems:
         meds = [_our_row(name, label, p, scene, start, goal, args.runs) for label, p in ours]
         goal_q = _goal_configuration(planner, scene, start, goal)
         for factor in args.ompl_factors:
-            _ompl_row(name, scene, planner, start, goal_q, goal, max(meds[0] * 1e-3 * factor, 0.02))
+            budget = max(meds[0] * 1e-3 * factor, OMPL_MIN_TIME)
+            _ompl_row(name, scene, planner, start, goal_q, goal, budget)
+        for factor in args.ompl_factors:
+            budget = meds[2] * 1e-3 * factor
+            _ompl_row(name, scene, planner, start, goal_q, goal, budget, args.runs)
     return 0

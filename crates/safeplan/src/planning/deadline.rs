@@ -1,0 +1,73 @@
+//! The wall-clock end of a plan call: `PlannerSettings::max_time` after the call began. Every
+//! step of the safe planner (reach bound, IK, goal-posture settling, each search, smoothing,
+//! the portfolio) is given what it leaves, so the whole call ends within `max_time` plus at
+//! most one step's overrun past its last check.
+
+use std::time::Instant;
+
+use crate::planning::settings::PlannerSettings;
+
+/// `max_time` [s] from the moment it was made.
+#[derive(Debug, Clone, Copy)]
+pub struct Deadline {
+    start: Instant,
+    max_time: f64,
+}
+
+impl Deadline {
+    /// The deadline `max_time` [s] from now.
+    pub fn after(max_time: f64) -> Deadline {
+        Deadline { start: Instant::now(), max_time }
+    }
+
+    /// A deadline that never passes (a step run on its own, with no budget of its own).
+    pub fn never() -> Deadline {
+        Deadline::after(f64::INFINITY)
+    }
+
+    /// The time left [s], at least the least positive number: a budget a step may be given
+    /// (`PlannerSettings::validate` wants one > 0), after which it stops at its first check.
+    /// A `max_time` that is not > 0 (or NaN) is returned as it is, for the step's own
+    /// validation to refuse with the value the caller gave.
+    pub fn left(&self) -> f64 {
+        if self.max_time.is_nan() || self.max_time <= 0.0 {
+            return self.max_time;
+        }
+        (self.max_time - self.start.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
+    }
+
+    /// `settings` with `max_time` what this deadline leaves: a step given them ends by it.
+    pub fn within(&self, settings: &PlannerSettings) -> PlannerSettings {
+        PlannerSettings { max_time: self.left(), ..settings.clone() }
+    }
+
+    /// Whether the time is spent.
+    pub fn passed(&self) -> bool {
+        self.start.elapsed().as_secs_f64() > self.max_time
+    }
+
+    /// The wall time since it was made [ns].
+    pub fn elapsed_ns(&self) -> u64 {
+        self.start.elapsed().as_nanos() as u64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_spent_deadline_leaves_a_positive_budget_and_an_open_one_never_passes() {
+        let spent = Deadline::after(1e-9);
+        std::thread::sleep(std::time::Duration::from_millis(1));
+        assert!(spent.passed());
+        assert_eq!(spent.left(), f64::MIN_POSITIVE);
+        // An invalid budget reaches the step's validation as it was given.
+        assert_eq!(Deadline::after(-1.0).left(), -1.0);
+        assert!(Deadline::after(f64::NAN).left().is_nan());
+        let open = Deadline::never();
+        assert!(!open.passed());
+        assert_eq!(open.left(), f64::INFINITY);
+        assert!(Deadline::after(1e9).left() > 1e8);
+    }
+}
