@@ -202,7 +202,9 @@ class SafePlanner(_BestFirstBase):
     two-stage search to the goal posture of least danger, each through the anytime
     improvement (``settings.improve_iterations``: danger-aware shortcuts, gradient and
     coordinate descent that never raise the peak danger, uncertify an edge or move the start).
-    The plan returned never has a higher dense peak danger than the danger-blind plan's, is at
+    The plan returned never has a higher dense peak danger than the danger-blind plan's (where
+    that search solved: it runs first, and ``settings.max_time`` bounds the whole call, the
+    later searches and the improvement running while it lasts; ``PlanResult.searches``), is at
     most ``settings.length_bound`` times as long as the shortest candidate, and has the least
     peak x mean x integral of danger among those (P * M^2 * L: a longer path must lower the
     danger enough to pay for its length; within 1 %, the lowest mean). ``SafePlanner.paper()``

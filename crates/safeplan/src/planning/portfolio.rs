@@ -29,12 +29,17 @@
 //! Each candidate is improved with `SCOUT_SHARE` of the budget (one improved from the same
 //! input as an earlier one is that one's copy: the improvement is deterministic), the rule
 //! picks one, that one is improved with the rest of the budget, and the rule picks again.
-//! Every candidate is measured densely (`measure_path` at `DENSE_STEP`).
+//! Every candidate is measured densely (`measure_path` at `DENSE_STEP`). Under a `max_time`
+//! (`safe::plan_safe` gives the portfolio what its deadline leaves) the candidates are
+//! improved in this order while time remains; once it is spent none is improved or drawn, and
+//! the searches' plans not yet in enter as searched (their dense measures are the searches').
 //!
 //! The rule (`choose`), ours: only candidates whose peak danger is at most the danger-blind
 //! search's are eligible (that plan itself always is), so **the returned path's dense peak
 //! danger is never above that of the danger-blind plan of the same problem and settings**
-//! (the benchmark's `no_danger` planner); of those no longer than `length_bound` times the
+//! (the benchmark's `no_danger` planner) where that search solved; a `max_time` spent before
+//! it did leaves no such plan and no bound (`safe::SafePlan::searches` says which searches
+//! ran); of those no longer than `length_bound` times the
 //! shortest eligible one (a backstop), the one of least `score` wins: the product of its peak
 //! danger P, its mean danger M and its danger integral I = M * L (L its joint-space length),
 //! P * M * I = P * M^2 * L, the three danger measures of a path counted alike. The rule is

@@ -150,7 +150,9 @@ pub struct PlannerSettings {
     pub single_stage: Option<Weights>,
     /// Stop after this many expansions (ours: 200 000).
     pub max_expansions: usize,
-    /// Stop after this much time [s] (ours: 10 s).
+    /// Time budget of the whole plan call [s] (ours: 10 s): IK, searches, smoothing and the
+    /// safe planner's portfolio, which is anytime and returns the best plan it has when the
+    /// budget is spent (`safe::plan_safe`: the danger-blind search first).
     pub max_time: f64,
     /// How close the tool must come to a position goal [m] (ours: 0.05 m); a configuration
     /// goal is reached within half a grid step, and the path then ends exactly on it through
