@@ -16,9 +16,11 @@ use crate::planning::settings::{Neighbourhood, PlannerSettings, CLIMB_OFFSET};
 
 /// Most joints one grid may span: cells pack into a u128 key, 16 bits a joint.
 pub const MAX_ACTIVE_JOINTS: usize = 8;
-/// Expansions between two reads of the clock: a few microseconds of search each, against
-/// ~40 ns a read, so a tight `max_time` is overrun by a few tens of microseconds at most.
-const CLOCK_EVERY: usize = 8;
+/// Expansions between two reads of the clock: a read (~40 ns) is under 0.4 % of four of the
+/// cheapest expansions (~3 us: every neighbour sampled, its edge certified), and a tight
+/// `max_time` is overrun by four expansions at most, ~0.1 ms on the PUMA hand-over (every 256
+/// overran a 3 ms budget there by 2 ms).
+const CLOCK_EVERY: usize = 4;
 
 type Cell = [i16; MAX_ACTIVE_JOINTS];
 
