@@ -10,7 +10,8 @@ from safeplan.cli.bench import planner as bench
 
 
 def test_the_table_has_the_budgeted_row_beside_the_others(capsys):
-    assert bench.main(["--runs", "2", "--ompl-factors", "1", "--max-time", "0.002"]) == 0
+    argv = ["--runs", "2", "--ompl-factors", "0.01", "--max-time", "0.002"]
+    assert bench.main(argv) == 0
     lines = capsys.readouterr().out.splitlines()
     for problem in ("hand-over from START", "hand-over, reversed start (Fig. 10)"):
         rows = [line for line in lines if line.startswith(problem)]
