@@ -10,15 +10,18 @@
 //! a path it returns, each well under a millisecond on the PUMA hand-over). The order puts
 //! first what a tight budget most needs:
 //!
-//! 1. the danger-blind search (one stage, W_D = 0): the quickest to solve (36 expansions, ~1 ms
-//!    on the PUMA hand-over, against ~620 expansions and ~4 ms for the fastest two-stage
-//!    search with the default's self-collision check), so a tight budget still returns a
-//!    solved path, and the plan whose dense peak danger bounds every choice of the portfolio;
+//! 1. the danger-blind search (one stage, W_D = 0): the quickest to solve (on the PUMA
+//!    hand-over 36 expansions, a third to two thirds of the paper preset's time, measured in
+//!    one run; the fastest two-stage search with the default's self-collision check, ~620
+//!    expansions, takes 1.6 times the paper preset's, over 3 ms), so a tight budget still
+//!    returns a solved path, and the plan whose dense peak danger bounds every choice of the
+//!    portfolio;
 //! 2. the two-stage search (backwards when asked, Sec. 4). With a relative stage-1 threshold
 //!    its stage 1 gets a tenth of what is left (`PlannerSettings::stage1_time`), then falls back
 //!    to the paper's threshold, so under a tight budget it is the quicker of the two two-stage
-//!    searches (from the hand-over's reversed start ~6 ms given 5 ms against 11-15 ms forwards
-//!    with the paper's threshold alone; unbudgeted its relative stage 1 takes 60 ms there);
+//!    searches (from the hand-over's reversed start, given 5 ms, ~620 expansions; unbudgeted
+//!    20 509, its relative stage 1 chasing its preference; the paper's threshold alone,
+//!    forwards, 1 404);
 //! 3. the two-stage search with the paper's threshold alone;
 //! 4. for a position goal, the danger-blind and the two-stage search to the goal posture of
 //!    least danger;
