@@ -41,6 +41,11 @@ impl Deadline {
         PlannerSettings { max_time: self.left(), ..settings.clone() }
     }
 
+    /// This deadline `seconds` [s] earlier: the end of a step that leaves its successor time.
+    pub fn earlier_by(&self, seconds: f64) -> Deadline {
+        Deadline { start: self.start, max_time: self.max_time - seconds.max(0.0) }
+    }
+
     /// Whether the time is spent.
     pub fn passed(&self) -> bool {
         self.start.elapsed().as_secs_f64() > self.max_time
@@ -69,5 +74,7 @@ mod tests {
         assert!(!open.passed());
         assert_eq!(open.left(), f64::INFINITY);
         assert!(Deadline::after(1e9).left() > 1e8);
+        assert!(Deadline::after(1.0).earlier_by(2.0).passed());
+        assert!(!Deadline::after(1.0).earlier_by(-5.0).passed());
     }
 }

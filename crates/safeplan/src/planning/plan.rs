@@ -12,6 +12,7 @@ use crate::planning::potential_field::{potential_field, PotentialFieldSettings};
 use crate::planning::reach::Reach;
 use crate::planning::result::{PlanResult, Status, Waypoint};
 use crate::planning::scene::{Goal, Problem, SceneLandscape};
+use crate::planning::segment::span;
 use crate::planning::settings::PlannerSettings;
 use crate::planning::smoothing::{smooth, smooth_until, SmoothingSettings};
 
@@ -93,10 +94,21 @@ fn search_and_smooth(
     deadline: &Deadline,
 ) -> Result<PlanResult> {
     let mut result = best_first(land, start, cost, &deadline.within(settings), active)?;
-    if let Some(sm) = smoothing.filter(|_| !deadline.passed()) {
-        smooth_result(land, cost, settings, sm, &mut result, deadline)?;
+    // The smoother leaves the dense measure that follows its time.
+    let smoothed_by = deadline.earlier_by(measure_time(&result));
+    if let Some(sm) = smoothing.filter(|_| !smoothed_by.passed()) {
+        smooth_result(land, cost, settings, sm, &mut result, &smoothed_by)?;
     }
     Ok(result)
+}
+
+/// What the dense measure of `result`'s path takes [s], estimated high: its samples
+/// `DENSE_STEP` apart (shortcuts do not add to them) at the search's own time per evaluation
+/// (which also certified an edge, as a dense sample does not).
+fn measure_time(result: &PlanResult) -> f64 {
+    let samples: f64 = result.path.windows(2).map(|w| (span(&w[0], &w[1]) / DENSE_STEP).ceil()).sum();
+    let per_evaluation = result.nanoseconds as f64 * 1e-9 / result.evaluations.max(1) as f64;
+    (samples + 1.0) * per_evaluation
 }
 
 /// Whether `on_scene` measures the returned path densely (`PlanResult::along_path`).
