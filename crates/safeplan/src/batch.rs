@@ -144,7 +144,7 @@ pub const LANES: usize = 2;
 /// configurations in struct-of-arrays form (`Lane` per scalar) so that every operation is a
 /// plain loop over lanes, which LLVM vectorises. It evaluates the same products and sums in the
 /// same order as the scalar path, leaving out only products with a constant factor 0 or 1.
-mod lanes {
+pub(crate) mod lanes {
     use super::LANES;
     use crate::inertia::{max_eigenvalue, sagittal_inertia, sagittal_normal_in};
     use crate::math::{sin_cos_is_fast, sin_cos_lanes, sin_cos_lanes_unchecked, Mat3, Pose, Vec3};

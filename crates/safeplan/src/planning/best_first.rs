@@ -18,6 +18,8 @@ use crate::planning::settings::{Neighbourhood, PlannerSettings, CLIMB_OFFSET};
 pub const MAX_ACTIVE_JOINTS: usize = 8;
 /// Expansions between two reads of the clock.
 const CLOCK_EVERY: usize = 256;
+/// Ours: samples of cells kept (`Search::known`) before that memory is cleared (about 25 MB).
+const KNOWN_CAPACITY: usize = 1 << 18;
 
 type Cell = [i16; MAX_ACTIVE_JOINTS];
 
@@ -80,6 +82,8 @@ impl Hasher for CellHasher {
 
 /// The cells one stage has generated, by key.
 type Visited = HashMap<u128, u32, BuildHasherDefault<CellHasher>>;
+/// The samples of the cells the search measured, by key.
+type Known = HashMap<u128, Sample, BuildHasherDefault<CellHasher>>;
 
 fn key(cell: &Cell) -> u128 {
     cell.iter().enumerate().fold(0u128, |k, (i, c)| k | (u128::from(*c as u16) << (16 * i)))
@@ -139,6 +143,11 @@ struct Search<'a, L: Landscape> {
     stage_time: f64,
     /// Stage 2 keeps to the progress rule (`PlannerSettings::progress_rule`).
     progress_rule: bool,
+    /// The sample of every cell measured so far (a function of the cell alone: the grid is
+    /// the start's in both stages): a cell refused from one parent (by the progress rule or
+    /// its edge) is tried again from the next, and stage 2 (twice, where the progress rule
+    /// leaves no path) generates stage 1's cells again; each is measured once.
+    known: Known,
 }
 
 enum StageEnd {
@@ -234,7 +243,7 @@ impl<'a, L: Landscape> Search<'a, L> {
                 self.config_into(&next, &mut q);
                 // Not marked visited when refused: another parent may reach the cell (without
                 // the climb, under the progress rule).
-                let accepted = self.try_cell(&q, &sample, stage == 2 && self.progress_rule);
+                let accepted = self.try_cell(&q, nk, &sample, stage == 2 && self.progress_rule);
                 let Some(s) = accepted else {
                     self.q = q;
                     continue;
@@ -277,12 +286,22 @@ impl<'a, L: Landscape> Search<'a, L> {
     /// The sample of a neighbour cell when it is within limits, collision-free, allowed by the
     /// progress rule when `progress` (tested before the edge, the costliest check) and
     /// reachable from its parent by a free straight motion.
-    fn try_cell(&mut self, q: &[f64], parent: &Sample, progress: bool) -> Option<Sample> {
+    fn try_cell(&mut self, q: &[f64], key: u128, parent: &Sample, progress: bool) -> Option<Sample> {
         if !self.in_limits(q) {
             return None;
         }
         self.evaluations += 1;
-        let s = self.landscape.sample(q);
+        let s = match self.known.get(&key) {
+            Some(s) => *s,
+            None => {
+                let s = self.landscape.sample(q);
+                if self.known.len() >= KNOWN_CAPACITY {
+                    self.known.clear();
+                }
+                self.known.insert(key, s);
+                s
+            }
+        };
         if s.collision || (progress && !self.progress_allows(parent, &s)) {
             return None;
         }
@@ -382,6 +401,7 @@ pub fn best_first<L: Landscape>(
         stage_limit: if settings.two_stage { settings.stage1_expansions() } else { usize::MAX },
         stage_time: if settings.two_stage { settings.stage1_time() } else { f64::INFINITY },
         progress_rule: settings.progress_rule,
+        known: Known::default(),
     };
     let stages = settings.stages;
     let (status, end) = if settings.two_stage {

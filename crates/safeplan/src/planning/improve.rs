@@ -168,6 +168,8 @@ struct Improver<'a, L: Landscape> {
     used: usize,
     accepted: usize,
     clock: Instant,
+    /// The second configuration of a pair priced together (`price`).
+    ahead: Vec<f64>,
 }
 
 impl<L: Landscape> Improver<'_, L> {
@@ -182,6 +184,12 @@ impl<L: Landscape> Improver<'_, L> {
         danger(&self.cost.danger, inertia, com_distance)
     }
 
+    /// `danger_at` a and at b, measured together (`Landscape::danger_inputs_pair`).
+    fn danger_pair(land: &mut L, cost: &Cost, a: &[f64], b: &[f64]) -> [f64; 2] {
+        land.danger_inputs_pair(a, b)
+            .map(|(inertia, com_distance)| danger(&cost.danger, inertia, com_distance))
+    }
+
     /// The first phase of a trial edge a -> b (each end a configuration and its danger): the
     /// danger every `check_step`, summed into the objective as `edge` sums it, bit for bit;
     /// `None` as soon as `limit` refuses its peak or objective. No clearance query: most
@@ -194,6 +202,8 @@ impl<L: Landscape> Improver<'_, L> {
         let mut out =
             Priced { objective: 0.0, max_danger: a.1.max(b.1), inner: Vec::with_capacity((n - 1) * dof) };
         let mut prev = a.1;
+        // The danger of configuration k + 1, priced with k's.
+        let mut ahead = None;
         for k in 1..=n {
             let d = if k == n {
                 b.1
@@ -202,7 +212,20 @@ impl<L: Landscape> Improver<'_, L> {
                 out.inner.resize(at + dof, 0.0);
                 // `lerp`'s expression, bit for bit.
                 lerp_into(a.0, b.0, k as f64 / n as f64, &mut out.inner[at..]);
-                self.danger_at(&out.inner[at..])
+                match ahead.take() {
+                    Some(d) => d,
+                    // Two configurations at once (the next one is asked next, unless this one
+                    // refuses the edge: then it is remembered for nothing).
+                    None if k + 1 < n => {
+                        self.ahead.resize(dof, 0.0);
+                        lerp_into(a.0, b.0, (k + 1) as f64 / n as f64, &mut self.ahead);
+                        let [d, next] =
+                            Self::danger_pair(self.land, self.cost, &out.inner[at..], &self.ahead);
+                        ahead = Some(next);
+                        d
+                    }
+                    None => self.danger_at(&out.inner[at..]),
+                }
             };
             out.objective += sub * (0.5 * (prev + d) + self.length_cost);
             out.max_danger = out.max_danger.max(d);
@@ -458,11 +481,24 @@ impl<L: Landscape> Improver<'_, L> {
         let (q0, d0) = (self.points[i].q.clone(), self.points[i].danger);
         let mut g = vec![0.0; self.settings.active];
         let mut q = q0.clone();
-        for (j, gj) in g.iter_mut().enumerate() {
+        let mut other = std::mem::take(&mut self.ahead);
+        other.clear();
+        other.extend_from_slice(&q0);
+        // Two joints at a time (`danger_pair`), the last one alone when their count is odd.
+        for (j, pair) in g.chunks_mut(2).enumerate().map(|(k, p)| (2 * k, p)) {
             q[j] = q0[j] + GRADIENT_STEP;
-            *gj = (self.danger_at(&q) - d0) / GRADIENT_STEP;
+            if let [gj, gk] = pair {
+                other[j + 1] = q0[j + 1] + GRADIENT_STEP;
+                let [dj, dk] = Self::danger_pair(self.land, self.cost, &q, &other);
+                *gj = (dj - d0) / GRADIENT_STEP;
+                *gk = (dk - d0) / GRADIENT_STEP;
+                other[j + 1] = q0[j + 1];
+            } else {
+                pair[0] = (self.danger_at(&q) - d0) / GRADIENT_STEP;
+            }
             q[j] = q0[j];
         }
+        self.ahead = other;
         let top = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if !(top > 0.0 && top.is_finite()) {
             return None;
@@ -688,6 +724,7 @@ pub fn improve<L: Landscape>(
         used: 0,
         accepted: 0,
         clock,
+        ahead: Vec::new(),
     };
     let peak0 = im.points.iter().map(|p| p.danger).fold(0.0, f64::max);
     let reference = settings.length_reference.unwrap_or(peak0).max(f64::MIN_POSITIVE);
@@ -832,8 +869,15 @@ pub fn settle_goal<L: Landscape>(
         for d in &dirs {
             used += 1;
             let Some(c) = stepped(land, &best.0, d, h) else { continue };
+            // The danger first (no clearance query): most steps do not lower it, and a sample's
+            // danger inputs are `danger_inputs`' bit for bit, so the verdict is the same.
+            let (inertia, com_distance) = land.danger_inputs(&c);
+            let lower = danger(&cost.danger, inertia, com_distance) < best_d - EPS;
+            if !lower {
+                continue;
+            }
             let s = land.sample(&c);
-            if !s.collision && land.at_goal(&c, &s) && dc(&s) < best_d - EPS {
+            if !s.collision && land.at_goal(&c, &s) {
                 best_d = dc(&s);
                 best = (c, s);
                 moved = true;
@@ -1097,6 +1141,7 @@ mod tests {
                 used: 0,
                 accepted: 0,
                 clock: Instant::now(),
+                ahead: Vec::new(),
             };
             for i in 1..im.points.len() - 1 {
                 if let Some(q) = im.downhill(i, 0.005) {
@@ -1196,6 +1241,7 @@ mod tests {
             used: 0,
             accepted: 0,
             clock: Instant::now(),
+            ahead: Vec::new(),
         };
         let mut rng = crate::math::SplitMix64(seed);
         let mut between = |lo: f64, hi: f64| lo + (hi - lo) * rng.unit();

@@ -33,6 +33,12 @@ pub trait Landscape {
         let s = self.sample(q);
         (s.measures.inertia, s.measures.com_distance)
     }
+    /// `danger_inputs` at `a` and at `b`, bit for bit (ours: the improvement prices an edge's
+    /// configurations two at a time, which a landscape may measure together). The default asks
+    /// `danger_inputs` twice.
+    fn danger_inputs_pair(&mut self, a: &[f64], b: &[f64]) -> [(f64, f64); 2] {
+        [self.danger_inputs(a), self.danger_inputs(b)]
+    }
     /// `sample` at q, except that an obstacle distance at or above `cap` [m] may come back as
     /// any value at or above it (ours: a path's dense measure needs only its least clearance,
     /// so a configuration farther than the least so far is not measured exactly). Collision,

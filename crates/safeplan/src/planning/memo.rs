@@ -102,6 +102,14 @@ impl<L: Landscape> Memo<L> {
         Memo { inner, known, hits: 0 }
     }
 
+    /// The danger inputs of `key` when known (by its sample or by them alone).
+    fn known_danger(&self, key: &Key) -> Option<(f64, f64)> {
+        match self.known.get(key)? {
+            Known::Sample(s) => Some((s.measures.inertia, s.measures.com_distance)),
+            Known::Danger(inertia, com) => Some((*inertia, *com)),
+        }
+    }
+
     fn remember(&mut self, key: Key, k: Known) {
         if self.known.len() >= MEMO_CAPACITY {
             self.known.clear();
@@ -146,6 +154,34 @@ impl<L: Landscape> Landscape for Memo<L> {
                 let d = self.inner.danger_inputs(q);
                 self.remember(key, Known::Danger(d.0, d.1));
                 d
+            }
+        }
+    }
+
+    fn danger_inputs_pair(&mut self, a: &[f64], b: &[f64]) -> [(f64, f64); 2] {
+        let (Some(ka), Some(kb)) = (Key::of(a), Key::of(b)) else {
+            return [self.danger_inputs(a), self.danger_inputs(b)];
+        };
+        match (self.known_danger(&ka), self.known_danger(&kb)) {
+            (Some(da), Some(db)) => {
+                self.hits += 2;
+                [da, db]
+            }
+            (Some(da), None) => {
+                self.hits += 1;
+                [da, self.danger_inputs(b)]
+            }
+            (None, Some(db)) => {
+                self.hits += 1;
+                [self.danger_inputs(a), db]
+            }
+            (None, None) => {
+                // Both unknown: measured together (the landscape's pair, bit for bit its single
+                // answers), both remembered.
+                let [da, db] = self.inner.danger_inputs_pair(a, b);
+                self.remember(ka, Known::Danger(da.0, da.1));
+                self.remember(kb, Known::Danger(db.0, db.1));
+                [da, db]
             }
         }
     }

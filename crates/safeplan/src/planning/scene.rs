@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use crate::batch::lanes::Kernel;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
@@ -48,6 +49,8 @@ pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.05;
 const FINAL_STEP: f64 = 0.1;
 /// Deepest bisection of an edge whose clearance does not certify it (2^-8 of the edge).
 const EDGE_DEPTH: u32 = 8;
+// `danger_inputs_pair` reads the kernel's two lanes.
+const _: () = assert!(crate::batch::LANES == 2);
 
 /// One planning problem: the scene, which body regions are not obstacles, the goal.
 #[derive(Debug, Clone)]
@@ -130,6 +133,10 @@ pub struct SceneLandscape<'a> {
     pair_bounds: Vec<f64>,
     /// The bisection midpoints of an edge check, one configuration per depth.
     mids: Vec<f64>,
+    /// The lane kernel of `batch` (FK and mass properties of two configurations at once), for
+    /// `danger_inputs_pair`, and its two configurations.
+    kernel: Kernel<'a>,
+    pair: Vec<f64>,
     /// Configurations measured so far.
     pub samples: usize,
 }
@@ -153,6 +160,8 @@ impl<'a> SceneLandscape<'a> {
             edge_scratch: DistanceScratch::new(&problem.geometry),
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             mids: vec![0.0; n * EDGE_DEPTH as usize],
+            kernel: Kernel::new(&problem.robot),
+            pair: Vec::with_capacity(2 * n),
             samples: 0,
         }
     }
@@ -262,9 +271,12 @@ impl<'a> SceneLandscape<'a> {
         self.load_frames(q);
         let mp = mass_properties(&p.robot, &self.frames);
         let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
-        let com_distance =
-            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
-        (inertia, com_distance)
+        (inertia, self.com_distance(mp.com))
+    }
+
+    /// The least distance from `com` to a person's CoM [m] (infinite without people).
+    fn com_distance(&self, com: Vec3) -> f64 {
+        self.problem.environment.humans.iter().map(|h| distance(h.com, com)).fold(f64::INFINITY, f64::min)
     }
 
     /// Measures at q, self-collision included when `self_collision`.
@@ -420,6 +432,27 @@ impl Landscape for SceneLandscape<'_> {
         self.danger_measures(q)
     }
 
+    fn danger_inputs_pair(&mut self, a: &[f64], b: &[f64]) -> [(f64, f64); 2] {
+        // The lane kernel evaluates `mass_properties`' products and sums in the same order,
+        // leaving out only products with a constant factor 0 or 1: its values differ at most in
+        // the sign of a zero, which neither the inertia measure (a sum with positive terms) nor
+        // the CoM distance (a root of squares) keeps. `danger_inputs_pair_is_danger_inputs`
+        // checks it bit for bit. No frames are loaded: the distance queries need FK's own.
+        let n = a.len();
+        if b.len() != n || n != self.dof() {
+            return [self.danger_inputs(a), self.danger_inputs(b)];
+        }
+        self.pair.clear();
+        self.pair.extend_from_slice(a);
+        self.pair.extend_from_slice(b);
+        let sums = self.kernel.mass_properties(&self.pair);
+        std::array::from_fn(|lane| {
+            let base_inertia = self.kernel.base_inertia(&sums, lane);
+            let inertia = self.kernel.inertia_measure(&sums, lane, &base_inertia);
+            (inertia, self.com_distance(self.kernel.com(&sums, lane)))
+        })
+    }
+
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
         let p = self.problem;
         let (mut sa, mut sb) = (f64::INFINITY, f64::INFINITY);
@@ -509,4 +542,64 @@ pub fn max_inertia(robot: &Robot, samples: usize) -> f64 {
         best = best.max(inertia_measure(robot, &frames, &mp.base_inertia));
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Human, TreeSettings};
+    use crate::robot::builtin;
+
+    fn problem(robot: Robot, com: Vec3) -> Problem {
+        let geometry = Arc::new(RobotGeometry::from_robot(&robot, &TreeSettings::default()).unwrap());
+        let person = Human { name: "person".into(), regions: Vec::new(), com, points: Vec::new() };
+        Problem {
+            active_joints: robot.dof(),
+            robot: Arc::new(robot),
+            geometry,
+            environment: Arc::new(Environment::new(Vec::new(), vec![person]).unwrap()),
+            excluded: Excluded::none(),
+            goal: Goal::Position([0.4, 0.0, 0.2]),
+            goal_tolerance: 0.05,
+            posture: None,
+            self_collision: false,
+            clearance_margin: 0.0,
+            floor: None,
+        }
+    }
+
+    #[test]
+    fn danger_inputs_pair_is_danger_inputs_bit_for_bit() {
+        let robots = [builtin::planar3(), builtin::puma560(), builtin::crs_a465()];
+        let mut rng = Lcg(7);
+        for robot in robots.map(|r| r.expect("built-in model is valid")) {
+            let n = robot.dof();
+            let p = problem(robot, [0.9, 0.1, -0.05]);
+            let mut land = SceneLandscape::new(&p);
+            let mut single = SceneLandscape::new(&p);
+            for k in 0..2_000 {
+                // Random angles, and every fourth joint exactly 0 in every other pair (zero
+                // sines: the entries whose zero sign the lane kernel may flip).
+                let mut draw = || -> Vec<f64> {
+                    (0..n)
+                        .map(|j| if k % 2 == 0 && j % 4 == 0 { 0.0 } else { 8.0 * rng.unit() - 4.0 })
+                        .collect()
+                };
+                let (a, b) = (draw(), draw());
+                let pair = land.danger_inputs_pair(&a, &b);
+                for (q, (inertia, com)) in [(&a, pair[0]), (&b, pair[1])] {
+                    let (i1, c1) = single.danger_inputs(q);
+                    assert_eq!((inertia.to_bits(), com.to_bits()), (i1.to_bits(), c1.to_bits()), "{q:?}");
+                }
+            }
+            // Home and all zeros.
+            let zero = vec![0.0; n];
+            let home = p.robot.home.clone();
+            let pair = land.danger_inputs_pair(&zero, &home);
+            for (q, (inertia, com)) in [(&zero, pair[0]), (&home, pair[1])] {
+                let (i1, c1) = single.danger_inputs(q);
+                assert_eq!((inertia.to_bits(), com.to_bits()), (i1.to_bits(), c1.to_bits()), "{q:?}");
+            }
+        }
+    }
 }
