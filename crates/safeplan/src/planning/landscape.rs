@@ -33,6 +33,12 @@ pub trait Landscape {
         let s = self.sample(q);
         (s.measures.inertia, s.measures.com_distance)
     }
+    /// `sample` at q, whose danger inputs (`danger_inputs` at q, bit for bit) the caller knows
+    /// already: a landscape may take them as given instead of measuring them again. The
+    /// default asks `sample`.
+    fn sample_with_danger(&mut self, q: &[f64], _danger_inputs: (f64, f64)) -> Sample {
+        self.sample(q)
+    }
     /// `danger_inputs` at `a` and at `b`, bit for bit (ours: the improvement prices an edge's
     /// configurations two at a time, which a landscape may measure together). The default asks
     /// `danger_inputs` twice.

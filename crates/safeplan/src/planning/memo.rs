@@ -129,12 +129,15 @@ impl<L: Landscape> Landscape for Memo<L> {
 
     fn sample(&mut self, q: &[f64]) -> Sample {
         let Some(key) = Key::of(q) else { return self.inner.sample(q) };
-        if let Some(Known::Sample(s)) = self.known.get(&key) {
-            self.hits += 1;
-            return *s;
-        }
-        // Unknown, or known by its danger alone: sampled (the danger inputs agree bit for bit).
-        let s = self.inner.sample(q);
+        let s = match self.known.get(&key) {
+            Some(Known::Sample(s)) => {
+                self.hits += 1;
+                return *s;
+            }
+            // Known by its danger alone: sampled, the danger inputs given (they agree bit for bit).
+            Some(Known::Danger(inertia, com)) => self.inner.sample_with_danger(q, (*inertia, *com)),
+            None => self.inner.sample(q),
+        };
         self.remember(key, Known::Sample(s));
         s
     }

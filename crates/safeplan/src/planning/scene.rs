@@ -286,12 +286,30 @@ impl<'a> SceneLandscape<'a> {
 
     /// `measure`, with the obstacle distance exact only below `cap` [m] (`Landscape::sample_below`).
     fn measure_below(&mut self, q: &[f64], self_collision: bool, cap: f64) -> Sample {
+        self.measure_given(q, self_collision, cap, None)
+    }
+
+    /// `measure_below`, with the danger inputs at q taken from `danger` when given (they are
+    /// `danger_measures`' at q, bit for bit: `Landscape::sample_with_danger`).
+    fn measure_given(
+        &mut self,
+        q: &[f64],
+        self_collision: bool,
+        cap: f64,
+        danger: Option<(f64, f64)>,
+    ) -> Sample {
         self.samples += 1;
         let p = self.problem;
         // A distance at or above a cap above the margin (and 0) is no collision: only such
         // caps prune; any other asks for the exact distance.
         let cap = if cap > p.clearance_margin && cap > 0.0 { cap } else { f64::INFINITY };
-        let (inertia, com_distance) = self.danger_measures(q);
+        let (inertia, com_distance) = match danger {
+            Some(d) => {
+                self.load_frames(q);
+                d
+            }
+            None => self.danger_measures(q),
+        };
         let poses = &self.frames.links[1..];
         // As `robot_distance_below`, with the obstacles gathered in `new`.
         let mut d = robot_distance_among_below(
@@ -425,6 +443,10 @@ impl Landscape for SceneLandscape<'_> {
 
     fn sample_below(&mut self, q: &[f64], cap: f64) -> Sample {
         self.measure_below(q, self.problem.self_collision, cap)
+    }
+
+    fn sample_with_danger(&mut self, q: &[f64], danger_inputs: (f64, f64)) -> Sample {
+        self.measure_given(q, self.problem.self_collision, f64::INFINITY, Some(danger_inputs))
     }
 
     fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
