@@ -41,6 +41,8 @@ pub use query::distance_batch::{distance_batch, distance_batch_each, DistanceQue
 pub use query::distance_plane::{plane_distance, SupportPlane};
 pub(crate) use query::distance_robot_environment::robot_distance_among_below;
 pub use query::distance_robot_environment::{robot_distance, robot_distance_below};
-pub use query::distance_self::{self_clearance_scaled, self_collides, self_distance, self_motion_ends};
+pub use query::distance_self::{
+    self_clearance_scaled, self_collides, self_distance, self_motion_ends, self_motion_ends_from,
+};
 pub(crate) use query::root_stage::ObjectRoots;
 pub use query::scratch::DistanceScratch;

@@ -7,7 +7,7 @@ use crate::batch::lanes::Kernel;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, self_motion_ends,
+    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, self_motion_ends_from,
     DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
@@ -128,6 +128,9 @@ pub struct SceneLandscape<'a> {
     edge_frames_q: Vec<f64>,
     /// The distance buffers of that end.
     edge_scratch: DistanceScratch,
+    /// The configuration `edge_scratch` holds the query of (`self_motion_ends_from`; NaN
+    /// before the first).
+    edge_scratch_q: Vec<f64>,
     /// Per pair of `RobotGeometry::self_pairs`, the bound on the relative motion of its balls
     /// on the edge being checked (`pair_motion_bounds`) [m].
     pair_bounds: Vec<f64>,
@@ -158,6 +161,7 @@ impl<'a> SceneLandscape<'a> {
             edge_frames: Frames::new(&problem.robot),
             edge_frames_q: vec![f64::NAN; n],
             edge_scratch: DistanceScratch::new(&problem.geometry),
+            edge_scratch_q: vec![f64::NAN; n],
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             mids: vec![0.0; n * EDGE_DEPTH as usize],
             kernel: Kernel::new(&problem.robot),
@@ -495,12 +499,19 @@ impl Landscape for SceneLandscape<'_> {
                 }
             }
             // Pairs certified by their ends alone get a bound of 0: the midpoints skip them.
-            let ends = self_motion_ends(
+            // The edges from one node in a row share its end: its query is kept.
+            let a_kept = self.edge_scratch_q.as_slice() == a;
+            let ends = self_motion_ends_from(
                 &p.geometry,
                 (&self.edge_frames.links[1..], &self.frames.links[1..]),
                 &mut self.pair_bounds,
                 (&mut self.edge_scratch, &mut self.scratch),
+                a_kept,
             );
+            if !a_kept {
+                self.edge_scratch_q.clear();
+                self.edge_scratch_q.extend_from_slice(a);
+            }
             let Some(ends) = ends else { return false };
             (sa, sb) = ends;
         }

@@ -116,12 +116,28 @@ pub fn self_clearance_scaled(
 /// each end only up to what certifies the pair with the other.
 pub fn self_motion_ends(
     geometry: &RobotGeometry,
+    poses: (&[Pose], &[Pose]),
+    bounds: &mut [f64],
+    scratches: (&mut DistanceScratch, &mut DistanceScratch),
+) -> Option<(f64, f64)> {
+    self_motion_ends_from(geometry, poses, bounds, scratches, false)
+}
+
+/// `self_motion_ends`, with `scratch_a` still holding the query of the last call when
+/// `a_kept` (that call's `poses_a` were these, value for value: its root centres and posed
+/// balls are these poses' own, so they are not computed again). The grid search checks the
+/// edges from one node to each of its neighbours in a row.
+pub fn self_motion_ends_from(
+    geometry: &RobotGeometry,
     (poses_a, poses_b): (&[Pose], &[Pose]),
     bounds: &mut [f64],
     (scratch_a, scratch_b): (&mut DistanceScratch, &mut DistanceScratch),
+    a_kept: bool,
 ) -> Option<(f64, f64)> {
     const CAP: f64 = 1.0 + 1e-3;
-    root_centres(geometry, poses_a, scratch_a);
+    if !a_kept {
+        root_centres(geometry, poses_a, scratch_a);
+    }
     root_centres(geometry, poses_b, scratch_b);
     let (mut sa, mut sb) = (CAP, CAP);
     for (&(i, j), bound) in geometry.self_pairs.iter().zip(bounds.iter_mut()) {
