@@ -195,6 +195,23 @@ impl<L: Landscape> Improver<'_, L> {
     /// `None` as soon as `limit` refuses its peak or objective. No clearance query: most
     /// trial moves end here.
     fn price(&mut self, a: (&[f64], f64), b: (&[f64], f64), limit: &Limit) -> Option<Priced> {
+        self.price_from(a, b, limit, None)
+    }
+
+    /// The number of pieces `price` and `edge` cut the edge a -> b into.
+    fn pieces(&self, a: &[f64], b: &[f64]) -> usize {
+        (span(a, b) / self.settings.check_step).ceil().max(1.0) as usize
+    }
+
+    /// `price`, with the danger of the edge's first configuration after a (at 1 / `pieces`)
+    /// given as `first` when the caller measured it already.
+    fn price_from(
+        &mut self,
+        a: (&[f64], f64),
+        b: (&[f64], f64),
+        limit: &Limit,
+        first: Option<f64>,
+    ) -> Option<Priced> {
         let len = span(a.0, b.0);
         let n = (len / self.settings.check_step).ceil().max(1.0) as usize;
         let sub = len / n as f64;
@@ -202,8 +219,8 @@ impl<L: Landscape> Improver<'_, L> {
         let mut out =
             Priced { objective: 0.0, max_danger: a.1.max(b.1), inner: Vec::with_capacity((n - 1) * dof) };
         let mut prev = a.1;
-        // The danger of configuration k + 1, priced with k's.
-        let mut ahead = None;
+        // The danger of configuration k + 1, priced with k's (of the first, given).
+        let mut ahead = first.filter(|_| n > 1);
         for k in 1..=n {
             let d = if k == n {
                 b.1
@@ -479,26 +496,28 @@ impl<L: Landscape> Improver<'_, L> {
     /// danger is flat there or the step leaves the joint limits.
     fn downhill(&mut self, i: usize, h: f64) -> Option<Vec<f64>> {
         let (q0, d0) = (self.points[i].q.clone(), self.points[i].danger);
-        let mut g = vec![0.0; self.settings.active];
-        let mut q = q0.clone();
-        let mut other = std::mem::take(&mut self.ahead);
-        other.clear();
-        other.extend_from_slice(&q0);
-        // Two joints at a time (`danger_pair`), the last one alone when their count is odd.
-        for (j, pair) in g.chunks_mut(2).enumerate().map(|(k, p)| (2 * k, p)) {
-            q[j] = q0[j] + GRADIENT_STEP;
-            if let [gj, gk] = pair {
-                other[j + 1] = q0[j + 1] + GRADIENT_STEP;
-                let [dj, dk] = Self::danger_pair(self.land, self.cost, &q, &other);
-                *gj = (dj - d0) / GRADIENT_STEP;
-                *gk = (dk - d0) / GRADIENT_STEP;
-                other[j + 1] = q0[j + 1];
-            } else {
-                pair[0] = (self.danger_at(&q) - d0) / GRADIENT_STEP;
-            }
-            q[j] = q0[j];
+        let (active, dof) = (self.settings.active, q0.len());
+        // One configuration per active joint, asked together (`danger_inputs_each`), with the
+        // next inner waypoint's first one as the spare: the sweep asks it next.
+        let mut qs = std::mem::take(&mut self.ahead);
+        qs.clear();
+        for j in 0..active {
+            qs.extend_from_slice(&q0);
+            qs[j * dof + j] = q0[j] + GRADIENT_STEP;
         }
-        self.ahead = other;
+        let next = (i + 2 < self.points.len()).then(|| {
+            let mut s = self.points[i + 1].q.clone();
+            s[0] += GRADIENT_STEP;
+            s
+        });
+        let mut inputs = vec![(0.0, 0.0); active];
+        self.land.danger_inputs_each(&qs, &mut inputs, next.as_deref());
+        self.ahead = qs;
+        let g: Vec<f64> = inputs
+            .iter()
+            .map(|&(inertia, com)| (danger(&self.cost.danger, inertia, com) - d0) / GRADIENT_STEP)
+            .collect();
+        let mut q = q0.clone();
         let top = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if !(top > 0.0 && top.is_finite()) {
             return None;
@@ -528,15 +547,27 @@ impl<L: Landscape> Improver<'_, L> {
         } else {
             None
         };
-        let qd = match &end {
-            Some(p) => p.danger,
-            None => self.danger_at(&q),
+        let before = self.points[i - 1].clone();
+        // An inner waypoint's danger with that of the first configuration of its edge from the
+        // one before, which `price` asks first whenever the edge has one.
+        let n1 = self.pieces(&before.q, &q);
+        let (qd, first) = match &end {
+            Some(p) => (p.danger, None),
+            None if n1 > 1 => {
+                self.ahead.resize(q.len(), 0.0);
+                // `price`'s configuration 1 of n1, bit for bit.
+                lerp_into(&before.q, &q, 1.0 / n1 as f64, &mut self.ahead);
+                let [qd, first] = Self::danger_pair(self.land, self.cost, &q, &self.ahead);
+                (qd, Some(first))
+            }
+            None => (self.danger_at(&q), None),
         };
         let old = if is_end { self.edges[i - 1] } else { self.edges[i - 1].join(self.edges[i]) };
         let range = if is_end { i - 1..i } else { i - 1..i + 1 };
         let limit = self.limit_for(range, &old, !is_end);
-        let before = self.points[i - 1].clone();
-        let Some(p1) = self.price((&before.q, before.danger), (&q, qd), &limit) else { return false };
+        let Some(p1) = self.price_from((&before.q, before.danger), (&q, qd), &limit, first) else {
+            return false;
+        };
         if !Self::accepts(&limit, &p1.stats()) {
             return false;
         }

@@ -45,6 +45,17 @@ pub trait Landscape {
     fn danger_inputs_pair(&mut self, a: &[f64], b: &[f64]) -> [(f64, f64); 2] {
         [self.danger_inputs(a), self.danger_inputs(b)]
     }
+    /// `danger_inputs` at every configuration of `qs` (rows of `dof` values) into `out`, bit for
+    /// bit; `spare` is a configuration the caller asks for next, which a landscape that
+    /// measures configurations in pairs may measure with one left alone (ours: the
+    /// improvement's danger gradient asks one configuration per active joint). The default asks
+    /// `danger_inputs` for each row and leaves `spare` alone.
+    fn danger_inputs_each(&mut self, qs: &[f64], out: &mut [(f64, f64)], _spare: Option<&[f64]>) {
+        let n = self.dof();
+        for (q, o) in qs.chunks_exact(n).zip(out.iter_mut()) {
+            *o = self.danger_inputs(q);
+        }
+    }
     /// `sample` at q, except that an obstacle distance at or above `cap` [m] may come back as
     /// any value at or above it (ours: a path's dense measure needs only its least clearance,
     /// so a configuration farther than the least so far is not measured exactly). Collision,

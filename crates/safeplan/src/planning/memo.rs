@@ -189,6 +189,30 @@ impl<L: Landscape> Landscape for Memo<L> {
         }
     }
 
+    fn danger_inputs_each(&mut self, qs: &[f64], out: &mut [(f64, f64)], spare: Option<&[f64]>) {
+        // The unknown rows two at a time; one left alone goes with `spare` when that is unknown.
+        let n = self.dof();
+        let unknown = |m: &Self, q: &[f64]| Key::of(q).is_none_or(|k| m.known_danger(&k).is_none());
+        let mut alone: Option<usize> = None;
+        for (i, q) in qs.chunks_exact(n).enumerate() {
+            if !unknown(self, q) {
+                out[i] = self.danger_inputs(q);
+                continue;
+            }
+            match alone.take() {
+                Some(p) => [out[p], out[i]] = self.danger_inputs_pair(&qs[p * n..(p + 1) * n], q),
+                None => alone = Some(i),
+            }
+        }
+        if let Some(p) = alone {
+            let q = &qs[p * n..(p + 1) * n];
+            out[p] = match spare {
+                Some(s) if s.len() == n && unknown(self, s) => self.danger_inputs_pair(q, s)[0],
+                _ => self.danger_inputs(q),
+            };
+        }
+    }
+
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
         // Not remembered: the check is a sum when the end clearances cover the motion (most
         // edges), cheaper than a lookup, and the midpoints it samples otherwise are its own.
@@ -266,6 +290,31 @@ mod tests {
         m.sample(&[0.0]);
         m.sample(&[-0.0]);
         assert_eq!((m.inner.0, m.hits), (6, 4));
+    }
+
+    #[test]
+    fn pairs_and_rows_are_answered_as_single_questions_and_remembered() {
+        let mut m = Memo::new(Line(0));
+        let mut single = Line(0);
+        let want = |l: &mut Line, q: f64| l.danger_inputs(&[q]);
+        // Two unknown: asked of the landscape (here one at a time), both remembered.
+        assert_eq!(m.danger_inputs_pair(&[0.1], &[0.2]), [want(&mut single, 0.1), want(&mut single, 0.2)]);
+        assert_eq!((m.inner.0, m.hits), (2, 0));
+        assert_eq!(m.danger_inputs_pair(&[0.2], &[0.3]), [want(&mut single, 0.2), want(&mut single, 0.3)]);
+        assert_eq!((m.inner.0, m.hits), (3, 1));
+        // Rows: 0.1 and 0.3 known, 0.4 and 0.5 paired, 0.6 left alone goes with the spare.
+        let qs = [0.1, 0.4, 0.3, 0.5, 0.6];
+        let mut out = [(0.0, 0.0); 5];
+        m.danger_inputs_each(&qs, &mut out, Some(&[0.7]));
+        for (q, o) in qs.iter().zip(out) {
+            assert_eq!(o, want(&mut single, *q));
+        }
+        assert_eq!((m.inner.0, m.hits), (7, 3));
+        assert_eq!(m.danger_inputs(&[0.7]), want(&mut single, 0.7));
+        assert_eq!((m.inner.0, m.hits), (7, 4));
+        // No row alone: the spare is not measured.
+        m.danger_inputs_each(&[0.8, 0.9], &mut out[..2], Some(&[1.0]));
+        assert_eq!((m.inner.0, m.hits), (9, 4));
     }
 
     /// `Line` over more joints than a key holds.
