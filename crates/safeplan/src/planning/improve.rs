@@ -198,6 +198,20 @@ impl<L: Landscape> Improver<'_, L> {
         self.price_from(a, b, limit, None)
     }
 
+    /// The danger at q and, when the edge `from` -> q has configurations between its ends, at
+    /// the first of them (`price_from`'s `first`), measured together.
+    fn danger_with_first(&mut self, from: &[f64], q: &[f64]) -> (f64, Option<f64>) {
+        let n = self.pieces(from, q);
+        if n == 1 {
+            return (self.danger_at(q), None);
+        }
+        self.ahead.resize(q.len(), 0.0);
+        // `price`'s configuration 1 of n, bit for bit.
+        lerp_into(from, q, 1.0 / n as f64, &mut self.ahead);
+        let [d, first] = Self::danger_pair(self.land, self.cost, q, &self.ahead);
+        (d, Some(first))
+    }
+
     /// The number of pieces `price` and `edge` cut the edge a -> b into.
     fn pieces(&self, a: &[f64], b: &[f64]) -> usize {
         (span(a, b) / self.settings.check_step).ceil().max(1.0) as usize
@@ -392,15 +406,17 @@ impl<L: Landscape> Improver<'_, L> {
         let mut total: Option<EdgeStats> = None;
         let mut prev = (a.q.clone(), a.danger);
         for k in 1..=pieces {
-            let p = if k == pieces {
-                (b.q.clone(), b.danger)
+            let (p, first) = if k == pieces {
+                ((b.q.clone(), b.danger), None)
             } else {
                 let q = lerp(&a.q, &b.q, k as f64 / pieces as f64);
-                let d = self.danger_at(&q);
-                (q, d)
+                let (d, first) = self.danger_with_first(&prev.0, &q);
+                ((q, d), first)
             };
             let budget = Limit { objective: limit.objective - total.map_or(0.0, |t| t.objective), ..limit };
-            let Some(e) = self.price((&prev.0, prev.1), (&p.0, p.1), &budget) else { return false };
+            let Some(e) = self.price_from((&prev.0, prev.1), (&p.0, p.1), &budget, first) else {
+                return false;
+            };
             total = Some(total.map_or(e.stats(), |t| t.join(e.stats())));
             if !Self::accepts(&limit, total.as_ref().unwrap_or(&e.stats())) {
                 return false;
@@ -550,17 +566,9 @@ impl<L: Landscape> Improver<'_, L> {
         let before = self.points[i - 1].clone();
         // An inner waypoint's danger with that of the first configuration of its edge from the
         // one before, which `price` asks first whenever the edge has one.
-        let n1 = self.pieces(&before.q, &q);
         let (qd, first) = match &end {
             Some(p) => (p.danger, None),
-            None if n1 > 1 => {
-                self.ahead.resize(q.len(), 0.0);
-                // `price`'s configuration 1 of n1, bit for bit.
-                lerp_into(&before.q, &q, 1.0 / n1 as f64, &mut self.ahead);
-                let [qd, first] = Self::danger_pair(self.land, self.cost, &q, &self.ahead);
-                (qd, Some(first))
-            }
-            None => (self.danger_at(&q), None),
+            None => self.danger_with_first(&before.q, &q),
         };
         let old = if is_end { self.edges[i - 1] } else { self.edges[i - 1].join(self.edges[i]) };
         let range = if is_end { i - 1..i } else { i - 1..i + 1 };
