@@ -18,7 +18,7 @@ use crate::planning::settings::{Neighbourhood, PlannerSettings, CLIMB_OFFSET};
 pub const MAX_ACTIVE_JOINTS: usize = 8;
 /// Expansions between two reads of the clock.
 const CLOCK_EVERY: usize = 256;
-/// Ours: samples of cells kept (`Search::known`) before that memory is cleared (about 25 MB).
+/// Ours: samples of cells kept (`Search::known`) before that memory is cleared (about 30 MB).
 const KNOWN_CAPACITY: usize = 1 << 18;
 
 type Cell = [i16; MAX_ACTIVE_JOINTS];
