@@ -168,6 +168,8 @@ struct Improver<'a, L: Landscape> {
     used: usize,
     accepted: usize,
     clock: Instant,
+    /// The second configuration of a pair priced together (`price`).
+    ahead: Vec<f64>,
 }
 
 impl<L: Landscape> Improver<'_, L> {
@@ -182,11 +184,48 @@ impl<L: Landscape> Improver<'_, L> {
         danger(&self.cost.danger, inertia, com_distance)
     }
 
+    /// `danger_at` a and at b, measured together (`Landscape::danger_inputs_pair`).
+    fn danger_pair(land: &mut L, cost: &Cost, a: &[f64], b: &[f64]) -> [f64; 2] {
+        land.danger_inputs_pair(a, b)
+            .map(|(inertia, com_distance)| danger(&cost.danger, inertia, com_distance))
+    }
+
     /// The first phase of a trial edge a -> b (each end a configuration and its danger): the
     /// danger every `check_step`, summed into the objective as `edge` sums it, bit for bit;
     /// `None` as soon as `limit` refuses its peak or objective. No clearance query: most
     /// trial moves end here.
     fn price(&mut self, a: (&[f64], f64), b: (&[f64], f64), limit: &Limit) -> Option<Priced> {
+        self.price_from(a, b, limit, None)
+    }
+
+    /// The danger at q and, when the edge `from` -> q has configurations between its ends, at
+    /// the first of them (`price_from`'s `first`), measured together.
+    fn danger_with_first(&mut self, from: &[f64], q: &[f64]) -> (f64, Option<f64>) {
+        let n = self.pieces(from, q);
+        if n == 1 {
+            return (self.danger_at(q), None);
+        }
+        self.ahead.resize(q.len(), 0.0);
+        // `price`'s configuration 1 of n, bit for bit.
+        lerp_into(from, q, 1.0 / n as f64, &mut self.ahead);
+        let [d, first] = Self::danger_pair(self.land, self.cost, q, &self.ahead);
+        (d, Some(first))
+    }
+
+    /// The number of pieces `price` and `edge` cut the edge a -> b into.
+    fn pieces(&self, a: &[f64], b: &[f64]) -> usize {
+        (span(a, b) / self.settings.check_step).ceil().max(1.0) as usize
+    }
+
+    /// `price`, with the danger of the edge's first configuration after a (at 1 / `pieces`)
+    /// given as `first` when the caller measured it already.
+    fn price_from(
+        &mut self,
+        a: (&[f64], f64),
+        b: (&[f64], f64),
+        limit: &Limit,
+        first: Option<f64>,
+    ) -> Option<Priced> {
         let len = span(a.0, b.0);
         let n = (len / self.settings.check_step).ceil().max(1.0) as usize;
         let sub = len / n as f64;
@@ -194,6 +233,8 @@ impl<L: Landscape> Improver<'_, L> {
         let mut out =
             Priced { objective: 0.0, max_danger: a.1.max(b.1), inner: Vec::with_capacity((n - 1) * dof) };
         let mut prev = a.1;
+        // The danger of configuration k + 1, priced with k's (of the first, given).
+        let mut ahead = first.filter(|_| n > 1);
         for k in 1..=n {
             let d = if k == n {
                 b.1
@@ -202,7 +243,20 @@ impl<L: Landscape> Improver<'_, L> {
                 out.inner.resize(at + dof, 0.0);
                 // `lerp`'s expression, bit for bit.
                 lerp_into(a.0, b.0, k as f64 / n as f64, &mut out.inner[at..]);
-                self.danger_at(&out.inner[at..])
+                match ahead.take() {
+                    Some(d) => d,
+                    // Two configurations at once (the next one is asked next, unless this one
+                    // refuses the edge: then it is remembered for nothing).
+                    None if k + 1 < n => {
+                        self.ahead.resize(dof, 0.0);
+                        lerp_into(a.0, b.0, (k + 1) as f64 / n as f64, &mut self.ahead);
+                        let [d, next] =
+                            Self::danger_pair(self.land, self.cost, &out.inner[at..], &self.ahead);
+                        ahead = Some(next);
+                        d
+                    }
+                    None => self.danger_at(&out.inner[at..]),
+                }
             };
             out.objective += sub * (0.5 * (prev + d) + self.length_cost);
             out.max_danger = out.max_danger.max(d);
@@ -352,15 +406,17 @@ impl<L: Landscape> Improver<'_, L> {
         let mut total: Option<EdgeStats> = None;
         let mut prev = (a.q.clone(), a.danger);
         for k in 1..=pieces {
-            let p = if k == pieces {
-                (b.q.clone(), b.danger)
+            let (p, first) = if k == pieces {
+                ((b.q.clone(), b.danger), None)
             } else {
                 let q = lerp(&a.q, &b.q, k as f64 / pieces as f64);
-                let d = self.danger_at(&q);
-                (q, d)
+                let (d, first) = self.danger_with_first(&prev.0, &q);
+                ((q, d), first)
             };
             let budget = Limit { objective: limit.objective - total.map_or(0.0, |t| t.objective), ..limit };
-            let Some(e) = self.price((&prev.0, prev.1), (&p.0, p.1), &budget) else { return false };
+            let Some(e) = self.price_from((&prev.0, prev.1), (&p.0, p.1), &budget, first) else {
+                return false;
+            };
             total = Some(total.map_or(e.stats(), |t| t.join(e.stats())));
             if !Self::accepts(&limit, total.as_ref().unwrap_or(&e.stats())) {
                 return false;
@@ -456,13 +512,28 @@ impl<L: Landscape> Improver<'_, L> {
     /// danger is flat there or the step leaves the joint limits.
     fn downhill(&mut self, i: usize, h: f64) -> Option<Vec<f64>> {
         let (q0, d0) = (self.points[i].q.clone(), self.points[i].danger);
-        let mut g = vec![0.0; self.settings.active];
-        let mut q = q0.clone();
-        for (j, gj) in g.iter_mut().enumerate() {
-            q[j] = q0[j] + GRADIENT_STEP;
-            *gj = (self.danger_at(&q) - d0) / GRADIENT_STEP;
-            q[j] = q0[j];
+        let (active, dof) = (self.settings.active, q0.len());
+        // One configuration per active joint, asked together (`danger_inputs_each`), with the
+        // next inner waypoint's first one as the spare: the sweep asks it next.
+        let mut qs = std::mem::take(&mut self.ahead);
+        qs.clear();
+        for j in 0..active {
+            qs.extend_from_slice(&q0);
+            qs[j * dof + j] = q0[j] + GRADIENT_STEP;
         }
+        let next = (i + 2 < self.points.len()).then(|| {
+            let mut s = self.points[i + 1].q.clone();
+            s[0] += GRADIENT_STEP;
+            s
+        });
+        let mut inputs = vec![(0.0, 0.0); active];
+        self.land.danger_inputs_each(&qs, &mut inputs, next.as_deref());
+        self.ahead = qs;
+        let g: Vec<f64> = inputs
+            .iter()
+            .map(|&(inertia, com)| (danger(&self.cost.danger, inertia, com) - d0) / GRADIENT_STEP)
+            .collect();
+        let mut q = q0.clone();
         let top = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if !(top > 0.0 && top.is_finite()) {
             return None;
@@ -492,15 +563,19 @@ impl<L: Landscape> Improver<'_, L> {
         } else {
             None
         };
-        let qd = match &end {
-            Some(p) => p.danger,
-            None => self.danger_at(&q),
+        let before = self.points[i - 1].clone();
+        // An inner waypoint's danger with that of the first configuration of its edge from the
+        // one before, which `price` asks first whenever the edge has one.
+        let (qd, first) = match &end {
+            Some(p) => (p.danger, None),
+            None => self.danger_with_first(&before.q, &q),
         };
         let old = if is_end { self.edges[i - 1] } else { self.edges[i - 1].join(self.edges[i]) };
         let range = if is_end { i - 1..i } else { i - 1..i + 1 };
         let limit = self.limit_for(range, &old, !is_end);
-        let before = self.points[i - 1].clone();
-        let Some(p1) = self.price((&before.q, before.danger), (&q, qd), &limit) else { return false };
+        let Some(p1) = self.price_from((&before.q, before.danger), (&q, qd), &limit, first) else {
+            return false;
+        };
         if !Self::accepts(&limit, &p1.stats()) {
             return false;
         }
@@ -688,6 +763,7 @@ pub fn improve<L: Landscape>(
         used: 0,
         accepted: 0,
         clock,
+        ahead: Vec::new(),
     };
     let peak0 = im.points.iter().map(|p| p.danger).fold(0.0, f64::max);
     let reference = settings.length_reference.unwrap_or(peak0).max(f64::MIN_POSITIVE);
@@ -832,8 +908,15 @@ pub fn settle_goal<L: Landscape>(
         for d in &dirs {
             used += 1;
             let Some(c) = stepped(land, &best.0, d, h) else { continue };
+            // The danger first (no clearance query): most steps do not lower it, and a sample's
+            // danger inputs are `danger_inputs`' bit for bit, so the verdict is the same.
+            let (inertia, com_distance) = land.danger_inputs(&c);
+            let lower = danger(&cost.danger, inertia, com_distance) < best_d - EPS;
+            if !lower {
+                continue;
+            }
             let s = land.sample(&c);
-            if !s.collision && land.at_goal(&c, &s) && dc(&s) < best_d - EPS {
+            if !s.collision && land.at_goal(&c, &s) {
                 best_d = dc(&s);
                 best = (c, s);
                 moved = true;
@@ -1102,6 +1185,7 @@ mod tests {
                 used: 0,
                 accepted: 0,
                 clock: Instant::now(),
+                ahead: Vec::new(),
             };
             for i in 1..im.points.len() - 1 {
                 if let Some(q) = im.downhill(i, 0.005) {
@@ -1201,6 +1285,7 @@ mod tests {
             used: 0,
             accepted: 0,
             clock: Instant::now(),
+            ahead: Vec::new(),
         };
         let mut rng = crate::math::SplitMix64(seed);
         let mut between = |lo: f64, hi: f64| lo + (hi - lo) * rng.unit();

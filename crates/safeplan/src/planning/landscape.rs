@@ -33,6 +33,29 @@ pub trait Landscape {
         let s = self.sample(q);
         (s.measures.inertia, s.measures.com_distance)
     }
+    /// `sample` at q, whose danger inputs (`danger_inputs` at q, bit for bit) the caller knows
+    /// already: a landscape may take them as given instead of measuring them again. The
+    /// default asks `sample`.
+    fn sample_with_danger(&mut self, q: &[f64], _danger_inputs: (f64, f64)) -> Sample {
+        self.sample(q)
+    }
+    /// `danger_inputs` at `a` and at `b`, bit for bit (ours: the improvement prices an edge's
+    /// configurations two at a time, which a landscape may measure together). The default asks
+    /// `danger_inputs` twice.
+    fn danger_inputs_pair(&mut self, a: &[f64], b: &[f64]) -> [(f64, f64); 2] {
+        [self.danger_inputs(a), self.danger_inputs(b)]
+    }
+    /// `danger_inputs` at every configuration of `qs` (rows of `dof` values) into `out`, bit for
+    /// bit; `spare` is a configuration the caller asks for next, which a landscape that
+    /// measures configurations in pairs may measure with one left alone (ours: the
+    /// improvement's danger gradient asks one configuration per active joint). The default asks
+    /// `danger_inputs` for each row and leaves `spare` alone.
+    fn danger_inputs_each(&mut self, qs: &[f64], out: &mut [(f64, f64)], _spare: Option<&[f64]>) {
+        let n = self.dof();
+        for (q, o) in qs.chunks_exact(n).zip(out.iter_mut()) {
+            *o = self.danger_inputs(q);
+        }
+    }
     /// `sample` at q, except that an obstacle distance at or above `cap` [m] may come back as
     /// any value at or above it (ours: a path's dense measure needs only its least clearance,
     /// so a configuration farther than the least so far is not measured exactly). Collision,

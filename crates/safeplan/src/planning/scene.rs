@@ -3,10 +3,11 @@
 
 use std::sync::Arc;
 
+use crate::batch::lanes::Kernel;
 use crate::cost::{posture_potential, Measures};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, self_motion_ends,
+    plane_distance, robot_distance_among_below, self_clearance_scaled, self_collides, self_motion_ends_from,
     DistanceScratch, Environment, Excluded, ObjectRoots, RobotGeometry, SupportPlane,
 };
 use crate::inertia::{inertia_measure, mass_properties};
@@ -48,6 +49,8 @@ pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.05;
 const FINAL_STEP: f64 = 0.1;
 /// Deepest bisection of an edge whose clearance does not certify it (2^-8 of the edge).
 const EDGE_DEPTH: u32 = 8;
+// `danger_inputs_pair` reads the kernel's two lanes.
+const _: () = assert!(crate::batch::LANES == 2);
 
 /// One planning problem: the scene, which body regions are not obstacles, the goal.
 #[derive(Debug, Clone)]
@@ -125,11 +128,18 @@ pub struct SceneLandscape<'a> {
     edge_frames_q: Vec<f64>,
     /// The distance buffers of that end.
     edge_scratch: DistanceScratch,
+    /// The configuration `edge_scratch` holds the query of (`self_motion_ends_from`; NaN
+    /// before the first).
+    edge_scratch_q: Vec<f64>,
     /// Per pair of `RobotGeometry::self_pairs`, the bound on the relative motion of its balls
     /// on the edge being checked (`pair_motion_bounds`) [m].
     pair_bounds: Vec<f64>,
     /// The bisection midpoints of an edge check, one configuration per depth.
     mids: Vec<f64>,
+    /// The lane kernel of `batch` (FK and mass properties of two configurations at once), for
+    /// `danger_inputs_pair`, and its two configurations.
+    kernel: Kernel<'a>,
+    pair: Vec<f64>,
     /// Configurations measured so far.
     pub samples: usize,
 }
@@ -151,8 +161,11 @@ impl<'a> SceneLandscape<'a> {
             edge_frames: Frames::new(&problem.robot),
             edge_frames_q: vec![f64::NAN; n],
             edge_scratch: DistanceScratch::new(&problem.geometry),
+            edge_scratch_q: vec![f64::NAN; n],
             pair_bounds: vec![0.0; problem.geometry.self_pairs.len()],
             mids: vec![0.0; n * EDGE_DEPTH as usize],
+            kernel: Kernel::new(&problem.robot),
+            pair: Vec::with_capacity(2 * n),
             samples: 0,
         }
     }
@@ -262,9 +275,12 @@ impl<'a> SceneLandscape<'a> {
         self.load_frames(q);
         let mp = mass_properties(&p.robot, &self.frames);
         let inertia = inertia_measure(&p.robot, &self.frames, &mp.base_inertia);
-        let com_distance =
-            p.environment.humans.iter().map(|h| distance(h.com, mp.com)).fold(f64::INFINITY, f64::min);
-        (inertia, com_distance)
+        (inertia, self.com_distance(mp.com))
+    }
+
+    /// The least distance from `com` to a person's CoM [m] (infinite without people).
+    fn com_distance(&self, com: Vec3) -> f64 {
+        self.problem.environment.humans.iter().map(|h| distance(h.com, com)).fold(f64::INFINITY, f64::min)
     }
 
     /// Measures at q, self-collision included when `self_collision`.
@@ -274,12 +290,30 @@ impl<'a> SceneLandscape<'a> {
 
     /// `measure`, with the obstacle distance exact only below `cap` [m] (`Landscape::sample_below`).
     fn measure_below(&mut self, q: &[f64], self_collision: bool, cap: f64) -> Sample {
+        self.measure_given(q, self_collision, cap, None)
+    }
+
+    /// `measure_below`, with the danger inputs at q taken from `danger` when given (they are
+    /// `danger_measures`' at q, bit for bit: `Landscape::sample_with_danger`).
+    fn measure_given(
+        &mut self,
+        q: &[f64],
+        self_collision: bool,
+        cap: f64,
+        danger: Option<(f64, f64)>,
+    ) -> Sample {
         self.samples += 1;
         let p = self.problem;
         // A distance at or above a cap above the margin (and 0) is no collision: only such
         // caps prune; any other asks for the exact distance.
         let cap = if cap > p.clearance_margin && cap > 0.0 { cap } else { f64::INFINITY };
-        let (inertia, com_distance) = self.danger_measures(q);
+        let (inertia, com_distance) = match danger {
+            Some(d) => {
+                self.load_frames(q);
+                d
+            }
+            None => self.danger_measures(q),
+        };
         let poses = &self.frames.links[1..];
         // As `robot_distance_below`, with the obstacles gathered in `new`.
         let mut d = robot_distance_among_below(
@@ -415,9 +449,34 @@ impl Landscape for SceneLandscape<'_> {
         self.measure_below(q, self.problem.self_collision, cap)
     }
 
+    fn sample_with_danger(&mut self, q: &[f64], danger_inputs: (f64, f64)) -> Sample {
+        self.measure_given(q, self.problem.self_collision, f64::INFINITY, Some(danger_inputs))
+    }
+
     fn danger_inputs(&mut self, q: &[f64]) -> (f64, f64) {
         // `measure`'s own FK, inertia and CoM distance, without the distance queries.
         self.danger_measures(q)
+    }
+
+    fn danger_inputs_pair(&mut self, a: &[f64], b: &[f64]) -> [(f64, f64); 2] {
+        // The lane kernel evaluates `mass_properties`' products and sums in the same order,
+        // leaving out only products with a constant factor 0 or 1: its values differ at most in
+        // the sign of a zero, which neither the inertia measure (a sum with positive terms) nor
+        // the CoM distance (a root of squares) keeps. `danger_inputs_pair_is_danger_inputs`
+        // checks it bit for bit. No frames are loaded: the distance queries need FK's own.
+        let n = a.len();
+        if b.len() != n || n != self.dof() {
+            return [self.danger_inputs(a), self.danger_inputs(b)];
+        }
+        self.pair.clear();
+        self.pair.extend_from_slice(a);
+        self.pair.extend_from_slice(b);
+        let sums = self.kernel.mass_properties(&self.pair);
+        std::array::from_fn(|lane| {
+            let base_inertia = self.kernel.base_inertia(&sums, lane);
+            let inertia = self.kernel.inertia_measure(&sums, lane, &base_inertia);
+            (inertia, self.com_distance(self.kernel.com(&sums, lane)))
+        })
     }
 
     fn edge_is_free(&mut self, a: &[f64], b: &[f64], clearance_a: f64, clearance_b: f64) -> bool {
@@ -440,12 +499,19 @@ impl Landscape for SceneLandscape<'_> {
                 }
             }
             // Pairs certified by their ends alone get a bound of 0: the midpoints skip them.
-            let ends = self_motion_ends(
+            // The edges from one node in a row share its end: its query is kept.
+            let a_kept = self.edge_scratch_q.as_slice() == a;
+            let ends = self_motion_ends_from(
                 &p.geometry,
                 (&self.edge_frames.links[1..], &self.frames.links[1..]),
                 &mut self.pair_bounds,
                 (&mut self.edge_scratch, &mut self.scratch),
+                a_kept,
             );
+            if !a_kept {
+                self.edge_scratch_q.clear();
+                self.edge_scratch_q.extend_from_slice(a);
+            }
             let Some(ends) = ends else { return false };
             (sa, sb) = ends;
         }
@@ -509,4 +575,64 @@ pub fn max_inertia(robot: &Robot, samples: usize) -> f64 {
         best = best.max(inertia_measure(robot, &frames, &mp.base_inertia));
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Human, TreeSettings};
+    use crate::robot::builtin;
+
+    fn problem(robot: Robot, com: Vec3) -> Problem {
+        let geometry = Arc::new(RobotGeometry::from_robot(&robot, &TreeSettings::default()).unwrap());
+        let person = Human { name: "person".into(), regions: Vec::new(), com, points: Vec::new() };
+        Problem {
+            active_joints: robot.dof(),
+            robot: Arc::new(robot),
+            geometry,
+            environment: Arc::new(Environment::new(Vec::new(), vec![person]).unwrap()),
+            excluded: Excluded::none(),
+            goal: Goal::Position([0.4, 0.0, 0.2]),
+            goal_tolerance: 0.05,
+            posture: None,
+            self_collision: false,
+            clearance_margin: 0.0,
+            floor: None,
+        }
+    }
+
+    #[test]
+    fn danger_inputs_pair_is_danger_inputs_bit_for_bit() {
+        let robots = [builtin::planar3(), builtin::puma560(), builtin::crs_a465()];
+        let mut rng = Lcg(7);
+        for robot in robots.map(|r| r.expect("built-in model is valid")) {
+            let n = robot.dof();
+            let p = problem(robot, [0.9, 0.1, -0.05]);
+            let mut land = SceneLandscape::new(&p);
+            let mut single = SceneLandscape::new(&p);
+            for k in 0..2_000 {
+                // Random angles, and every fourth joint exactly 0 in every other pair (zero
+                // sines: the entries whose zero sign the lane kernel may flip).
+                let mut draw = || -> Vec<f64> {
+                    (0..n)
+                        .map(|j| if k % 2 == 0 && j % 4 == 0 { 0.0 } else { 8.0 * rng.unit() - 4.0 })
+                        .collect()
+                };
+                let (a, b) = (draw(), draw());
+                let pair = land.danger_inputs_pair(&a, &b);
+                for (q, (inertia, com)) in [(&a, pair[0]), (&b, pair[1])] {
+                    let (i1, c1) = single.danger_inputs(q);
+                    assert_eq!((inertia.to_bits(), com.to_bits()), (i1.to_bits(), c1.to_bits()), "{q:?}");
+                }
+            }
+            // Home and all zeros.
+            let zero = vec![0.0; n];
+            let home = p.robot.home.clone();
+            let pair = land.danger_inputs_pair(&zero, &home);
+            for (q, (inertia, com)) in [(&zero, pair[0]), (&home, pair[1])] {
+                let (i1, c1) = single.danger_inputs(q);
+                assert_eq!((inertia.to_bits(), com.to_bits()), (i1.to_bits(), c1.to_bits()), "{q:?}");
+            }
+        }
+    }
 }
