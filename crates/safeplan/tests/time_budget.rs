@@ -5,7 +5,7 @@
 //! before the first check.
 
 use safeplan::ik::{solve_with, IkGoal, IkMethod, IkSettings};
-use safeplan::planning::backwards::goal_postures;
+use safeplan::planning::backwards::{goal_postures, plan_with_backwards};
 use safeplan::planning::portfolio::Others;
 use safeplan::planning::{
     improve_plan, plan_best_first, plan_safe, smooth, smooth_until, Deadline, Landscape, Origin,
@@ -159,4 +159,23 @@ fn a_passed_deadline_leaves_the_smoothing_ik_and_settling_undone() {
     assert_eq!(goal_postures(&p, &START, &c, &late, &ik).unwrap(), raw.unwrap());
     let settled = goal_postures(&p, &START, &c, &settings(1e9), &ik).unwrap();
     assert!(settled.iter().zip(goal_postures(&p, &START, &c, &late, &ik).unwrap()).any(|(a, b)| a.q != b.q));
+}
+
+#[test]
+fn a_forward_leg_that_does_not_reach_the_il_returns_its_own_path_not_one_joined_to_the_goal() {
+    // Too few expansions for the forward leg (the backwards one takes 2 here): the result is
+    // the forward search's own partial path (checked edges only), not that path joined to the
+    // backwards leg by a straight connector nobody checked, and no time is spent joining it.
+    let p = problem();
+    let c = cost(&p);
+    let s = PlannerSettings { max_expansions: 40, ..PlannerSettings::paper() };
+    let sm = s.smoothing_settings();
+    let (r, b) = plan_with_backwards(&p, &START, &c, &s, sm.as_ref(), &IkSettings::default()).unwrap();
+    assert_ne!(r.status, Status::Solved);
+    assert!(b.backward_expansions > 0 && b.forward_expansions == 40, "{b:?}");
+    assert!(!b.used && b.reason.contains("forward search to the IL"), "{}", b.reason);
+    let goal = &b.candidates[b.chosen.expect("a goal posture")].q;
+    assert_ne!(r.path.last().unwrap(), goal, "the path ends in the goal posture: joined");
+    assert_eq!(r.path.len(), r.waypoints.len());
+    assert_eq!(r.expansions, b.backward_expansions + b.forward_expansions);
 }

@@ -207,6 +207,25 @@ pub(crate) fn plan_with_backwards_along(
     let fwd_settings = deadline.within(settings);
     let fwd = plan_best_first_along(&fwd_problem, start, cost, &fwd_settings, smoothing, Along::Unmeasured)?;
     report.forward_expansions = fwd.expansions;
+    if fwd.status != Status::Solved {
+        // No route to the IL: the forward search's own (partial, checked) path, not joined to
+        // the backwards leg by an unchecked connector, and no time spent measuring one.
+        report.reason =
+            format!("the forward search to the IL ended {}: its own path, not joined", fwd.status.as_str());
+        let along_path = if along.measures(fwd.status, &deadline) {
+            measure_along(problem, cost, &fwd.path)
+        } else {
+            PathMetrics::UNMEASURED
+        };
+        let result = PlanResult {
+            expansions: back.expansions + fwd.expansions,
+            evaluations: back.evaluations + fwd.evaluations,
+            nanoseconds: deadline.elapsed_ns(),
+            along_path,
+            ..fwd
+        };
+        return Ok((result, report));
+    }
     report.used = true;
     report.reason = format!(
         "the goal configuration is {:.3} m from obstacles, within the influence distance {:.3} m",
@@ -241,7 +260,7 @@ pub(crate) fn plan_with_backwards_along(
         .collect();
     report.intermediate = Some(il);
     report.intermediate_index = Some(il_index);
-    let status = if fwd.status == Status::Solved { Status::Solved } else { fwd.status };
+    let status = Status::Solved;
     let along_path = if along.measures(status, &deadline) {
         measure_along(problem, cost, &path)
     } else {

@@ -16,11 +16,6 @@ use crate::planning::settings::{Neighbourhood, PlannerSettings, CLIMB_OFFSET};
 
 /// Most joints one grid may span: cells pack into a u128 key, 16 bits a joint.
 pub const MAX_ACTIVE_JOINTS: usize = 8;
-/// Expansions between two reads of the clock: a read (~40 ns) is under 0.4 % of four of the
-/// cheapest expansions (~3 us: every neighbour sampled, its edge certified), and a tight
-/// `max_time` is overrun by four expansions at most, ~0.1 ms on the PUMA hand-over (every 256
-/// overran a 3 ms budget there by 2 ms).
-const CLOCK_EVERY: usize = 4;
 /// Ours: samples of cells kept (`Search::known`) before that memory is cleared (about 30 MB).
 const KNOWN_CAPACITY: usize = 1 << 18;
 
@@ -182,10 +177,20 @@ impl<'a, L: Landscape> Search<'a, L> {
         })
     }
 
+    /// Whether the search must stop: its expansion budget is spent, or its time would be by
+    /// the end of the next expansion (the elapsed time plus the mean expansion so far, so that
+    /// a tight `max_time` is kept, not overrun by one expansion). The clock is read every
+    /// expansion: a read (~40 ns) is about 1 % of the cheapest (~3 us: every neighbour
+    /// sampled, its edge certified) and far less of the usual ones (~35 us on the PUMA
+    /// hand-over with the self-collision check); a read every 256 overran a 3 ms budget there
+    /// by 2 ms, every 4 by ~0.1 ms.
     fn over_budget(&self) -> bool {
-        self.expansions >= self.settings.max_expansions.min(self.stage_limit)
-            || (self.expansions % CLOCK_EVERY == 0
-                && self.clock.elapsed().as_secs_f64() > self.settings.max_time.min(self.stage_time))
+        if self.expansions >= self.settings.max_expansions.min(self.stage_limit) {
+            return true;
+        }
+        let elapsed = self.clock.elapsed().as_secs_f64();
+        let next = elapsed / self.expansions.max(1) as f64;
+        elapsed + next > self.settings.max_time.min(self.stage_time)
     }
 
     /// The progress rule (`PlannerSettings::progress_rule`): a move from `parent` to `child`

@@ -14,10 +14,30 @@ pub struct Deadline {
     max_time: f64,
 }
 
+/// Ours: the share of a finite `max_time` a whole plan call keeps back (`Deadline::reserving`)
+/// for what runs past its steps' last checks (a search's set-up and its last expansion, the
+/// portfolio's choice, the result's assembly): ~0.05-0.1 ms on the PUMA hand-over, where a 3 ms
+/// budget without it ended 3.03-3.08 ms after the call began (`bench planner`).
+pub const RESERVE_SHARE: f64 = 0.05;
+/// Ours: the most a call keeps back [s] (`RESERVE_SHARE` of 20 ms): a long budget loses no
+/// more than this to the reserve.
+pub const RESERVE_MAX: f64 = 1e-3;
+
 impl Deadline {
     /// The deadline `max_time` [s] from now.
     pub fn after(max_time: f64) -> Deadline {
         Deadline { start: Instant::now(), max_time }
+    }
+
+    /// The deadline of a whole plan call of `max_time` [s]: its steps end by `max_time` less
+    /// min(`RESERVE_SHARE` x `max_time`, `RESERVE_MAX`), which leaves what runs past their
+    /// last checks its time. An infinite `max_time` keeps none back; one that is not > 0 (or
+    /// NaN) is kept as it is, for validation to refuse.
+    pub fn reserving(max_time: f64) -> Deadline {
+        if !(max_time.is_finite() && max_time > 0.0) {
+            return Deadline::after(max_time);
+        }
+        Deadline::after(max_time - (RESERVE_SHARE * max_time).min(RESERVE_MAX))
     }
 
     /// A deadline that never passes (a step run on its own, with no budget of its own).
@@ -76,5 +96,19 @@ mod tests {
         assert!(Deadline::after(1e9).left() > 1e8);
         assert!(Deadline::after(1.0).earlier_by(2.0).passed());
         assert!(!Deadline::after(1.0).earlier_by(-5.0).passed());
+    }
+
+    #[test]
+    fn a_call_keeps_back_its_reserve_of_a_finite_budget_and_none_of_an_infinite_one() {
+        // 5 % of a short budget, at most 1 ms of a long one.
+        let short = Deadline::reserving(0.003).left();
+        assert!(short <= 0.003 * (1.0 - RESERVE_SHARE) && short > 0.0025, "{short}");
+        let long = Deadline::reserving(10.0).left();
+        assert!(long <= 10.0 - RESERVE_MAX && long > 9.9, "{long}");
+        assert_eq!(Deadline::reserving(f64::INFINITY).left(), f64::INFINITY);
+        // Invalid budgets reach validation as given.
+        assert_eq!(Deadline::reserving(0.0).left(), 0.0);
+        assert_eq!(Deadline::reserving(-2.0).left(), -2.0);
+        assert!(Deadline::reserving(f64::NAN).left().is_nan());
     }
 }

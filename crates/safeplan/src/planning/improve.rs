@@ -27,6 +27,7 @@ use std::time::Instant;
 
 use crate::cost::{danger, Cost};
 use crate::error::{Error, Result};
+use crate::planning::deadline::Deadline;
 use crate::planning::goal_candidate::Candidate;
 use crate::planning::landscape::{Landscape, Sample};
 use crate::planning::scene::{Problem, SceneLandscape};
@@ -888,8 +889,8 @@ fn stepped<L: Landscape>(land: &L, q: &[f64], dir: &[f64], h: f64) -> Option<Vec
 }
 
 /// The lowest-danger configuration the goal-set descent reaches from `q` (collision-free, at
-/// the goal), with its sample and danger, in at most `budget` trials: how the improved
-/// planner ranks the IK solutions of a position goal (its goal posture).
+/// the goal), with its sample and danger, in at most `budget` trials and by `deadline`: how the
+/// improved planner ranks the IK solutions of a position goal (its goal posture).
 pub fn settle_goal<L: Landscape>(
     land: &mut L,
     cost: &Cost,
@@ -897,13 +898,16 @@ pub fn settle_goal<L: Landscape>(
     active: usize,
     step: f64,
     budget: usize,
+    deadline: &Deadline,
 ) -> (Vec<f64>, Sample, f64) {
     let dirs = directions(active);
     let dc = |s: &Sample| danger(&cost.danger, s.measures.inertia, s.measures.com_distance);
     let mut best = (q.to_vec(), land.sample(q));
     let mut best_d = dc(&best.1);
     let (mut h, mut used) = (step, 0);
-    while h >= SETTLE_FINEST * 0.25 * step && used < budget {
+    // The deadline is read once a sweep of the directions (~26 danger questions, ~15 us for
+    // three joints): a settling started near it ends within one sweep.
+    while h >= SETTLE_FINEST * 0.25 * step && used < budget && !deadline.passed() {
         let mut moved = false;
         for d in &dirs {
             used += 1;
@@ -941,15 +945,16 @@ pub fn settle_candidates(
     settings: &PlannerSettings,
     cands: &mut [Candidate],
 ) {
-    let clock = Instant::now();
+    let deadline = Deadline::after(settings.max_time);
     let mut land = SceneLandscape::new(problem);
     for c in cands.iter_mut().filter(|c| !c.collision) {
-        // Within `settings.max_time`: the ones left when it is spent keep their IK solution.
-        if clock.elapsed().as_secs_f64() > settings.max_time {
+        // Within `settings.max_time`: the ones left when it is spent keep their IK solution,
+        // the one it ends in keeps where its descent had reached.
+        if deadline.passed() {
             break;
         }
-        let (q, s, d) =
-            settle_goal(&mut land, cost, &c.q, problem.active_joints, settings.resolution, SETTLE_BUDGET);
+        let (active, step) = (problem.active_joints, settings.resolution);
+        let (q, s, d) = settle_goal(&mut land, cost, &c.q, active, step, SETTLE_BUDGET, &deadline);
         // The clearance stays the IK solution's: whether to search backwards is still the
         // paper's test of the exact goal (Sec. 4), only the posture searched from moves.
         c.q = q;

@@ -4,11 +4,15 @@
 //!
 //! `settings.max_time` bounds the whole call (`Deadline`): reach bound, IK, goal-posture
 //! settling, every search with its smoothing, the portfolio. The default planner is anytime:
-//! each step gets what the deadline leaves, and once it has passed no further step starts, so
-//! the call ends within `max_time` plus what its last step runs past its last check (a few
-//! search expansions, one shortcut check, one goal-posture settling, and the dense measure of
-//! a path it returns, each well under a millisecond on the PUMA hand-over). The order puts
-//! first what a tight budget most needs:
+//! each step gets what the deadline leaves, and once it has passed no further step starts.
+//! What runs past a step's last check is kept small: a search stops when its next expansion
+//! would end past the deadline (the mean expansion so far, the clock read every expansion), a
+//! goal-posture settling reads it once a sweep of its directions, a backwards search whose
+//! forward leg did not reach the IL returns that leg without joining and measuring it; and the
+//! call's deadline keeps back `deadline::RESERVE_SHARE` of a finite `max_time` (at most
+//! `RESERVE_MAX`) for the rest (a search's set-up, the portfolio's choice, the result), so a
+//! 3 ms budget on the PUMA hand-over ends at ~2.9-3.0 ms. The order puts first what a tight
+//! budget most needs:
 //!
 //! 1. the danger-blind search (one stage, W_D = 0): the quickest to solve (on the PUMA
 //!    hand-over 36 expansions, a third to two thirds of the paper preset's time, measured in
@@ -106,7 +110,7 @@ pub fn plan_safe(
     backwards: bool,
     ik: &IkSettings,
 ) -> Result<SafePlan> {
-    let deadline = Deadline::after(settings.max_time);
+    let deadline = Deadline::reserving(settings.max_time);
     let run = Searches { problem, start, cost, settings, ik, deadline: &deadline };
     // The paper's algorithm, or a goal beyond reach, which the search answers before any IK.
     if settings.improve_iterations == 0 || beyond_reach(problem) {
