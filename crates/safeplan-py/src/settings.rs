@@ -259,7 +259,7 @@ settings_class! {
         single_stage, set_single_stage: Option<(f64, f64, f64)> = or_none(weights), get |w: Option<Weights>| w.map(tuple);
         /// Node budget of the search: it stops after this many expansions (ours: 200 000).
         max_expansions, set_max_expansions: usize = count;
-        /// Time budget of the whole plan call [s] (ours: 10 s): IK, searches, smoothing and the
+        /// Time budget of the plan call [s] (ours: 10 s; holding a tool orientation runs after it, unbudgeted): IK, searches, smoothing and the
         /// safe planner's portfolio, which is anytime: the danger-blind search first, the rest
         /// while time remains, the best plan it has returned (`PlanResult.searches`: the
         /// searches that ran).

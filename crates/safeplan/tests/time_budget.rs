@@ -179,3 +179,17 @@ fn a_forward_leg_that_does_not_reach_the_il_returns_its_own_path_not_one_joined_
     assert_eq!(r.path.len(), r.waypoints.len());
     assert_eq!(r.expansions, b.backward_expansions + b.forward_expansions);
 }
+
+#[test]
+fn a_bad_two_stage_setting_is_an_error_whatever_the_budget() {
+    // The danger-blind search runs first and single-stage: the two-stage settings are still
+    // checked before it, so a 1 ns budget (spent after it) gives the error a long one gives.
+    let p = problem();
+    let c = cost(&p);
+    for max_time in [1e-9, 10.0] {
+        let mut s = settings(max_time);
+        s.stages.threshold = 2.0;
+        let err = plan_safe(&p, &START, &c, &s, true, &IkSettings::default()).unwrap_err();
+        assert!(err.to_string().contains("stages.threshold"), "{err}");
+    }
+}

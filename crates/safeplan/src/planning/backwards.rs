@@ -217,7 +217,19 @@ pub(crate) fn plan_with_backwards_along(
         } else {
             PathMetrics::UNMEASURED
         };
+        // D_G of its waypoints is the distance to the segment's goal, not to the IL.
+        let mut waypoints = fwd.waypoints.clone();
+        if let Goal::Position(g) = problem.goal {
+            let stage2 = settings.stages.stage2;
+            for (i, w) in waypoints.iter_mut().enumerate() {
+                let mut s = w.sample;
+                s.measures.goal_distance = crate::math::distance(s.tool, g);
+                let late = fwd.stage2_index.is_some_and(|k| i > k) || !settings.two_stage;
+                *w = Waypoint::new(cost, if late { &stage2 } else { &settings.stages.stage1 }, s);
+            }
+        }
         let result = PlanResult {
+            waypoints,
             expansions: back.expansions + fwd.expansions,
             evaluations: back.evaluations + fwd.evaluations,
             nanoseconds: deadline.elapsed_ns(),

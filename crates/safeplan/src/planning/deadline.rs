@@ -1,7 +1,7 @@
 //! The wall-clock end of a plan call: `PlannerSettings::max_time` after the call began. Every
 //! step of the safe planner (reach bound, IK, goal-posture settling, each search, smoothing,
-//! the portfolio) is given what it leaves, so the whole call ends within `max_time` plus at
-//! most one step's overrun past its last check.
+//! the portfolio) is given what it leaves; what runs past the deadline is what follows a
+//! step's last check (`safe` module doc), for which a call keeps back a reserve.
 
 use std::time::Instant;
 

@@ -95,7 +95,7 @@ fn search_and_smooth(
 ) -> Result<PlanResult> {
     let mut result = best_first(land, start, cost, &deadline.within(settings), active)?;
     // The smoother leaves the dense measure that follows its time.
-    let smoothed_by = deadline.earlier_by(measure_time(&result));
+    let smoothed_by = deadline.earlier_by(measure_time(&result, land.samples));
     if let Some(sm) = smoothing.filter(|_| !smoothed_by.passed()) {
         smooth_result(land, cost, settings, sm, &mut result, &smoothed_by)?;
     }
@@ -103,11 +103,13 @@ fn search_and_smooth(
 }
 
 /// What the dense measure of `result`'s path takes [s], estimated high: its samples
-/// `DENSE_STEP` apart (shortcuts do not add to them) at the search's own time per evaluation
-/// (which also certified an edge, as a dense sample does not).
-fn measure_time(result: &PlanResult) -> f64 {
+/// `DENSE_STEP` apart (shortcuts do not add to them) at the search's own time per sample it
+/// measured (`measured`: the landscape's count, not the evaluations, which count the cells
+/// the search's memory answered too; a search's sample also certified an edge, as a dense
+/// one does not).
+fn measure_time(result: &PlanResult, measured: usize) -> f64 {
     let samples: f64 = result.path.windows(2).map(|w| (span(&w[0], &w[1]) / DENSE_STEP).ceil()).sum();
-    let per_evaluation = result.nanoseconds as f64 * 1e-9 / result.evaluations.max(1) as f64;
+    let per_evaluation = result.nanoseconds as f64 * 1e-9 / measured.max(1) as f64;
     (samples + 1.0) * per_evaluation
 }
 

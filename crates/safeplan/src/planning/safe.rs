@@ -4,7 +4,9 @@
 //!
 //! `settings.max_time` bounds the whole call (`Deadline`): reach bound, IK, goal-posture
 //! settling, every search with its smoothing, the portfolio. The default planner is anytime:
-//! each step gets what the deadline leaves, and once it has passed no further step starts.
+//! each step gets what the deadline leaves, and once it has passed no further search or
+//! improvement starts; what still runs is the dense measure of a solved search's path, the
+//! portfolio's entry of the solved plans as searched (a sample per waypoint) and the choice.
 //! What runs past a step's last check is kept small: a search stops when its next expansion
 //! would end past the deadline (the mean expansion so far, the clock read every expansion), a
 //! goal-posture settling reads it once a sweep of its directions, a backwards search whose
@@ -36,8 +38,8 @@
 //! path's dense peak danger is never above the danger-blind plan's) holds when the
 //! danger-blind search solved; where the budget ran out before it did, whatever solved is
 //! returned with no such bound. Without a time budget (`max_time` beyond what the searches
-//! take, as the benchmarks set it) the order changes nothing: each search is deterministic and
-//! none reads another's result or the clock.
+//! take, as the benchmarks set it) the order changes nothing: each search is deterministic,
+//! none reads another's result, and no decision depends on the clock.
 
 use crate::cost::Cost;
 use crate::error::Result;
@@ -110,6 +112,13 @@ pub fn plan_safe(
     backwards: bool,
     ik: &IkSettings,
 ) -> Result<SafePlan> {
+    // Every search's settings are checked before any runs: whether a bad two-stage setting is
+    // an error must not depend on whether the budget lasted past the danger-blind search.
+    settings.validate(problem.robot.dof())?;
+    cost.validate()?;
+    if settings.two_stage {
+        settings.stages.validate_for(cost.criterion())?;
+    }
     let deadline = Deadline::reserving(settings.max_time);
     let run = Searches { problem, start, cost, settings, ik, deadline: &deadline };
     // The paper's algorithm, or a goal beyond reach, which the search answers before any IK.

@@ -150,7 +150,7 @@ pub struct PlannerSettings {
     pub single_stage: Option<Weights>,
     /// Stop after this many expansions (ours: 200 000).
     pub max_expansions: usize,
-    /// Time budget of the whole plan call [s] (ours: 10 s): IK, searches, smoothing and the
+    /// Time budget of the plan call [s] (ours: 10 s; holding a tool orientation runs after it, unbudgeted): IK, searches, smoothing and the
     /// safe planner's portfolio, which is anytime and returns the best plan it has when the
     /// budget is spent (`safe::plan_safe`: the danger-blind search first).
     pub max_time: f64,
