@@ -78,7 +78,7 @@ pub fn goal_postures(
     let ik = IkSettings { max_time: ik.max_time.min(settings.max_time), ..*ik };
     let mut cands = candidates(problem, start, cost, &ik)?;
     if settings.improve_iterations > 0 {
-        crate::planning::improve::settle_candidates(problem, cost, &deadline.within(settings), &mut cands);
+        crate::planning::improve::settle_candidates(problem, cost, &settings.within(&deadline), &mut cands);
     }
     Ok(cands)
 }
@@ -103,7 +103,7 @@ struct ForwardOnly<'a> {
 
 impl ForwardOnly<'_> {
     fn run(&self, mut report: BackwardsReport) -> Result<(PlanResult, BackwardsReport)> {
-        let settings = self.deadline.within(self.settings);
+        let settings = self.settings.within(self.deadline);
         let mut r = plan_best_first_along(
             self.problem,
             self.start,
@@ -149,7 +149,7 @@ pub(crate) fn plan_with_backwards_along(
             BackwardsReport { reason: "the goal is beyond the arm's reach".into(), ..Default::default() };
         return Ok((r, report));
     }
-    let cands = goal_postures(problem, start, cost, &deadline.within(settings), ik)?;
+    let cands = goal_postures(problem, start, cost, &settings.within(&deadline), ik)?;
     let chosen = lowest_danger(&cands);
     let forward = ForwardOnly { problem, start, cost, settings, smoothing, deadline: &deadline, along };
     let mut report = BackwardsReport {
@@ -183,7 +183,7 @@ pub(crate) fn plan_with_backwards_along(
     let back_settings = PlannerSettings {
         two_stage: false,
         single_stage: Some(BACKWARD_WEIGHTS),
-        ..deadline.within(settings)
+        ..settings.within(&deadline)
     };
     let back = {
         let mut land = SceneLandscape::new(&back_problem);
@@ -204,7 +204,7 @@ pub(crate) fn plan_with_backwards_along(
     let il_tool = back.waypoints.last().map_or([0.0; 3], |w| w.sample.tool);
     let fwd_problem = Problem { goal: Goal::Position(il_tool), posture: Some(posture), ..problem.clone() };
     // Its path is measured below, joined to the backwards one.
-    let fwd_settings = deadline.within(settings);
+    let fwd_settings = settings.within(&deadline);
     let fwd = plan_best_first_along(&fwd_problem, start, cost, &fwd_settings, smoothing, Along::Unmeasured)?;
     report.forward_expansions = fwd.expansions;
     if fwd.status != Status::Solved {

@@ -1,11 +1,10 @@
-//! The wall-clock end of a plan call: `PlannerSettings::max_time` after the call began. Every
+//! The wall-clock end of a plan call: `PlannerSettings::max_time` after the call began (a
+//! leaf: the settings give a step what it leaves, `PlannerSettings::within`). Every
 //! step of the safe planner (reach bound, IK, goal-posture settling, each search, smoothing,
 //! the portfolio) is given what it leaves; what runs past the deadline is what follows a
 //! step's last check (`safe` module doc), for which a call keeps back a reserve.
 
 use std::time::Instant;
-
-use crate::planning::settings::PlannerSettings;
 
 /// `max_time` [s] from the moment it was made.
 #[derive(Debug, Clone, Copy)]
@@ -54,11 +53,6 @@ impl Deadline {
             return self.max_time;
         }
         (self.max_time - self.start.elapsed().as_secs_f64()).max(f64::MIN_POSITIVE)
-    }
-
-    /// `settings` with `max_time` what this deadline leaves: a step given them ends by it.
-    pub fn within(&self, settings: &PlannerSettings) -> PlannerSettings {
-        PlannerSettings { max_time: self.left(), ..settings.clone() }
     }
 
     /// This deadline `seconds` [s] earlier: the end of a step that leaves its successor time.

@@ -93,7 +93,7 @@ fn search_and_smooth(
     active: usize,
     deadline: &Deadline,
 ) -> Result<PlanResult> {
-    let mut result = best_first(land, start, cost, &deadline.within(settings), active)?;
+    let mut result = best_first(land, start, cost, &settings.within(deadline), active)?;
     // The smoother leaves the dense measure that follows its time.
     let smoothed_by = deadline.earlier_by(measure_time(&result, land.samples));
     if let Some(sm) = smoothing.filter(|_| !smoothed_by.passed()) {

@@ -153,6 +153,37 @@ struct Entry {
     length_reference: f64,
 }
 
+impl Entry {
+    /// A search's plan `r` as it was searched (not improved), with `samples` of its waypoints
+    /// on this problem; its dense measure is the search's.
+    fn searched(
+        origin: Origin,
+        r: &PlanResult,
+        samples: Vec<Sample>,
+        anchor: Option<usize>,
+        staged: bool,
+    ) -> Entry {
+        let report = CandidateReport {
+            origin,
+            improved: false,
+            length_weight: 0.0,
+            max_danger: r.along_path.max_danger,
+            mean_danger: r.along_path.mean_danger,
+            length: path_length(&r.path),
+        };
+        Entry {
+            report,
+            path: r.path.clone(),
+            samples,
+            anchor,
+            staged,
+            along: r.along_path,
+            objective: (f64::NAN, f64::NAN),
+            length_reference: f64::NAN,
+        }
+    }
+}
+
 /// The joint-space length of `path` (Euclidean per edge, summed) [rad].
 pub fn path_length(path: &[Vec<f64>]) -> f64 {
     path.windows(2).map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).powi(2)).sum::<f64>().sqrt()).sum()
@@ -333,28 +364,10 @@ impl Portfolio<'_> {
         if self.entries.iter().any(|e| !e.report.improved && e.path == path) {
             return;
         }
-        let report = CandidateReport {
-            origin,
-            improved: false,
-            length_weight: 0.0,
-            max_danger: r.along_path.max_danger,
-            mean_danger: r.along_path.mean_danger,
-            length: path_length(path),
-        };
-        let along = r.along_path;
         // Sampled on this problem: a backwards plan's waypoints carry the intermediate
         // location's posture term.
         let samples: Vec<Sample> = path.iter().map(|q| self.land.sample(q)).collect();
-        self.entries.push(Entry {
-            report,
-            path: path.to_vec(),
-            samples,
-            anchor,
-            staged,
-            along,
-            objective: (f64::NAN, f64::NAN),
-            length_reference: f64::NAN,
-        });
+        self.entries.push(Entry::searched(origin, r, samples, anchor, staged));
     }
 
     /// The straight legs start -> `via` (when given) -> `end`, when every leg is free,
@@ -498,23 +511,7 @@ pub fn improve_plan(
     }
     if let Some(b) = blind {
         let samples: Vec<Sample> = b.waypoints.iter().map(|w| w.sample).collect();
-        pf.entries.push(Entry {
-            report: CandidateReport {
-                origin: Origin::DangerBlind,
-                improved: false,
-                length_weight: 0.0,
-                max_danger: b.along_path.max_danger,
-                mean_danger: b.along_path.mean_danger,
-                length: path_length(&b.path),
-            },
-            path: b.path.clone(),
-            samples,
-            anchor: None,
-            staged: false,
-            along: b.along_path,
-            objective: (f64::NAN, f64::NAN),
-            length_reference: f64::NAN,
-        });
+        pf.entries.push(Entry::searched(Origin::DangerBlind, b, samples, None, false));
         pf.add(Origin::DangerBlind, &b.path, None, false)?;
         // The short low-danger candidate: the shortest route, its length priced at its peak.
         pf.add_weighted(Origin::DangerBlind, &b.path, None, false, SHORT_LENGTH_WEIGHT)?;

@@ -152,7 +152,7 @@ pub fn plan_safe(
         posture: posture.as_ref().map(|p| &p.0),
         staged_posture: posture.as_ref().and_then(|p| p.1.as_ref()),
     };
-    let improvement = improve_plan(problem, cost, &deadline.within(settings), &mut result, others)?;
+    let improvement = improve_plan(problem, cost, &settings.within(&deadline), &mut result, others)?;
     Ok(run.finish(result, report, improvement, searches))
 }
 
@@ -175,7 +175,7 @@ impl Searches<'_> {
         along: Along,
     ) -> Result<(PlanResult, Option<BackwardsReport>)> {
         let (problem, start, cost) = (self.problem, self.start, self.cost);
-        let (within, smoothing) = (self.deadline.within(settings), settings.smoothing_settings());
+        let (within, smoothing) = (settings.within(self.deadline), settings.smoothing_settings());
         if backwards {
             let (r, b) =
                 plan_with_backwards_along(problem, start, cost, &within, smoothing.as_ref(), self.ik, along)?;
@@ -188,7 +188,7 @@ impl Searches<'_> {
     /// One forward search of `problem` under `settings`.
     fn one(&self, settings: &PlannerSettings, problem: &Problem) -> Result<PlanResult> {
         let smoothing = settings.smoothing_settings();
-        let within = self.deadline.within(settings);
+        let within = settings.within(self.deadline);
         plan_best_first_along(problem, self.start, self.cost, &within, smoothing.as_ref(), Along::UnlessCut)
     }
 
@@ -211,7 +211,7 @@ impl Searches<'_> {
             Some(b) if !b.candidates.is_empty() => &b.candidates,
             _ => {
                 found =
-                    goal_postures(problem, self.start, self.cost, &self.deadline.within(settings), self.ik)?;
+                    goal_postures(problem, self.start, self.cost, &settings.within(self.deadline), self.ik)?;
                 &found
             }
         };

@@ -2,6 +2,7 @@
 
 use crate::cost::{Criterion, Weights};
 use crate::error::{Error, Result};
+use crate::planning::deadline::Deadline;
 use crate::planning::scene::{Goal, DEFAULT_GOAL_TOLERANCE, DEFAULT_POSTURE_HALF_WIDTH};
 use crate::planning::smoothing::SmoothingSettings;
 
@@ -279,6 +280,11 @@ impl PlannerSettings {
         } else {
             f64::INFINITY
         }
+    }
+
+    /// These settings with `max_time` what `deadline` leaves: a step given them ends by it.
+    pub fn within(&self, deadline: &Deadline) -> PlannerSettings {
+        PlannerSettings { max_time: deadline.left(), ..self.clone() }
     }
 
     /// Checks every range; `dof` is the robot's joint count.
